@@ -187,8 +187,9 @@ std::string case_name(const ::testing::TestParamInfo<Case>& p) {
 INSTANTIATE_TEST_SUITE_P(Registry, ControllerContract, ::testing::ValuesIn(all_cases()), case_name);
 
 TEST(ControllerRegistry, KindsAreUniqueAndFindable) {
-  const std::vector<std::string> expected = {"uchosma", "uniform_sta",      "sta",   "bhat_bernstein", "twisting",
-                                             "quasi_continuous", "ctsmc", "hostc", "linear"};
+  const std::vector<std::string> expected = {"uchosma", "uniform_sta",      "sta",         "bhat_bernstein",
+                                             "twisting", "quasi_continuous", "nested_hosm", "ctsmc",
+                                             "hostc",   "linear"};
   ASSERT_EQ(controller_registry().size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(controller_registry()[i].kind, expected[i]);
@@ -238,6 +239,7 @@ TEST(ControllerRegistry, ContinuityFlags) {
   };
   EXPECT_TRUE(disc("twisting", 2));
   EXPECT_TRUE(disc("quasi_continuous", 2));
+  for (int n = 1; n <= 4; ++n) EXPECT_TRUE(disc("nested_hosm", n)) << n;
   EXPECT_FALSE(disc("uchosma", 2));
   EXPECT_FALSE(disc("ctsmc", 2));
   EXPECT_FALSE(disc("hostc", 3));

@@ -1,0 +1,85 @@
+// Levant's nested r-sliding controllers (the paper's HODSMC of any order, nested_hosm.hpp).
+#include "uchosma/controllers/nested_hosm.hpp"
+
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include "controllers/spec_reader.hpp"
+
+namespace uchosma {
+
+std::vector<double> nested_hosm_default_beta(int r) {
+  switch (r) {
+    case 1: return {};
+    case 2: return {1.0};
+    case 3: return {1.0, 2.0};
+    case 4: return {0.5, 1.0, 3.0};
+    default: return {};
+  }
+}
+
+int nested_hosm_p(int r) {
+  int p = 1;
+  for (int k = 2; k <= r; ++k) {
+    int a = p, b = k;  // p = lcm(p, k)
+    while (b != 0) {
+      const int t = a % b;
+      a = b;
+      b = t;
+    }
+    p = p / a * k;
+  }
+  return p;
+}
+
+bool NestedHosmGains::IsValid(std::string* why) const {
+  std::ostringstream os;
+  if (r < 1 || r > kNestedHosmMaxOrder) {
+    os << "r = " << r << " must be in 1.." << kNestedHosmMaxOrder;
+  } else if (!(std::isfinite(alpha) && alpha > 0.0)) {
+    os << "alpha = " << alpha << " must be finite and > 0";
+  } else if (beta.size() != static_cast<std::size_t>(r - 1)) {
+    os << "beta has " << beta.size() << " values, needs r - 1 = " << r - 1;
+  } else {
+    for (std::size_t i = 0; i < beta.size(); ++i) {
+      if (!(std::isfinite(beta[i]) && beta[i] > 0.0)) {
+        os << "beta entry " << i + 1 << " = " << beta[i] << " must be finite and > 0";
+        break;
+      }
+    }
+  }
+  if (os.str().empty()) return true;
+  if (why) *why = os.str();
+  return false;
+}
+
+NestedHosmGains nested_hosm_gains_from_spec(const ControllerSpec& spec, int n) {
+  detail::SpecReader rd(spec, n);
+  rd.require_order(1, kNestedHosmMaxOrder);
+  NestedHosmGains g;
+  g.r = n;
+  g.alpha = rd.scalar_positive("alpha");
+  g.beta = rd.has("beta") ? rd.vector_positive("beta", static_cast<std::size_t>(n - 1)) : nested_hosm_default_beta(n);
+  rd.finish();
+  return g;
+}
+
+NestedHosmController::NestedHosmController(NestedHosmGains gains) : gains_(std::move(gains)) {
+  std::string why;
+  if (!gains_.IsValid(&why)) throw std::invalid_argument("NestedHosmController: " + why);
+}
+
+std::string NestedHosmController::describe() const {
+  // The law written out, innermost first: Ψ0 = sign x1, Ψi = sign(x_{i+1} + β_i N_i Ψ_{i−1}).
+  std::string psi = "sign x1";
+  for (int i = 1; i < gains_.r; ++i) {
+    psi = "sign(x" + std::to_string(i + 1) + " + " + detail::format_number(gains_.beta[static_cast<std::size_t>(i - 1)]) +
+          " N" + std::to_string(i) + " " + psi + ")";
+  }
+  return "nested_hosm (Levant 2003, r = " + std::to_string(gains_.r) + ", p = " +
+         std::to_string(nested_hosm_p(gains_.r)) + "): u = −" + detail::format_number(gains_.alpha) + " " + psi +
+         (gains_.r > 1 ? ", N_i = (Σ_{j<i} |x_{j+1}|^(p/(r−j)))^((r−i)/p)" : "");
+}
+
+}  // namespace uchosma
