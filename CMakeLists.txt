@@ -22,6 +22,18 @@ endif()
 option(UCHOSMA_FUZZ "Build the libFuzzer targets under fuzz/ (clang only; instruments the whole tree)" OFF)
 option(UCHOSMA_WERROR "Treat warnings as errors (default ON when the CI environment variable is set)"
        ${_uchosma_werror_default})
+# The vector Euler engine (lib/src/sim/vector/): the instruction set its SIMD kernels are
+# compiled for. x86-64-v4 = AVX-512 (8 doubles per vector), x86-64-v3 = AVX2 + FMA (4), OFF = no
+# vector engine. Only lib/src/sim/vector/lane_kernels.cpp is compiled for it; at run time a CPU
+# without it uses the scalar engine.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(_uchosma_simd_default x86-64-v4)
+else()
+  set(_uchosma_simd_default OFF)
+endif()
+set(UCHOSMA_SIMD ${_uchosma_simd_default} CACHE STRING
+    "ISA of the vector Euler kernels: x86-64-v4, x86-64-v3 or OFF")
+set_property(CACHE UCHOSMA_SIMD PROPERTY STRINGS x86-64-v4 x86-64-v3 OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -38,6 +50,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+if(NOT UCHOSMA_SIMD STREQUAL "OFF")
+  find_package(xsimd 8 REQUIRED)  # header-only, private to lib/src/sim/vector/
+endif()
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 
 if(UCHOSMA_FUZZ)

@@ -39,6 +39,25 @@ uchosma_part(problem DIRS problem                DEPS uchosma_control uchosma_pl
              PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 uchosma_part(sim     DIRS sim                    DEPS uchosma_control uchosma_plants uchosma_problem Threads::Threads
              PRIVATE_DEPS SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared)
+# The vector Euler kernels: one file compiled for the SIMD instruction set (UCHOSMA_SIMD), with
+# a·b + c kept as two roundings like the scalar engine; xsimd stays a build-only dependency.
+# -Wno-(maybe-)uninitialized: GCC 12's avx512fintrin.h trips them in _mm512_undefined_*
+# (GCC bug 105593, fixed in GCC 13), in code this project does not own.
+if(NOT UCHOSMA_SIMD STREQUAL "OFF")
+  if(UCHOSMA_SIMD STREQUAL "x86-64-v4")
+    set(_simd_level 4)
+  elseif(UCHOSMA_SIMD STREQUAL "x86-64-v3")
+    set(_simd_level 3)
+  else()
+    message(FATAL_ERROR "UCHOSMA_SIMD = ${UCHOSMA_SIMD}: expected x86-64-v4, x86-64-v3 or OFF")
+  endif()
+  target_compile_definitions(uchosma_sim PRIVATE UCHOSMA_SIMD_KERNELS UCHOSMA_SIMD_LEVEL=${_simd_level})
+  # headers only: the imported target also names xtl, which xsimd does not need here
+  target_include_directories(uchosma_sim SYSTEM PRIVATE $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/sim/vector/lane_kernels.cpp
+    PROPERTIES COMPILE_OPTIONS
+    "-march=${UCHOSMA_SIMD};-ffp-contract=off;$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized;-Wno-maybe-uninitialized>")
+endif()
 uchosma_part(report  DIRS report                 DEPS uchosma_control nlohmann_json::nlohmann_json
              PRIVATE_DEPS fmt::fmt)
 

@@ -238,19 +238,32 @@ void MetricsAccumulator::observe(double t, double h, const double* err, const do
 }
 
 void MetricsAccumulator::finish(SimResult* r, bool reached_end) const {
-  r->peak_u = peak_u_;
-  r->total_variation = tv_;
-  r->integral_u2 = iu2_;
-  r->itae = itae_;
+  MetricSums m;
+  m.last_inside = last_inside_;
+  m.candidate_ts = candidate_ts_;
+  m.sup_sigma = sup_sigma_;
+  m.sup_dist = sup_dist_;
+  m.peak_u = peak_u_;
+  m.tv = tv_;
+  m.iu2 = iu2_;
+  m.itae = itae_;
+  finish_metrics(m, r, reached_end);
+}
+
+void finish_metrics(const MetricSums& m, SimResult* r, bool reached_end) {
+  r->peak_u = m.peak_u;
+  r->total_variation = m.tv;
+  r->integral_u2 = m.iu2;
+  r->itae = m.itae;
   r->settling_time.reset();
   r->sup_sigma_after_settling = 0.0;
   r->disturbance_error_after_settling = 0.0;
   if (!reached_end) return;
-  if (last_inside_) {
+  if (m.last_inside) {
     r->status = SimStatus::settled;
-    r->settling_time = candidate_ts_;
-    r->sup_sigma_after_settling = sup_sigma_;
-    r->disturbance_error_after_settling = sup_dist_;
+    r->settling_time = m.candidate_ts;
+    r->sup_sigma_after_settling = m.sup_sigma;
+    r->disturbance_error_after_settling = m.sup_dist;
   } else {
     r->status = SimStatus::not_settled;
   }

@@ -90,6 +90,17 @@ void saturate(const std::vector<double>& u_limit, int nu, double* u);
 bool state_ok(const Layout& L, const double* x, const double* z, const double* u, double limit,
               std::string* why);
 
+/// What MetricsAccumulator has gathered, and what the vector engine keeps per lane.
+struct MetricSums {
+  bool last_inside = false;
+  double candidate_ts = 0.0;
+  double sup_sigma = 0.0, sup_dist = 0.0;
+  double peak_u = 0.0, tv = 0.0, iu2 = 0.0, itae = 0.0;
+};
+
+/// Fills the metric fields of r from the sums (MetricsAccumulator::finish).
+void finish_metrics(const MetricSums& m, SimResult* r, bool reached_end);
+
 /// Metrics of DESIGN.md §4 / issue 3 §2, accumulated point by point on the step grid.
 class MetricsAccumulator {
  public:

@@ -19,12 +19,15 @@
 // point k of every lane, then k + 1), so time-only terms — r(t), r'(t), d(t) through
 // Expression's per-thread (t, value) cache — are computed once per step for the whole block.
 // Each lane performs exactly the operations of a lone run, so results do not depend on blocking.
+// `euler` on one UCHOSMA loop of the robot arm or the car goes to the vector engine instead
+// (sim/vector/vector_euler.hpp), for lone runs as for blocks.
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <vector>
 
 #include "sim/engine.hpp"
+#include "sim/vector/vector_euler.hpp"
 #include "uchosma/controllers/implicit_super_twisting.hpp"
 
 namespace uchosma::sim_detail {
@@ -200,6 +203,14 @@ class FixedStepLane {
 
 SimResult run_fixed_step(const Layout& L, const std::vector<double>& ic, const SimOptions& opt,
                          bool implicit) {
+  if (vector_euler_applies(L, opt, implicit)) {
+    SimResult r;
+    SimResult* slot = &r;
+    std::exception_ptr error;
+    run_vector_euler_block(L, {ic.data()}, opt, &slot, &error);
+    if (error) std::rethrow_exception(error);
+    return r;
+  }
   const TimeGrid grid(opt.horizon, opt.settings.step);
   FixedStepLane lane(L, opt, grid, implicit);
   lane.start(ic.data());
@@ -211,6 +222,10 @@ SimResult run_fixed_step(const Layout& L, const std::vector<double>& ic, const S
 void run_fixed_step_block(const Layout& L, const std::vector<const double*>& ics,
                           const SimOptions& opt, bool implicit, SimResult* const* results,
                           std::exception_ptr* errors) {
+  if (vector_euler_applies(L, opt, implicit)) {
+    run_vector_euler_block(L, ics, opt, results, errors);
+    return;
+  }
   const TimeGrid grid(opt.horizon, opt.settings.step);
   const std::size_t n = ics.size();
   std::vector<FixedStepLane> lanes;

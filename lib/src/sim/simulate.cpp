@@ -12,15 +12,10 @@
 #include <thread>
 
 #include "sim/engine.hpp"
+#include "sim/vector/vector_euler.hpp"
 #include "uchosma/controllers/registry.hpp"
 
 namespace uchosma {
-
-namespace {
-/// Trajectories per lockstep block of the batch engine: enough to share the time-only terms
-/// (r, r', r'', d) of a step among many, few enough that a block's state stays in L1.
-constexpr std::size_t kBatchLanes = 8;
-}  // namespace
 
 std::string_view to_string(SimStatus s) {
   switch (s) {
@@ -139,6 +134,10 @@ SimResult simulate(const ClosedLoop& loop, const std::vector<double>& e0, const 
   return run(sim_detail::make_layout(loop, opt), e0, opt);
 }
 
+bool runs_on_vector_engine(const ClosedLoop& loop, const SimOptions& opt) {
+  return sim_detail::vector_euler_applies(sim_detail::make_layout(loop, opt), opt, false);
+}
+
 namespace {
 
 // Severity for the aggregate's worst job: diverged > work_limit > not_settled > settled.
@@ -167,11 +166,19 @@ BatchSummary simulate_batch(const ClosedLoop& loop, const std::vector<BatchJob>&
   // Fixed-step jobs run in blocks of consecutive jobs that share a closed loop, in lockstep
   // (run_fixed_step_block: time-only terms once per step for the block). Every lane performs
   // the operations of a lone simulate(), so results do not depend on the blocking either. The
-  // block size leaves at least two blocks per thread, so small batches still use every thread.
+  // block size leaves at least two blocks per thread, so small batches still use every thread;
+  // at most 8 trajectories per block on the scalar engine (a block's state stays in L1), 32 on
+  // the vector engine (preferred_block_lanes).
   const bool fixed_step = opt.settings.method != SimulationMethod::sampled;
   const std::size_t nt = static_cast<std::size_t>(resolve_thread_count(threads));
-  const std::size_t lanes =
-      fixed_step ? std::clamp<std::size_t>(n / (2 * nt), 1, kBatchLanes) : 1;
+  std::size_t max_lanes = 8;
+  if (fixed_step) {
+    try {
+      max_lanes = sim_detail::preferred_block_lanes(sim_detail::make_layout(loop, opt), opt);
+    } catch (...) {  // a malformed closed loop: every block reports it below
+    }
+  }
+  const std::size_t lanes = fixed_step ? std::clamp<std::size_t>(n / (2 * nt), 1, max_lanes) : 1;
   struct Block {
     std::size_t begin, end;
   };

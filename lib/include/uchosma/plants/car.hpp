@@ -72,6 +72,8 @@ class CarPlant final : public Plant {
   /// k-th derivative of the path G at X, k = 0..3.
   double path(double X, int k) const;
   const CarParams& params() const { return p_; }
+  /// d(t, x1..x4), for the vector Euler kernels.
+  const Expression& disturbance() const { return d_; }
 
  private:
   CarParams p_;

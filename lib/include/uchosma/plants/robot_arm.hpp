@@ -58,6 +58,9 @@ class RobotArmPlant final : public Plant {
   std::string describe() const override;
 
   const RobotArmParams& params() const { return p_; }
+  /// d(t, x1, x2) and the reference [r, r', r''] (empty: none), for the vector Euler kernels.
+  const Expression& disturbance() const { return d_; }
+  const std::vector<Expression>& reference() const { return reference_; }
 
  private:
   double ref(int k, double t) const { return reference_.empty() ? 0.0 : reference_[k].at_time(t); }

@@ -38,6 +38,10 @@ struct SimOptions {
   /// `sampled`: integrate chain plants with CVODE even when they could be propagated exactly
   /// (tests compare the two).
   bool force_ode_solver = false;
+  /// `euler` on one UCHOSMA loop of a robot_arm or car plant: run the vector engine (SIMD
+  /// across the trajectories of a block; vector cos/sin/∛/pow, within a few ulps of glibc's).
+  /// false forces the scalar engine (tests compare the two). Ignored where it does not apply.
+  bool vector_lanes = true;
   double ode_rtol = 1e-9;        ///< CVODE tolerances for `sampled` on nonlinear plants
   double ode_atol = 1e-12;
 
@@ -50,6 +54,11 @@ SimOptions sim_options_from_problem(const Problem& problem);
 /// Simulates one initial condition e0 (chain coordinates). Never throws for numerical outcomes
 /// (they are statuses); throws std::invalid_argument for misuse (wrong lengths, invalid options).
 SimResult simulate(const ClosedLoop& loop, const std::vector<double>& e0, const SimOptions& opt);
+
+/// True when simulate/simulate_batch run this closed loop with these options on the vector
+/// engine (opt.vector_lanes, `euler`, one UCHOSMA loop of a robot_arm or car plant, a build with
+/// the SIMD kernels and a CPU that runs them). Throws std::invalid_argument for a malformed loop.
+bool runs_on_vector_engine(const ClosedLoop& loop, const SimOptions& opt);
 
 struct BatchJob {
   std::vector<double> e0;

@@ -1,0 +1,260 @@
+// The vector Euler engine (lib/src/sim/vector/: SIMD across the trajectories of a block, for
+// `euler` on one UCHOSMA loop of the robot arm or the car) against the scalar engine
+// (SimOptions::vector_lanes = false), which is the reference.
+//
+// The two perform the same floating-point operations in the same order except cos/sin/tan, ∛
+// and pow, where the vector versions (sim/vector/lane_math.hpp) differ from glibc's by a few
+// ulps (~1e-15 relative) per call. What that does to a run, and so the tolerances below:
+//  - Before the loop reaches its sliding regime the closed loop is smooth and contracting, so
+//    the per-step differences of ~1e-15 stay small: peak |u| (reached in the first steps), ∫u²,
+//    ITAE agree to 1e-8 relative (observed ≤ 5e-11) and the recorded states to 1e-9 relative
+//    until σ first changes sign.
+//  - The settling time is a grid time at which max|e| crosses ε on the smooth approach: it
+//    agrees within one step (observed: equal on every case here).
+//  - In the sliding regime φ2 contains sign(σ) (paper eq. 12), a jump of λ2 μ1²: once the two
+//    runs differ by an ulp their discrete chattering switches at different steps. Quantities
+//    made of the chattering — total variation of u, sup|σ| and the estimate error after
+//    settling, the states once sliding — agree only to the size of the chattering band: TV to
+//    1e-3 relative (observed ≤ 3e-4), the sups after settling to 1e-4 relative (observed
+//    ≤ 6e-7), the states to 1e-5 relative, a hundredth of ε = 1e-3 (observed ≤ 3e-7).
+// Statuses (diverged, work_limit, non-finite values) and steps are the same exactly; no timing
+// is asserted anywhere.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "uchosma/problem/problem_file.hpp"
+#include "uchosma/sim/simulate.hpp"
+
+namespace uchosma {
+namespace {
+
+Problem shipped(const std::string& name) {
+  return load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
+}
+
+// A shipped problem with its disturbance d replaced.
+Problem shipped_with_d(const std::string& name, const std::string& d) {
+  std::ifstream in(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string edited =
+      std::regex_replace(text.str(), std::regex("\nd = \"[^\"]*\""), "\nd = \"" + d + "\"");
+  return parse_problem(edited, name + "_fault.toml");
+}
+
+SimOptions euler_options(const Problem& p, double step, double horizon) {
+  SimOptions o = sim_options_from_problem(p);
+  o.settings.method = SimulationMethod::euler;
+  o.settings.step = step;
+  o.horizon = horizon;
+  return o;
+}
+
+SimOptions scalar(SimOptions o) {
+  o.vector_lanes = false;
+  return o;
+}
+
+std::vector<std::vector<double>> ics_of(const Problem& p, int n) {
+  std::vector<std::vector<double>> out = p.scenario.ics;
+  const auto& box = p.scenario.ic_box;
+  std::vector<double> corner;
+  for (const auto& b : box) corner.push_back(b.first);
+  out.push_back(corner);
+  for (int i = 0; i < n; ++i) {
+    std::vector<double> ic;
+    for (std::size_t d = 0; d < box.size(); ++d) {
+      const double f = std::fmod(0.37 * (i + 1) * (d + 1.3), 1.0);
+      ic.push_back(box[d].first + (box[d].second - box[d].first) * f);
+    }
+    out.push_back(ic);
+  }
+  return out;
+}
+
+void expect_rel(double a, double b, double tol, const std::string& what) {
+  EXPECT_LE(std::abs(a - b), tol * std::max(std::abs(a), std::abs(b))) << what << ": " << a
+                                                                        << " vs " << b;
+}
+
+TEST(VectorEuler, RunsTheShippedArmAndCarButNotImplicitOrOtherPlants) {
+  for (const std::string name : {"robot_arm", "car"}) {
+    const Problem p = shipped(name);
+    const ClosedLoop loop = make_closed_loop(p);
+    SimOptions o = euler_options(p, 1e-3, 1.0);
+    if (!runs_on_vector_engine(loop, o)) GTEST_SKIP() << "no vector engine in this build/CPU";
+    EXPECT_FALSE(runs_on_vector_engine(loop, scalar(o))) << name;
+    o.settings.method = SimulationMethod::implicit;
+    EXPECT_FALSE(runs_on_vector_engine(loop, o)) << name;
+    o.settings.method = SimulationMethod::sampled;
+    EXPECT_FALSE(runs_on_vector_engine(loop, o)) << name;
+  }
+  const Problem helicopter = shipped("helicopter");
+  EXPECT_FALSE(runs_on_vector_engine(make_closed_loop(helicopter), euler_options(helicopter, 1e-3, 1.0)));
+}
+
+TEST(VectorEuler, AgreesWithTheScalarEngineWithinTheStatedTolerances) {
+  for (const std::string name : {"robot_arm", "car"}) {
+    const Problem p = shipped(name);
+    const ClosedLoop loop = make_closed_loop(p);
+    const double h = 1e-4;
+    SimOptions o = euler_options(p, h, 20.0);
+    o.record_trajectory = true;
+    o.output_rate = 50.0;
+    for (const auto& ic : ics_of(p, 6)) {
+      const std::string what = name + " ic " + ::testing::PrintToString(ic);
+      const SimResult a = simulate(loop, ic, o), b = simulate(loop, ic, scalar(o));
+      ASSERT_EQ(a.status, b.status) << what;
+      EXPECT_EQ(a.steps, b.steps) << what;
+      ASSERT_EQ(a.settling_time.has_value(), b.settling_time.has_value()) << what;
+      if (a.settling_time) {
+        EXPECT_LE(std::abs(*a.settling_time - *b.settling_time), 1.0001 * h) << what;
+      }
+      expect_rel(a.peak_u, b.peak_u, 1e-8, what + " peak_u");
+      expect_rel(a.integral_u2, b.integral_u2, 1e-8, what + " integral_u2");
+      expect_rel(a.itae, b.itae, 1e-8, what + " itae");
+      expect_rel(a.total_variation, b.total_variation, 1e-3, what + " total_variation");
+      expect_rel(a.sup_sigma_after_settling, b.sup_sigma_after_settling, 1e-4, what + " sup_sigma");
+      expect_rel(a.disturbance_error_after_settling, b.disturbance_error_after_settling, 1e-4,
+                 what + " disturbance_error");
+      ASSERT_TRUE(a.trajectory && b.trajectory) << what;
+      const Trajectory &ta = *a.trajectory, &tb = *b.trajectory;
+      ASSERT_EQ(ta.t.size(), tb.t.size()) << what;
+      // Until the first entry into the ε-ball: 1e-9 relative; after it: the chattering band.
+      // Until σ first changes sign (the first switching of sign(σ) in φ2): 1e-9 relative;
+      // after it: 1e-5 relative, a hundredth of ε, the scale at which settling is decided
+      // (observed ≤ 3e-7 on the arm, ≤ 1e-14 on the car).
+      bool sliding = false;
+      for (std::size_t j = 0; j < ta.t.size(); ++j) {
+        ASSERT_EQ(ta.t[j], tb.t[j]) << what;
+        sliding = sliding || (j > 0 && (tb.sigma[j][0] == 0.0 ||
+                                        (tb.sigma[j][0] > 0.0) != (tb.sigma[j - 1][0] > 0.0)));
+        for (std::size_t i = 0; i < ta.x[j].size(); ++i) {
+          const double tol = (sliding ? 1e-5 : 1e-9) * (1.0 + std::abs(tb.x[j][i]));
+          EXPECT_LE(std::abs(ta.x[j][i] - tb.x[j][i]), tol)
+              << what << " x" << i + 1 << " at t = " << ta.t[j];
+        }
+      }
+    }
+  }
+}
+
+TEST(VectorEuler, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
+  // Blocks of up to 32 lanes, a partial last vector, lanes that end early (beyond the divergence
+  // limit at the start; NaN in d(t, x) from t = 0.3 where x1 > 0) and are replaced by the last
+  // running lane: every job equals its lone run to the bit.
+  const Problem p = shipped_with_d("robot_arm", "t > 0.3 ? (x1 > 0 ? sqrt(-1) : 2) : 2");
+  const ClosedLoop loop = make_closed_loop(p);
+  SimOptions o = euler_options(p, 1e-3, 2.0);
+  o.divergence_limit = 90.0;  // starts beyond it end at once, the x2 transients of others later
+  std::vector<BatchJob> jobs;
+  for (const auto& ic : ics_of(p, 70)) jobs.push_back({ic, nullptr});
+  for (int threads : {1, 2}) {
+    const BatchSummary s = simulate_batch(loop, jobs, o, threads);
+    int diverged = 0, late = 0;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      const SimResult lone = simulate(loop, jobs[i].e0, o);
+      const SimResult& r = s.results[i];
+      diverged += r.status == SimStatus::diverged;
+      late += r.status == SimStatus::diverged && r.steps > 0;
+      EXPECT_EQ(r.status, lone.status) << i;
+      EXPECT_EQ(r.steps, lone.steps) << i;
+      EXPECT_EQ(r.settling_time, lone.settling_time) << i;
+      EXPECT_EQ(r.peak_u, lone.peak_u) << i;
+      EXPECT_EQ(r.total_variation, lone.total_variation) << i;
+      EXPECT_EQ(r.integral_u2, lone.integral_u2) << i;
+      EXPECT_EQ(r.itae, lone.itae) << i;
+      EXPECT_EQ(r.message, lone.message) << i;
+    }
+    EXPECT_GT(diverged, late) << "the case needs lanes that end at the start";
+    EXPECT_GT(late, 0) << "the case needs lanes that end in the middle of the run";
+  }
+}
+
+// Faults through the problem's disturbance: the statuses and the steps at which runs stop are
+// those of the scalar engine.
+struct Fault {
+  const char* problem;
+  const char* d;
+  SimStatus status;
+};
+
+TEST(VectorEuler, FaultsDivergenceAndWorkLimitEndRunsAsOnTheScalarEngine) {
+  const Fault faults[] = {
+      {"robot_arm", "t > 0.5 ? sqrt(-1) : 2", SimStatus::diverged},       // NaN in d(t)
+      {"robot_arm", "x1 > 0 ? 1/0 : 2", SimStatus::diverged},             // inf in d(t, x)
+      {"robot_arm", "2 + 4*sin(t/2) + 0.01*x2", SimStatus::not_settled},  // d(t, x), per lane
+      {"car", "t > 0.5 ? sqrt(-1) : 2", SimStatus::diverged},
+      {"car", "2 + 0.2*sin(t) + 0.01*x3", SimStatus::not_settled},
+  };
+  for (const Fault& f : faults) {
+    const Problem p = shipped_with_d(f.problem, f.d);
+    ASSERT_EQ(p.disturbance.d, f.d);
+    const ClosedLoop loop = make_closed_loop(p);
+    const SimOptions o = euler_options(p, 1e-3, 1.0);
+    for (const auto& ic : ics_of(p, 3)) {
+      const std::string what = std::string(f.problem) + " d = " + f.d;
+      const SimResult a = simulate(loop, ic, o), b = simulate(loop, ic, scalar(o));
+      EXPECT_EQ(a.status, b.status) << what;
+      EXPECT_EQ(a.steps, b.steps) << what;
+      EXPECT_EQ(a.t_end, b.t_end) << what;
+      if (f.status != SimStatus::diverged || ic[0] > 0.0) {
+        EXPECT_EQ(a.status, f.status) << what;
+      }
+      if (b.status == SimStatus::diverged) {
+        EXPECT_EQ(a.message.substr(0, a.message.find(':')), b.message.substr(0, b.message.find(':')))
+            << what;
+      }
+    }
+  }
+  // Divergence limit and work limit.
+  const Problem arm = shipped("robot_arm");
+  const ClosedLoop loop = make_closed_loop(arm);
+  SimOptions o = euler_options(arm, 1e-3, 2.0);
+  o.divergence_limit = 99.0;
+  const SimResult a = simulate(loop, {-100.0, -30.0}, o), b = simulate(loop, {-100.0, -30.0}, scalar(o));
+  EXPECT_EQ(a.status, SimStatus::diverged);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.message, b.message);
+  o = euler_options(arm, 1e-3, 2.0);
+  o.settings.max_steps = 700;
+  const SimResult c = simulate(loop, {-100.0, -30.0}, o), d = simulate(loop, {-100.0, -30.0}, scalar(o));
+  EXPECT_EQ(c.status, SimStatus::work_limit);
+  EXPECT_EQ(c.steps, 700);
+  EXPECT_EQ(c.message, d.message);
+  expect_rel(c.itae, d.itae, 1e-8, "work_limit itae");
+}
+
+TEST(VectorEuler, SaturationAndTheCarsSingularActuatorMap) {
+  const Problem arm = shipped("robot_arm");
+  SimOptions o = euler_options(arm, 1e-4, 10.0);
+  o.settings.u_limit = {2000.0};
+  const ClosedLoop loop = make_closed_loop(arm);
+  const SimResult a = simulate(loop, {-100.0, -30.0}, o), b = simulate(loop, {-100.0, -30.0}, scalar(o));
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.peak_u, 2000.0);
+  EXPECT_EQ(b.peak_u, 2000.0);
+  expect_rel(a.itae, b.itae, 1e-8, "saturated itae");
+  // The car started near the edge of its reachable set steers until A = cos ψ + G' sin ψ or
+  // cos θ hits trouble on some starts: whatever the scalar engine reports, the vector one does.
+  const Problem car = shipped("car");
+  const ClosedLoop cl = make_closed_loop(car);
+  SimOptions oc = euler_options(car, 1e-3, 5.0);
+  for (const std::vector<double>& ic : {std::vector<double>{0.0, 11.0, 0.0},
+                                       std::vector<double>{0.0, -11.0, 400.0},
+                                       std::vector<double>{10.0, 8.0, -300.0}}) {
+    const SimResult x = simulate(cl, ic, oc), y = simulate(cl, ic, scalar(oc));
+    EXPECT_EQ(x.status, y.status) << ::testing::PrintToString(ic);
+    EXPECT_EQ(x.steps, y.steps) << ::testing::PrintToString(ic);
+  }
+}
+
+}  // namespace
+}  // namespace uchosma
