@@ -79,8 +79,8 @@ TEST(ShippedProblems, RobotArmHasThePaperNumbers) {
   EXPECT_EQ(p.simulation.method, uchosma::SimulationMethod::implicit);
   EXPECT_DOUBLE_EQ(p.simulation.step, 1e-4);
   EXPECT_TRUE(p.tuning.present);
-  EXPECT_EQ(p.tuning.free, (std::vector<std::string>{"k", "eta", "alpha", "lambda"}));
-  EXPECT_DOUBLE_EQ(p.tuning.u_max, 75657.0);  // the paper gains' peak |u| (issue 5 §7)
+  EXPECT_EQ(p.tuning.free, (std::vector<std::string>{"k", "eta", "alpha", "lambda", "mu"}));
+  EXPECT_DOUBLE_EQ(p.tuning.u_max, 63202.5);  // the paper gains' peak |u| at the problem's step (issue 5 §7)
   EXPECT_DOUBLE_EQ(p.tuning.hurwitz_margin, 0.1);
   ASSERT_EQ(p.tuning.bounds.count("alpha"), 1u);
   EXPECT_DOUBLE_EQ(p.tuning.bounds.at("alpha").first, 0.5);

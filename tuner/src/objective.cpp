@@ -88,6 +88,12 @@ std::vector<double> SettlingObjective::analytic_constraints(const std::vector<do
   return g;
 }
 
+void SettlingObjective::set_peak_correction(double rho) {
+  if (!(rho > 0.0) || !std::isfinite(rho))
+    throw std::invalid_argument(fmt::format("SettlingObjective: peak correction {} must be > 0 and finite", rho));
+  peak_correction_ = rho;
+}
+
 BatchSummary SettlingObjective::simulate_at(const std::vector<double>& theta,
                                             const std::vector<std::vector<double>>& ics) const {
   Problem p = *problem_;
@@ -145,7 +151,8 @@ Evaluation SettlingObjective::evaluate(const std::vector<double>& u, bool want_r
   ev.value = finite(worst + T * static_cast<double>(unsettled) / static_cast<double>(jobs.size()));
   ev.peak_u = finite(b.peak_u);
   ev.settled_fraction = b.settled_fraction;
-  if (problem_->tuning.u_max > 0) ev.constraints.push_back(finite(b.peak_u / problem_->tuning.u_max - 1.0));
+  if (problem_->tuning.u_max > 0)
+    ev.constraints.push_back(finite(peak_correction_ * b.peak_u / problem_->tuning.u_max - 1.0));
   if (problem_->tuning.max_total_variation)
     ev.constraints.push_back(finite(tv / *problem_->tuning.max_total_variation - 1.0));
   if (want_residuals)

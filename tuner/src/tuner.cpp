@@ -16,7 +16,7 @@
 namespace uchosma::tune {
 namespace {
 
-constexpr int kCheckpointVersion = 1;
+constexpr int kCheckpointVersion = 2;  // 2: full-grid scans at the problem's step, ρ-corrected u_max
 
 nlohmann::json eval_to_json(const LogEntry& e) {
   nlohmann::json j;
@@ -151,6 +151,7 @@ ScanResult scan(const SettlingObjective& objective, const std::vector<double>& t
     const SimResult& r = b.results[j];
     const double c = job_cost(r, T);
     s.costs.push_back(c);
+    s.peaks.push_back(r.peak_u);
     if (c > worst || s.worst_index < 0) worst = std::max(worst, c), s.worst_index = static_cast<int>(j);
     if (r.status != SimStatus::settled) ++unsettled;
     s.max_total_variation = std::max(s.max_total_variation, r.total_variation);
@@ -161,6 +162,27 @@ ScanResult scan(const SettlingObjective& objective, const std::vector<double>& t
   s.peak_u = b.peak_u;
   return s;
 }
+
+namespace {
+
+/// The objective's aggregate (max c_j + T · unsettled fraction) over the ICs of `subset` found in
+/// `ics`, from a scan of `ics`.
+double subset_value(const ScanResult& s, const std::vector<std::vector<double>>& ics,
+                    const std::vector<std::vector<double>>& subset, double T) {
+  double worst = 0.0;
+  int unsettled = 0, counted = 0;
+  for (std::size_t i = 0; i < ics.size(); ++i) {
+    bool in = false;
+    for (const auto& a : subset) in = in || same_ic(a, ics[i]);
+    if (!in) continue;
+    ++counted;
+    worst = std::max(worst, s.costs[i]);
+    if (s.costs[i] >= T) ++unsettled;
+  }
+  return worst + T * unsettled / static_cast<double>(std::max(1, counted));
+}
+
+}  // namespace
 
 TuneResult tune(const Problem& problem, const TuneOptions& options) {
   std::string why;
@@ -178,6 +200,11 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   sim.settings.step = result.tune_step;
   sim.disturbance_metrics = false;  // the objective needs none of them (first-order STA loops
                                     // switch them on themselves)
+  // The full-grid scans run at the problem's step, as uchosma-verify does (tuner.hpp).
+  SimOptions check_sim = sim;
+  check_sim.settings.step = problem.simulation.step;
+  result.check_step = check_sim.settings.step;
+  const bool two_steps = check_sim.settings.step != sim.settings.step;
   const std::vector<std::vector<double>> full = full_initial_conditions(problem);
   std::vector<std::vector<double>> active = reduced_initial_conditions(problem);
   if (full.empty()) throw std::invalid_argument("scenario: no initial conditions (give ic_box or ics)");
@@ -193,6 +220,7 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   header["budget"] = options.budget;
   header["loops"] = options.loops;
   header["tune_step"] = result.tune_step;
+  header["check_step"] = result.check_step;
   header["dimension"] = space.dimension();
   header["max_rounds"] = options.max_rounds;
 
@@ -200,7 +228,7 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   if (options.resume) {
     const nlohmann::json& c = *options.resume;
     for (const char* key : {"version", "problem", "optimizer", "seed", "budget", "loops", "tune_step",
-                            "dimension", "max_rounds"}) {
+                            "check_step", "dimension", "max_rounds"}) {
       if (!c.contains(key) || c.at(key) != header.at(key))
         throw std::invalid_argument(fmt::format(
             "checkpoint: '{}' is {} in the checkpoint but {} in this run: resume with the same "
@@ -249,6 +277,7 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
     ev.set_replay(std::move(r));
   }
 
+  // The start gains on the full grid (at the tuning step: for the summary only).
   SettlingObjective start_obj(problem, space, active, sim, options.threads);
   result.constraint_names = start_obj.constraint_names();
   const std::vector<double> theta0 = space.start_theta();
@@ -261,9 +290,69 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   bool interrupted = false, converged = false;
   const double tol = ev.feasibility_tolerance();
 
+  struct Candidate {
+    std::vector<double> theta;
+    double active_value = 0.0;
+  };
+  std::vector<Candidate> pending;          // incumbents the exchange scan agreed with, in order
+  std::vector<std::vector<double>> checked;  // θ scanned at the problem's step, in order
+  struct Acceptance {
+    bool ok = false, peak_ok = true;
+    ScanResult scan;
+  };
+  // The acceptance scan of θ: the full grid at the problem's step; keeps the best gains (feasible
+  // first, then by the full-grid value).
+  SettlingObjective check_all(problem, space, full, check_sim, options.threads);
+  auto accept = [&](const std::vector<double>& theta) {
+    Acceptance a;
+    a.scan = scan(check_all, theta, full);
+    scan_sims += a.scan.simulations;
+    checked.push_back(theta);
+    const double u_max = problem.tuning.u_max;
+    const auto& tv_max = problem.tuning.max_total_variation;
+    a.peak_ok = u_max <= 0 || a.scan.peak_u <= u_max;
+    const bool tv_ok = !tv_max || a.scan.max_total_variation <= *tv_max;
+    bool analytic_ok = true;
+    for (double g : check_all.analytic_constraints(theta)) analytic_ok = analytic_ok && g <= tol;
+    a.ok = analytic_ok && a.peak_ok && tv_ok;
+    double active_value = 0.0;
+    for (const auto& c : pending)
+      if (c.theta == theta) active_value = c.active_value;
+    if (!have_best || (a.ok && !best_feasible) || (a.ok == best_feasible && a.scan.value < result.best_full.value)) {
+      result.theta = theta;
+      result.best_full = a.scan;
+      result.best_active = active_value;
+      best_feasible = a.ok;
+      have_best = true;
+    }
+    result.stages.push_back(fmt::format("acceptance: full grid at step {:g}: worst {}, peak |u| {:.6g}{}",
+                                        check_sim.settings.step,
+                                        std::isfinite(a.scan.worst_settling) ? fmt::format("{:.4g} s", a.scan.worst_settling)
+                                                                             : std::string("not settled"),
+                                        a.scan.peak_u,
+                                        a.ok ? ": accepted" : (a.peak_ok ? ": fails a constraint" : ": above u_max")));
+    return a;
+  };
+
   for (round = 0; round < options.max_rounds; ++round) {
     if (ev.remaining() <= 0) break;
     SettlingObjective obj(problem, space, active, sim, options.threads);
+    const SettlingObjective check_obj(problem, space, active, check_sim, options.threads);
+    double rho = 1.0;
+    if (problem.tuning.u_max > 0 && two_steps) {
+      // Multi-fidelity u_max (tuner.hpp): ρ = peak at the problem's step / peak at the tuning
+      // step, on the active set at the round's start gains.
+      const std::vector<double> theta_cur = space.from_unit(u_cur);
+      const double fine = check_obj.simulate_at(theta_cur, active).peak_u;
+      const double coarse = obj.simulate_at(theta_cur, active).peak_u;
+      scan_sims += 2 * static_cast<long long>(active.size());
+      if (std::isfinite(fine) && std::isfinite(coarse) && fine > 0.0 && coarse > 0.0) rho = fine / coarse;
+      obj.set_peak_correction(rho);
+      result.stages.push_back(fmt::format("round {}: u_max constraint on peak |u| x {:.5g} (peak {:.6g} at step {:g} / "
+                                          "{:.6g} at step {:g} on the active set)",
+                                          round, rho, fine, check_sim.settings.step, coarse, sim.settings.step));
+    }
+    result.peak_corrections.push_back(rho);
     ev.set_objective(&obj, round);
     const long long remaining = ev.remaining();
     const bool last = round + 1 == options.max_rounds;
@@ -304,67 +393,75 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
       }
       break;
     }
-    const ScanResult fs = scan(obj, theta, full);
-    scan_sims += fs.simulations;
-    bool full_ok = active_best.violation() <= tol;
-    if (problem.tuning.u_max > 0 && fs.peak_u > problem.tuning.u_max) full_ok = false;
-    if (problem.tuning.max_total_variation && fs.max_total_variation > *problem.tuning.max_total_variation)
-      full_ok = false;
-    const bool analytic_ok = [&] {
-      for (double g : obj.analytic_constraints(theta))
-        if (g > tol) return false;
-      return true;
-    }();
-    full_ok = full_ok && analytic_ok;
-    if (!have_best || (full_ok && !best_feasible) || (full_ok == best_feasible && fs.value < result.best_full.value)) {
-      result.theta = theta;
-      result.best_full = fs;
-      result.best_active = active_best.value;
-      best_feasible = full_ok;
-      have_best = true;
-    }
     result.rounds = round + 1;
-    const bool peak_ok = problem.tuning.u_max <= 0 || fs.peak_u <= problem.tuning.u_max;
-    if (fs.value <= active_best.value * (1.0 + options.exchange_tolerance) + 1e-12 && peak_ok) {
-      converged = true;
-      // The full grid agrees with the active set. Spend what is left of the budget on another
-      // local round from the incumbent while rounds still improve by more than 1 %.
-      const bool improving = round == 0 || active_best.value < round_start_value * 0.99;
-      if (ev.remaining() <= 0 || !improving) break;
-      continue;
-    }
-    converged = false;
-    // Exchange: the worst new ICs (by cost, then by peak |u| when the actuator bound fails).
+    const double u_max = problem.tuning.u_max;
+
+    // 1. The exchange method's scan: the full grid at the tuning step, compared with the active
+    //    set in the same scan; the peak |u| with the round's correction ρ.
+    const ScanResult cs = scan(obj, theta, full);
+    scan_sims += cs.simulations;
+    const double active_value = subset_value(cs, full, active, T);
+    const bool coarse_peak_ok = u_max <= 0 || rho * cs.peak_u <= u_max;
     std::vector<std::size_t> order(full.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return fs.costs[a] > fs.costs[b]; });
-    int added = 0;
-    for (std::size_t i : order) {
-      if (added >= options.add_per_round) break;
-      bool in = false;
-      for (const auto& a : active) in = in || same_ic(a, full[i]);
-      if (in) continue;
-      if (fs.costs[i] <= active_best.value * (1.0 + options.exchange_tolerance) && peak_ok) break;
-      active.push_back(full[i]);
-      ++added;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cs.costs[a] > cs.costs[b]; });
+    std::vector<std::vector<double>> to_add;
+    auto add_ic = [&](std::size_t i) {
+      if (static_cast<int>(to_add.size()) >= options.add_per_round) return false;
+      for (const auto& a : active)
+        if (same_ic(a, full[i])) return true;
+      for (const auto& a : to_add)
+        if (same_ic(a, full[i])) return true;
+      to_add.push_back(full[i]);
+      return true;
+    };
+    for (std::size_t i : order) {  // the worst new ICs by cost
+      if (cs.costs[i] <= active_value * (1.0 + options.exchange_tolerance) + 1e-12 || !add_ic(i)) break;
     }
-    if (added == 0 && !peak_ok) {
-      // Add the ICs with the largest control instead: simulate_at gives peak_u per run.
-      const BatchSummary b = obj.simulate_at(theta, full);
-      scan_sims += static_cast<long long>(full.size());
+    auto add_by_peak = [&](const ScanResult& sr, double factor) {  // the new ICs above u_max, largest first
       std::vector<std::size_t> by_u(full.size());
       for (std::size_t i = 0; i < by_u.size(); ++i) by_u[i] = i;
-      std::stable_sort(by_u.begin(), by_u.end(), [&](std::size_t a, std::size_t c) {
-        return b.results[a].peak_u > b.results[c].peak_u;
-      });
-      for (std::size_t i : by_u) {
-        if (added >= options.add_per_round) break;
-        bool in = false;
-        for (const auto& a : active) in = in || same_ic(a, full[i]);
-        if (!in) active.push_back(full[i]), ++added;
-      }
+      std::stable_sort(by_u.begin(), by_u.end(), [&](std::size_t a, std::size_t c) { return sr.peaks[a] > sr.peaks[c]; });
+      for (std::size_t i : by_u)
+        if (factor * sr.peaks[i] <= u_max || !add_ic(i)) break;
+    };
+    if (!coarse_peak_ok) add_by_peak(cs, rho);
+    const bool final_round = last || ev.remaining() <= 0;
+    if (!to_add.empty() && !final_round) {
+      converged = false;
+      for (auto& x : to_add) active.push_back(std::move(x));
+      continue;
     }
-    if (added == 0) break;
+    pending.push_back({theta, active_best.value});
+    const bool agrees = to_add.empty();
+    // The full grid agrees with the active set. Spend what is left of the budget on another
+    // local round from the incumbent while rounds still improve by more than 1 % (the
+    // acceptance scan waits until the search stops: it costs h_tune/h full-grid scans).
+    const bool improving = round == 0 || active_best.value < round_start_value * 0.99;
+    if (agrees && improving && !final_round) {
+      converged = true;
+      continue;
+    }
+
+    // 2. Acceptance: the full grid at the problem's step, where uchosma-verify checks u_max and
+    //    the total variation (the active set's values were estimates at the tuning step).
+    const Acceptance a = accept(pending.back().theta);
+    if (!a.ok && !a.peak_ok && two_steps && !final_round) {
+      // u_max fails at the problem's step: the ICs above it join the active set (those not yet
+      // in it), and the next round measures ρ on this incumbent.
+      converged = false;
+      add_by_peak(a.scan, 1.0);
+      for (auto& x : to_add) active.push_back(std::move(x));
+      continue;
+    }
+    converged = a.ok && agrees;
+    break;
+  }
+  // No accepted gains yet: the earlier candidates, latest first (the search stopped on one that
+  // fails at the problem's step).
+  for (std::size_t k = pending.size(); k-- > 0 && !best_feasible && !interrupted;) {
+    if (std::find(checked.begin(), checked.end(), pending[k].theta) != checked.end()) continue;
+    (void)accept(pending[k].theta);
   }
 
   result.active_size = active.size();
@@ -389,11 +486,11 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
 std::string TuneResult::BriefReport() const {
   auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("not settled"); };
   return fmt::format(
-      "termination {}; worst-case settling time on the full grid ({} ICs, step {:g}): start {} "
-      "-> tuned {} (objective {:.4g} -> {:.4g}); peak |u| {:.4g} -> {:.4g}; {} rounds, active set {} ICs, "
-      "{} evaluations ({} replayed), {} simulations, {:.1f} s",
-      to_string(termination), full_size, tune_step, num(start_full.worst_settling),
-      num(best_full.worst_settling), start_full.value, best_full.value, start_full.peak_u, best_full.peak_u,
+      "termination {}; worst-case settling time on the full grid ({} ICs): start {} (step {:g}) -> tuned {} "
+      "(step {:g}, the problem's) (objective {:.4g} -> {:.4g}); peak |u| {:.4g} -> {:.4g}; {} rounds, active set "
+      "{} ICs, {} evaluations ({} replayed), {} simulations, {:.1f} s",
+      to_string(termination), full_size, num(start_full.worst_settling), tune_step, num(best_full.worst_settling),
+      check_step, start_full.value, best_full.value, start_full.peak_u, best_full.peak_u,
       rounds, active_size, evaluations, replayed, simulations, elapsed_seconds);
 }
 

@@ -21,7 +21,10 @@
 //                     divided by k_i; couples η, α, Δ0)
 //     hurwitz         m_req − margin ≤ 0 per loop, m_req = max(hurwitz_margin, 1e-6), margin =
 //                     −max Re(root) of s^n + Σ a_i s^{i−1}, a_i = k_i Δ0^{α_i−1} + χ_i
-//     u_max           peak|u| / u_max − 1 ≤ 0 over the active jobs          (when u_max > 0)
+//     u_max           ρ · peak|u| / u_max − 1 ≤ 0 over the active jobs      (when u_max > 0)
+//                     ρ = peak_correction(): 1 unless the tuner sets the measured ratio of the
+//                     peak at the problem's step to the peak at the (coarser) tuning step
+//                     (tuner.hpp, "multi-fidelity u_max")
 //     total_variation max_j TV_j / max_total_variation − 1 ≤ 0             (when given)
 //   PARAMETRISATION (search_space.hpp): sta_gain_1 and sta_gain_2 (lower bounds of λ1, λ2),
 //   chi_positive (log scale), alpha_range (α bounds in (0,1)), the α_i recursion (α_i are always
@@ -90,6 +93,10 @@ class SettlingObjective final : public Objective {
                            const std::vector<std::vector<double>>& ics) const;
   const std::vector<std::vector<double>>& active() const { return active_; }
   const SimOptions& sim_options() const { return opt_; }
+  /// ρ > 0 multiplying the simulated peak |u| in the u_max constraint (default 1). Throws
+  /// std::invalid_argument for a non-positive or non-finite ρ.
+  void set_peak_correction(double rho);
+  double peak_correction() const { return peak_correction_; }
 
  private:
   const Problem* problem_;
@@ -97,6 +104,7 @@ class SettlingObjective final : public Objective {
   std::vector<std::vector<double>> active_;
   SimOptions opt_;
   int threads_;
+  double peak_correction_ = 1.0;
   std::vector<std::string> names_;
   int n_analytic_ = 0;
 };

@@ -5,12 +5,28 @@
 //
 // Reduced scenario (for speed, said in the summary): the active set starts as the corners and the
 // centre of the problem's ic_box plus its explicit `ics` (all ICs when there is no box), and the
-// tuning simulations use step h_tune = max(h, min(5 h, T/40000)) (the problem's step when that
-// is coarser). Exchange method: after each round the incumbent is scanned on the FULL grid
-// (scenario.initial_conditions(), corners included); if the full worst exceeds the active worst
-// by more than `exchange_tolerance` (relative) or a constraint fails on the full grid, the
-// `add_per_round` worst new ICs join the active set and a local round starts from the incumbent.
-// The best gains are chosen by their full-grid worst case (feasible first).
+// objective's simulations use step h_tune = max(h, min(5 h, T/40000)) (the problem's step when
+// that is coarser).
+//
+// Why two steps. The peak |u| depends on the step: it comes from the first implicit
+// super-twisting steps from a large σ(0), where a coarse step pulls σ towards 0 within the step
+// (robot_arm, Theorem-1 start gains: 75 656 at 5e-4, 80 960 at 1e-4), while settling times agree
+// within 1 %. uchosma-verify checks u_max at the problem's step h, so the tuner must too.
+// Multi-fidelity u_max: at the start of each round the round's start gains are simulated on the
+// active set at h and at h_tune, and the objective's u_max constraint uses ρ = peak(h)/peak(h_tune)
+// times its peak at h_tune (SettlingObjective::set_peak_correction), so the optimiser aims at the
+// constraint at h while simulating at h_tune.
+// Exchange method: after each round the incumbent is scanned on the FULL grid at h_tune
+// (scenario.initial_conditions(), corners included); if its worst exceeds the worst over the
+// active ICs in the same scan by more than `exchange_tolerance` (relative), or ρ·peak exceeds
+// u_max, the `add_per_round` worst new ICs (by cost, then by peak) join the active set and a
+// local round starts from the incumbent.
+// Acceptance: when the exchange scan finds nothing new (or in the last round), the incumbent is
+// scanned on the full grid at h — the verifier's grid and step — and is a usable result only if
+// u_max and the total-variation bound hold there (with the analytic constraints). If u_max fails
+// at h, the ICs above it join the active set and the next round re-measures ρ on this incumbent.
+// The best gains are chosen by their full-grid worst case at h (feasible first); start_full is at
+// h_tune (for the summary only).
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -78,6 +94,7 @@ struct ScanResult {
   double peak_u = 0.0;
   double max_total_variation = 0.0;
   std::vector<double> costs;    ///< c_j per IC
+  std::vector<double> peaks;    ///< peak |u| per IC
   long long simulations = 0;
 };
 
@@ -86,13 +103,16 @@ struct TuneResult {
   std::vector<double> theta;                 ///< best gains (physical values, search-space order)
   std::vector<ControllerSpec> specs;         ///< the problem's controllers with them
   bool feasible = false;                     ///< analytic + full-grid actuator/TV constraints
-  ScanResult start_full, best_full;          ///< full grid at the tuning step
+  ScanResult start_full;                     ///< the start gains on the full grid at tune_step
+  ScanResult best_full;                      ///< the best gains on the full grid at check_step
   double best_active = 0.0;                  ///< the best gains' objective on their active set
   int rounds = 0;
   std::size_t active_size = 0, full_size = 0;
   long long evaluations = 0, simulations = 0, replayed = 0;
   double elapsed_seconds = 0.0;
-  double tune_step = 0.0;
+  double tune_step = 0.0;                    ///< the objective's simulation step
+  double check_step = 0.0;                   ///< the full-grid scans' step: the problem's
+  std::vector<double> peak_corrections;      ///< ρ of each round (1 when the steps agree)
   std::vector<std::string> stages;           ///< what each back end run reported
   std::vector<std::string> constraint_names;
   std::vector<LogEntry> log;
