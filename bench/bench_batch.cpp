@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -120,14 +121,20 @@ std::vector<std::vector<double>> grid(const ScenarioSettings& s, const std::vect
 }
 
 struct Figures {
-  double wall = 0, worst = 0;
+  double wall = 0, cpu = 0, worst = 0;
   int worst_job = -1;
 };
 
+// CPU time of the process (all threads): less sensitive than wall time to other load on the
+// machine.
+double cpu_seconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 void print(const char* what, const Figures& f, std::size_t n, long long K) {
   const double steps = static_cast<double>(n) * static_cast<double>(K);
-  std::printf("  %-34s wall %8.3f s  %9.1f traj/s  %7.1f ns/step/traj  worst t_s %.4f (job %d)\n",
-              what, f.wall, static_cast<double>(n) / f.wall, 1e9 * f.wall / steps, f.worst, f.worst_job);
+  std::printf("  %-34s wall %8.3f s  %9.1f traj/s  %7.1f ns/step/traj  cpu %8.3f s  %7.1f cpu-ns/step/traj"
+              "  worst t_s %.4f (job %d)\n",
+              what, f.wall, static_cast<double>(n) / f.wall, 1e9 * f.wall / steps, f.cpu,
+              1e9 * f.cpu / steps, f.worst, f.worst_job);
 }
 
 void run(const char* name, const std::vector<int>& n, int threads, double horizon, bool baseline) {
@@ -147,9 +154,11 @@ void run(const char* name, const std::vector<int>& n, int threads, double horizo
   for (bool dist : {true, false}) {
     o.disturbance_metrics = dist;
     const auto t0 = Clock::now();
+    const double c0 = cpu_seconds();
     const BatchSummary s = simulate_batch(loop, jobs, o, threads);
     Figures f;
     f.wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    f.cpu = cpu_seconds() - c0;
     f.worst = s.worst_settling_time;
     f.worst_job = s.worst_job;
     const std::string label = "engine, " + std::to_string(threads) + " threads" +
@@ -162,6 +171,7 @@ void run(const char* name, const std::vector<int>& n, int threads, double horizo
   const auto* car = dynamic_cast<const CarPlant*>(loop.plant.get());
   Figures f;
   const auto t0 = Clock::now();
+  const double c0 = cpu_seconds();
   for (std::size_t j = 0; j < ics.size(); ++j) {
     const double ts = car ? baseline_car(law, *car, ics[j], o.settings.step, K, o.eps)
                           : baseline_robot_arm(law, ics[j][0], ics[j][1], o.settings.step, K, o.eps);
@@ -169,6 +179,7 @@ void run(const char* name, const std::vector<int>& n, int threads, double horizo
     if (f.worst_job < 0 || key > f.worst) f.worst = key, f.worst_job = static_cast<int>(j);
   }
   f.wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  f.cpu = cpu_seconds() - c0;
   print("baseline (scalar, std::pow, 1 thread)", f, ics.size(), K);
 }
 
