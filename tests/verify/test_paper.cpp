@@ -232,12 +232,65 @@ TEST(Paper42, CarReachesThePathFromThePapersStartAndUchosmaBeatsHostc) {
   EXPECT_GT(x[0], 150.0);  // it drove forward at 10 m/s
 }
 
-TEST(Paper42, NotReproduced_NoThirdOrderHodsmcToCompareWith) {
-  // Fig. 13 (HODSMC on the car) has no counterpart: twisting is second order only.
-  const Problem p = reduced("car_tracking.toml", 1.0, 1e-3, {});
+TEST(Paper42, HodsmcControlSwitchesWhileUchosmaControlIsContinuous) {
+  // Figs. 12-13: "the control is continuous in Fig. 12" (UCHOSMA), "Fig. 13 shows the
+  // discontinuous nature of the control input for HODSMC". HODSMC of order 3 is Levant's nested
+  // 3-sliding controller (row "hodsmc", kind nested_hosm, alpha = 10). Over [2, 8] s from the
+  // paper's start its steering rate switches every few steps (TV/s about 7.8e3 at full size)
+  // while UCHOSMA's varies slowly (about 0.05 per s): far more than 1000x. The comparison rows
+  // say the same over the grid (2104 vs 0.326 per s at full size).
+  const Problem p = reduced("car_tracking.toml", 8.0, 1e-4, {{-5.0, -5.0, 0.0}});
+  const std::vector<double> start{-5.0, -5.0, 0.0};
+  const SimResult u = run(p, start, true);
+  const SimResult h = run(with_row(p, "hodsmc"), start, true);
+  const double rate_u = tail_variation_rate(*u.trajectory, 2.0);
+  const double rate_h = tail_variation_rate(*h.trajectory, 2.0);
+  EXPECT_GT(rate_h, 1000.0 * rate_u) << "TV/s over [2, 8] s: HODSMC " << rate_h << ", UCHOSMA " << rate_u;
+  EXPECT_GT(rate_h, 1000.0);
+  EXPECT_FALSE(make_closed_loop(with_row(p, "hodsmc")).controllers[0]->is_continuous());
+  EXPECT_TRUE(make_closed_loop(p).controllers[0]->is_continuous());
+  // The HODSMC row is not the twisting law: twisting is second order only.
   std::string why;
   EXPECT_FALSE(resolve_comparison_name(p, "twisting", &why).has_value());
   EXPECT_NE(why.find("order 3"), std::string::npos) << why;
+
+  const auto rows = resolve_comparison(p, {"hodsmc"});
+  const Comparison c = run_comparison(p, rows, sim_options_from_problem(p), 1);
+  ASSERT_EQ(c.rows.size(), 2u);
+  const ComparisonRow& ru = c.rows[0];
+  const ComparisonRow& rh = row_of(c, "hodsmc");
+  EXPECT_TRUE(rh.error.empty()) << rh.error;
+  EXPECT_EQ(rh.source, "table");
+  EXPECT_FALSE(rh.continuous);
+  EXPECT_TRUE(ru.continuous);
+  EXPECT_GT(rh.max_total_variation_rate, 1000.0 * ru.max_total_variation_rate);
+}
+
+TEST(Paper42, NotReproduced_HodsmcReachesALooseBallFirstButNeverTheEpsilonBall) {
+  // "least settling time for the proposed one" against HODSMC holds only in the toolkit's strict
+  // sense. HODSMC reaches the 3-sliding set: after 10 s |e1| < 1e-5 (1.6e-6 at full size), but
+  // e3 chatters at about 0.027 (the discretisation of the sign law, O(h)), so it never enters
+  // the ball ε = 1e-3 of all three chain coordinates. Into the ball ε = 0.05 it is first (6.52 s
+  // against UCHOSMA's 12.77 s from the paper's start at full size).
+  Problem p = reduced("car_tracking.toml", 14.0, 1e-4, {});
+  const std::vector<double> start{-5.0, -5.0, 0.0};
+  const SimResult strict = run(with_row(p, "hodsmc"), start, true);
+  EXPECT_EQ(strict.status, SimStatus::not_settled);
+  double e1 = 0.0, e3 = 0.0;
+  const Trajectory& tr = *strict.trajectory;
+  for (std::size_t k = 0; k < tr.t.size(); ++k) {
+    if (tr.t[k] < 10.0) continue;
+    e1 = std::max(e1, std::abs(tr.e[k][0]));
+    e3 = std::max(e3, std::abs(tr.e[k][2]));
+  }
+  EXPECT_LT(e1, 1e-5);
+  EXPECT_GT(e3, 1e-3);
+  EXPECT_LT(e3, 0.05);
+  p.scenario.eps = 0.05;
+  const SimResult h = run(with_row(p, "hodsmc"), start), u = run(p, start);
+  ASSERT_EQ(h.status, SimStatus::settled);
+  ASSERT_EQ(u.status, SimStatus::settled);
+  EXPECT_LT(*h.settling_time, *u.settling_time);
 }
 
 // ---- Sec. 4.4: helicopter ---------------------------------------------------------------------------
