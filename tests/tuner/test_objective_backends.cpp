@@ -49,6 +49,32 @@ TEST(SettlingObjective, ConstraintsAgreeWithCheckTheorem1) {
   }
 }
 
+TEST(SettlingObjective, PeakCorrectionScalesTheUmaxConstraint) {
+  const Problem p = tiny_problem();
+  const SearchSpace s = SearchSpace::from_problem(p);
+  const auto active = reduced_initial_conditions(p);
+  SettlingObjective obj(p, s, active, tiny_sim(p), 1);
+  EXPECT_EQ(obj.peak_correction(), 1.0);
+  const std::vector<double> u(7, 0.5);
+  // The peak over the active set, simulated directly.
+  Problem q = p;
+  q.controllers = s.specs(s.from_unit(u));
+  std::vector<BatchJob> jobs;
+  for (const auto& e0 : active) jobs.push_back(BatchJob{e0, nullptr});
+  double peak = 0.0;
+  for (const SimResult& r : simulate_batch(make_closed_loop(q), jobs, tiny_sim(p), 1).results)
+    peak = std::max(peak, r.peak_u);
+  ASSERT_GT(peak, 0.0);
+  const double plain = obj.evaluate(u, false).constraints.back();
+  EXPECT_NEAR(plain, peak / 60.0 - 1.0, 1e-12);  // tiny.toml: u_max = 60
+  obj.set_peak_correction(1.25);
+  const Evaluation e = obj.evaluate(u, false);
+  EXPECT_NEAR(e.constraints.back(), 1.25 * peak / 60.0 - 1.0, 1e-12);
+  EXPECT_EQ(e.peak_u, peak) << "peak_u stays the simulated value";
+  EXPECT_THROW(obj.set_peak_correction(0.0), std::invalid_argument);
+  EXPECT_THROW(obj.set_peak_correction(std::nan("")), std::invalid_argument);
+}
+
 TEST(SettlingObjective, PenaltiesRankAboveTheHorizon) {
   SimResult settled;
   settled.status = SimStatus::settled;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 
 #include "tuner_test_util.hpp"
 #include "uchosma/problem/problem_file.hpp"
@@ -88,6 +89,9 @@ struct Malformed {
   const char* tuning;
   const char* message;
 };
+
+// How gtest prints a parameter beside the test name (instead of "24-byte object <...>").
+void PrintTo(const Malformed& m, std::ostream* os) { *os << m.name << " (expects \"" << m.message << "\")"; }
 
 class MalformedTuning : public ::testing::TestWithParam<Malformed> {};
 

@@ -7,6 +7,8 @@
 
 #include "tuner_test_util.hpp"
 #include "uchosma/problem/gains_json.hpp"
+#include "uchosma/problem/problem_file.hpp"
+#include "uchosma/sim/simulate.hpp"
 #include "uchosma_tuner/tuner.hpp"
 
 namespace uchosma::tune {
@@ -99,6 +101,56 @@ TEST(Tune, SameResultForOneAndTwoThreads) {
   EXPECT_EQ(one.theta, two.theta);
   EXPECT_EQ(one.best_full.value, two.best_full.value);
   EXPECT_EQ(one.evaluations, two.evaluations);
+}
+
+// tiny.toml with a taller box in e2 (sigma(0) = e2(0) up to 10) and mu2 = 3: the first implicit
+// super-twisting step from sigma(0) = -10 makes the peak |u| depend on the step (the start gains:
+// 220.1 at the problem's step 1e-3, 211.7 at 4e-3), like robot_arm's.
+Problem step_sensitive_problem(double u_max) {
+  std::string text = testing::tiny_with_tuning(
+      "[tuning]\nfree = [\"k\", \"eta\", \"alpha\", \"lambda\"]\nu_max = " + std::to_string(u_max) +
+      "\nhurwitz_margin = 0.1\nbounds = { k = [0.5, 30.0], eta = [0.05, 0.99], alpha = [0.5, 0.9], "
+      "lambda = [0.5, 40.0] }\n");
+  text.replace(text.find("[[-2.0, 2.0], [-2.0, 2.0]]"), 26, "[[-2.0, 2.0], [-10.0, 10.0]]");
+  text.replace(text.find("mu = [1.0, 1.0]"), 15, "mu = [1.0, 3.0]");
+  return parse_problem(text, "step_sensitive.toml");
+}
+
+// Peak |u| over `ics` simulated directly (not through the tuner's scans) at step h.
+double direct_peak(const Problem& p, const std::vector<ControllerSpec>& specs,
+                   const std::vector<std::vector<double>>& ics, double h) {
+  Problem q = p;
+  q.controllers = specs;
+  SimOptions o = sim_options_from_problem(q);
+  o.settings.step = h;
+  std::vector<BatchJob> jobs;
+  for (const auto& e0 : ics) jobs.push_back(BatchJob{e0, nullptr});
+  double peak = 0.0;
+  for (const SimResult& r : simulate_batch(make_closed_loop(q), jobs, o, 1).results) peak = std::max(peak, r.peak_u);
+  return peak;
+}
+
+TEST(Tune, AcceptedGainsMeetUmaxAtTheProblemsStepNotOnlyAtTheTuningStep) {
+  const double u_max = 215.0;
+  const Problem p = step_sensitive_problem(u_max);
+  const auto ics = p.scenario.initial_conditions();  // what uchosma-verify scans
+  // The premise, measured directly: the start gains meet u_max at the tuning step only.
+  ASSERT_LT(direct_peak(p, p.controllers, ics, 4e-3), u_max);
+  ASSERT_GT(direct_peak(p, p.controllers, ics, 1e-3), u_max);
+
+  TuneOptions o = small_options();
+  o.tune_step = 4e-3;
+  o.budget = 60;
+  const TuneResult r = tune(p, o);
+  ASSERT_TRUE(r.feasible) << r.BriefReport();
+  EXPECT_EQ(r.check_step, 1e-3);
+  EXPECT_EQ(r.tune_step, 4e-3);
+  const double fine = direct_peak(p, r.specs, ics, 1e-3);
+  EXPECT_LE(fine, u_max) << "the accepted gains exceed u_max at the problem's step";
+  // The reported figure is the one at the problem's step.
+  EXPECT_DOUBLE_EQ(r.best_full.peak_u, fine);
+  ASSERT_FALSE(r.peak_corrections.empty());
+  EXPECT_GT(r.peak_corrections[0], 1.0) << "the coarse step under-estimates the peak here";
 }
 
 TEST(Tune, ReducedScenarioIsCornersCentreAndIcs) {
