@@ -146,8 +146,28 @@ TEST(VectorEuler, AgreesWithTheScalarEngineWithinTheStatedTolerances) {
   }
 }
 
+TEST(VectorEuler, HugeAnglesTakeTheLibmCosineLaneByLane) {
+  // |x1| > 2^19 π/2 is beyond the vector range reduction (lane_math.hpp): those lanes take
+  // std::cos, so a block mixing them with ordinary lanes agrees with the scalar engine as well.
+  const Problem p = shipped("robot_arm");
+  const ClosedLoop loop = make_closed_loop(p);
+  SimOptions o = euler_options(p, 1e-4, 0.05);
+  o.divergence_limit = 1e9;
+  std::vector<BatchJob> jobs = {{{2e6, 1.0}, nullptr}, {{-3e7, 0.0}, nullptr}, {{1.0, -2.0}, nullptr},
+                                {{5e5, 3.0}, nullptr}};
+  const BatchSummary s = simulate_batch(loop, jobs, o, 1);
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const SimResult b = simulate(loop, jobs[i].e0, scalar(o));
+    const std::string what = "ic " + ::testing::PrintToString(jobs[i].e0);
+    EXPECT_EQ(s.results[i].status, b.status) << what;
+    EXPECT_EQ(s.results[i].steps, b.steps) << what;
+    expect_rel(s.results[i].peak_u, b.peak_u, 1e-8, what + " peak_u");
+    expect_rel(s.results[i].itae, b.itae, 1e-8, what + " itae");
+  }
+}
+
 TEST(VectorEuler, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
-  // Blocks of up to 32 lanes, a partial last vector, lanes that end early (beyond the divergence
+  // Blocks of up to 64 lanes, a partial last vector, lanes that end early (beyond the divergence
   // limit at the start; NaN in d(t, x) from t = 0.3 where x1 > 0) and are replaced by the last
   // running lane: every job equals its lone run to the bit.
   const Problem p = shipped_with_d("robot_arm", "t > 0.3 ? (x1 > 0 ? sqrt(-1) : 2) : 2");
@@ -155,7 +175,7 @@ TEST(VectorEuler, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
   SimOptions o = euler_options(p, 1e-3, 2.0);
   o.divergence_limit = 90.0;  // starts beyond it end at once, the x2 transients of others later
   std::vector<BatchJob> jobs;
-  for (const auto& ic : ics_of(p, 70)) jobs.push_back({ic, nullptr});
+  for (const auto& ic : ics_of(p, 140)) jobs.push_back({ic, nullptr});  // 143: blocks of 64 on 1 thread
   for (int threads : {1, 2}) {
     const BatchSummary s = simulate_batch(loop, jobs, o, threads);
     int diverged = 0, late = 0;

@@ -167,7 +167,7 @@ BatchSummary simulate_batch(const ClosedLoop& loop, const std::vector<BatchJob>&
   // (run_fixed_step_block: time-only terms once per step for the block). Every lane performs
   // the operations of a lone simulate(), so results do not depend on the blocking either. The
   // block size leaves at least two blocks per thread, so small batches still use every thread;
-  // at most 8 trajectories per block on the scalar engine (a block's state stays in L1), 32 on
+  // at most 8 trajectories per block on the scalar engine (a block's state stays in L1), 64 on
   // the vector engine (preferred_block_lanes).
   const bool fixed_step = opt.settings.method != SimulationMethod::sampled;
   const std::size_t nt = static_cast<std::size_t>(resolve_thread_count(threads));
