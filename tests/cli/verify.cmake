@@ -41,6 +41,46 @@ add_test(NAME cli.verify.good_gains
          COMMAND ${_expect} 0 -- ${_v} ${_p}/robot_arm.toml --gains ${_w}/good_gains.json --conditions-only --quiet)
 add_test(NAME cli.verify.help COMMAND ${_expect} 0 -- ${_v} --help)
 
+# Comparison runs (issue 6) on a tiny problem (compare_tiny.toml: 2 x 2 grid, 8 s, a few seconds a
+# run). check_compare.py runs the command and checks the exit code (1: Lemma 1's T_max is beaten),
+# the summary lines, the --json file and report.json (one row per controller, in order, with its
+# source and every metric: settling time, peak |u|, TV/s, max integral of u^2, estimate error)
+# and report.md's Comparison table.
+set(_tiny ${UCHOSMA_CLI_TEST_DIR}/compare_tiny.toml)
+set(_cmp ${UCHOSMA_CLI_TEST_DIR}/check_compare.py)
+add_test(NAME cli.verify.compare.table_section
+         COMMAND python3 ${_cmp} --exit 1 --rows "uchosma (problem)=problem,twisting=table,linear=registry example"
+                 --json ${_w}/compare_table.json --out ${_w}/compare_table_report -- ${_v} ${_tiny})
+add_test(NAME cli.verify.compare.option_replaces_kinds
+         COMMAND python3 ${_cmp} --exit 1
+                 --rows "uchosma (problem)=problem,nested_hosm=registry example,twisting=table,linear=registry example"
+                 --json ${_w}/compare_option.json -- ${_v} ${_tiny} --compare nested_hosm,twisting,linear)
+file(WRITE ${_w}/compare_tuned.json
+  "{\"kind\": \"uchosma\", \"variant\": \"theorem\", \"n\": 2, \"alpha\": [0.3333333333333333, 0.5], \"k\": [6, 7], \"eta\": [0.5, 0.5], \"lambda\": [4.4, 3], \"mu\": [1, 1], \"delta0\": 1}")
+add_test(NAME cli.verify.compare.gains_adds_the_tuned_row
+         COMMAND python3 ${_cmp} --exit 1 --tuned-k 6,7
+                 --rows "uchosma (problem)=problem,uchosma (tuned)=tuned,linear=registry example"
+                 --json ${_w}/compare_gains.json --out ${_w}/compare_gains_report
+                 -- ${_v} ${_tiny} --compare linear --gains ${_w}/compare_tuned.json)
+# Bad --compare lists: exit 2 before anything runs, the message names the entry, nothing written.
+foreach(case
+    "unknown_kind|linear,no_such_law|entry 2 ('no_such_law'): 'no_such_law' is neither a [compare.no_such_law] table"
+    "no_example_for_order|uniform_sta|controller kind 'uniform_sta' has no example gains for a loop of order 2"
+    "listed_twice|linear,twisting,linear|entry 3 ('linear'): listed twice"
+    "empty_entry|linear,,twisting|entry 2 (''): empty name")
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 name)
+  list(GET parts 1 list)
+  list(GET parts 2 message)
+  add_test(NAME cli.verify.compare.${name}
+           COMMAND ${_expect} 2 --absent ${_w}/compare_${name}.json --absent ${_w}/compare_${name}_report
+                   --stderr "--compare: " --stderr "${message}"
+                   -- ${_v} ${_tiny} --compare ${list} --json ${_w}/compare_${name}.json --out ${_w}/compare_${name}_report)
+endforeach()
+add_test(NAME cli.verify.compare.conditions_only
+         COMMAND ${_expect} 2 --absent ${_w}/compare_cond.json --stderr "--compare: needs the full verification"
+                 -- ${_v} ${_tiny} --compare linear --conditions-only --json ${_w}/compare_cond.json)
+
 get_property(_tests DIRECTORY PROPERTY TESTS)
 foreach(t IN LISTS _tests)
   if(t MATCHES "^cli\\.verify")
