@@ -1,6 +1,7 @@
 // Comparison rows: [compare.LABEL] tables or registry examples by kind (comparison.hpp).
 #include "uchosma/problem/comparison.hpp"
 
+#include <algorithm>
 #include <set>
 #include <stdexcept>
 
@@ -17,7 +18,9 @@ std::optional<ComparisonEntry> resolve_comparison_name(const Problem& problem, c
   if (!info) {
     std::vector<std::string> known;
     for (const auto& e : problem.compare.tables) known.push_back(e.label);
-    for (const auto& k : controller_registry()) known.push_back(k.kind);
+    for (const auto& k : controller_registry()) {
+      if (std::find(known.begin(), known.end(), k.kind) == known.end()) known.push_back(k.kind);
+    }
     *why = "'" + name + "' is neither a [compare." + name + "] table of the problem nor a controller kind" +
            problem_detail::suggestion(name, known, "labels and kinds");
     return std::nullopt;
