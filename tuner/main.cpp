@@ -106,7 +106,7 @@ int run(const Options& opt) {
     std::cerr << fmt::format(
         "uchosma-tune: {}: tuning on a reduced scenario ({} of {} ICs active at first: box corners, "
         "centre and the explicit ics; step {:g} s instead of {:g} s); the exchange method checks the "
-        "full grid\n",
+        "full grid, and gains are accepted on the full grid at the problem's step\n",
         problem.name, reduced_initial_conditions(problem).size(), full_initial_conditions(problem).size(),
         to.tune_step > 0 ? to.tune_step : automatic_tune_step(problem), problem.simulation.step);
   }
@@ -126,7 +126,9 @@ int run(const Options& opt) {
   summary["evaluations"] = r.evaluations;
   summary["simulations"] = r.simulations;
   summary["elapsed_seconds"] = r.elapsed_seconds;
-  summary["tune_step"] = r.tune_step;
+  summary["tune_step"] = r.tune_step;    // the objective's simulations and start_full
+  summary["check_step"] = r.check_step;  // the acceptance scan and tuned_full: the problem's step
+  summary["peak_corrections"] = r.peak_corrections;  // ρ per round (u_max constraint)
   summary["start_full"] = {{"objective", r.start_full.value}, {"peak_u", r.start_full.peak_u},
                            {"worst_settling_time", std::isfinite(r.start_full.worst_settling) ? nlohmann::json(r.start_full.worst_settling) : nlohmann::json()}};
   summary["tuned_full"] = {{"objective", r.best_full.value}, {"peak_u", r.best_full.peak_u},
