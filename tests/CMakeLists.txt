@@ -6,8 +6,11 @@ set(UCHOSMA_PROBLEMS_DIR ${PROJECT_SOURCE_DIR}/problems)
 set(UCHOSMA_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 function(uchosma_test_folder folder)
-  cmake_parse_arguments(T "" "" "LINKS" ${ARGN})
+  cmake_parse_arguments(T "" "" "LINKS;EXCLUDE" ${ARGN})
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  foreach(x IN LISTS T_EXCLUDE)
+    list(REMOVE_ITEM srcs ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/${x})
+  endforeach()
   if(NOT srcs)
     return()
   endif()
@@ -26,7 +29,24 @@ uchosma_test_folder(theory      LINKS uchosma::control)
 uchosma_test_folder(controllers LINKS uchosma::control)
 uchosma_test_folder(plants      LINKS uchosma::plants)
 uchosma_test_folder(problem     LINKS uchosma::problem nlohmann_json::nlohmann_json)
-uchosma_test_folder(sim         LINKS uchosma::sim uchosma::problem)
+# sim/lane_math_test.cpp tests lib/src/sim/vector/lane_math.hpp through lane_math_probe.cpp, the
+# one file compiled with lane_kernels.cpp's SIMD flags (lib/CMakeLists.txt); both only in a build
+# with the vector engine.
+if(UCHOSMA_SIMD STREQUAL "OFF")
+  uchosma_test_folder(sim       LINKS uchosma::sim uchosma::problem
+                      EXCLUDE lane_math_test.cpp lane_math_probe.cpp)
+else()
+  uchosma_test_folder(sim       LINKS uchosma::sim uchosma::problem)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/sim/lane_math_probe.cpp
+    PROPERTIES COMPILE_OPTIONS
+    "-march=${UCHOSMA_SIMD};-ffp-contract=off;$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized;-Wno-maybe-uninitialized>")
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/sim/lane_math_test.cpp
+    PROPERTIES COMPILE_DEFINITIONS
+    UCHOSMA_SIMD_LEVEL=$<IF:$<STREQUAL:${UCHOSMA_SIMD},x86-64-v4>,4,3>)
+  target_include_directories(test_sim SYSTEM PRIVATE
+    $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+endif()
 uchosma_test_folder(verify      LINKS uchosma_verify_lib nlohmann_json::nlohmann_json)
 if(TARGET uchosma_tuner_lib)
   uchosma_test_folder(tuner       LINKS uchosma_tuner_lib nlohmann_json::nlohmann_json)

@@ -87,6 +87,8 @@ inline SinCos sin_cos(const Vec& x) {
   Vec c = xsimd::select(odd, sin_r, cos_r);
   s = xsimd::select(sin_neg, -s, s);
   c = xsimd::select(cos_neg, -c, c);
+  // sin(−0) = −0 as in libm (the reduction x − 0·π/2 gives +0).
+  s = xsimd::select(x == Vec(0.0), x, s);
 
   const Mask large = !(xsimd::abs(x) <= Vec(kMedium));  // also inf and NaN
   if (xsimd::any(large)) {
