@@ -486,11 +486,11 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
 std::string TuneResult::BriefReport() const {
   auto num = [](double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("not settled"); };
   return fmt::format(
-      "termination {}; worst-case settling time on the full grid ({} ICs): start {} (step {:g}) -> tuned {} "
-      "(step {:g}, the problem's) (objective {:.4g} -> {:.4g}); peak |u| {:.4g} -> {:.4g}; {} rounds, active set "
-      "{} ICs, {} evaluations ({} replayed), {} simulations, {:.1f} s",
-      to_string(termination), full_size, num(start_full.worst_settling), tune_step, num(best_full.worst_settling),
-      check_step, start_full.value, best_full.value, start_full.peak_u, best_full.peak_u,
+      "termination {}; on the full grid ({} ICs): start at step {:g}: worst-case settling time {}, peak |u| {:.4g} "
+      "-> tuned at step {:g} (the problem's): worst-case settling time {}, peak |u| {:.4g} (objective {:.4g} -> "
+      "{:.4g}); {} rounds, active set {} ICs, {} evaluations ({} replayed), {} simulations, {:.1f} s",
+      to_string(termination), full_size, tune_step, num(start_full.worst_settling), start_full.peak_u, check_step,
+      num(best_full.worst_settling), best_full.peak_u, start_full.value, best_full.value,
       rounds, active_size, evaluations, replayed, simulations, elapsed_seconds);
 }
 
