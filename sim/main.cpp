@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "uchosma/cli/input_error.hpp"
 #include "uchosma/cli/parse_command_line.hpp"
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/plants/registry.hpp"
@@ -325,15 +326,13 @@ int main(int argc, char** argv) {
   if (const auto code = uchosma::cli::parse_command_line(app, argc, argv, kExitBadInput)) return *code;
   try {
     return run(opt);
-  } catch (const ProblemError& e) {
-    std::cerr << "uchosma-sim: " << e.what() << "\n";
-  } catch (const ControllerSpecError& e) {
-    std::cerr << "uchosma-sim: " << opt.problem << ": controller: " << e.what() << "\n";
-  } catch (const PlantSpecError& e) {
-    std::cerr << "uchosma-sim: " << opt.problem << ": " << e.what() << "\n";
   } catch (const BadInput& e) {
     std::cerr << "uchosma-sim: " << e.what() << "\n";
   } catch (const std::exception& e) {
+    if (const auto message = uchosma::cli::input_error_message(e, "uchosma-sim", opt.problem)) {
+      std::cerr << *message << "\n";
+      return kExitBadInput;
+    }
     std::cerr << "uchosma-sim: " << e.what() << "\n";
     return kExitFailure;
   }

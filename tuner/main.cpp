@@ -16,6 +16,7 @@
 #include <sstream>
 #include <string>
 
+#include "uchosma/cli/input_error.hpp"
 #include "uchosma/cli/parse_command_line.hpp"
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/plants/registry.hpp"
@@ -257,20 +258,14 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
   try {
     return run(opt);
-  } catch (const ProblemError& e) {
-    std::cerr << "uchosma-tune: " << e.what() << "\n";
   } catch (const InfeasibleError& e) {
     std::cerr << "uchosma-tune: " << opt.problem << ": no feasible gains: " << e.what() << "\n";
     return kExitNoFeasibleGains;
-  } catch (const ControllerSpecError& e) {
-    std::cerr << "uchosma-tune: " << opt.problem << ": controller: " << e.what() << "\n";
-  } catch (const PlantSpecError& e) {
-    std::cerr << "uchosma-tune: " << opt.problem << ": " << e.what() << "\n";
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "uchosma-tune: " << e.what() << "\n";
   } catch (const std::exception& e) {
-    std::cerr << "uchosma-tune: " << e.what() << "\n";
-    return kExitVerificationFails;
+    const auto message = uchosma::cli::input_error_message(e, "uchosma-tune", opt.problem);
+    std::cerr << message.value_or(std::string("uchosma-tune: ") + e.what()) << "\n";
+    // anything but bad input (input files, std::invalid_argument from the tuner's checks)
+    if (!message && !dynamic_cast<const std::invalid_argument*>(&e)) return kExitVerificationFails;
   }
   return kExitBadInput;
 }

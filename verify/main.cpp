@@ -17,6 +17,7 @@
 #include <string>
 
 #include "exit_codes.hpp"
+#include "uchosma/cli/input_error.hpp"
 #include "uchosma/cli/parse_command_line.hpp"
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/plants/registry.hpp"
@@ -155,14 +156,10 @@ int main(int argc, char** argv) {
   if (const auto code = uchosma::cli::parse_command_line(app, argc, argv, kExitBadInput)) return *code;
   try {
     return run(opt);
-  } catch (const ProblemError& e) {
-    std::cerr << "uchosma-verify: " << e.what() << "\n";
-  } catch (const ControllerSpecError& e) {
-    std::cerr << "uchosma-verify: " << opt.problem << ": controller: " << e.what() << "\n";
-  } catch (const PlantSpecError& e) {
-    std::cerr << "uchosma-verify: " << opt.problem << ": " << e.what() << "\n";
   } catch (const std::exception& e) {
-    std::cerr << "uchosma-verify: " << e.what() << "\n";
+    std::cerr << uchosma::cli::input_error_message(e, "uchosma-verify", opt.problem)
+                     .value_or(std::string("uchosma-verify: ") + e.what())
+              << "\n";
   }
   return kExitBadInput;
 }
