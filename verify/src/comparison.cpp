@@ -12,21 +12,6 @@
 namespace uchosma::verify {
 namespace {
 
-int rank(SimStatus s) {
-  switch (s) {
-    case SimStatus::settled: return 0;
-    case SimStatus::not_settled: return 1;
-    case SimStatus::work_limit: return 2;
-    case SimStatus::diverged: return 3;
-  }
-  return 3;
-}
-
-bool worse(const SimResult& a, const SimResult& b) {
-  if (rank(a.status) != rank(b.status)) return rank(a.status) > rank(b.status);
-  return a.status == SimStatus::settled && a.settling_time.value_or(0.0) > b.settling_time.value_or(0.0);
-}
-
 bool same_controllers(const std::vector<ControllerSpec>& a, const std::vector<ControllerSpec>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i)
@@ -47,7 +32,7 @@ void aggregate(ComparisonRow& row, const std::vector<std::vector<double>>& ics,
       if (row.has_estimate)
         row.disturbance_error = std::max(row.disturbance_error.value_or(0.0), r.disturbance_error_after_settling);
     }
-    if (!have_worst || worse(r, row.worst)) {
+    if (!have_worst || worse_outcome(r, row.worst)) {
       row.worst = r;
       row.worst_ic = ics[i];
       have_worst = true;

@@ -28,26 +28,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// Outcome severity for ranking cases: unsettled outcomes rank above every settled one.
-int severity(SimStatus s) {
-  switch (s) {
-    case SimStatus::settled: return 0;
-    case SimStatus::not_settled: return 1;
-    case SimStatus::work_limit: return 2;
-    case SimStatus::diverged: return 3;
-  }
-  return 3;
-}
-
-/// True when a is a worse outcome than b.
-bool worse(const SimResult& a, const SimResult& b) {
-  const int sa = severity(a.status), sb = severity(b.status);
-  if (sa != sb) return sa > sb;
-  if (sa == 0) return a.settling_time.value_or(0.0) > b.settling_time.value_or(0.0);
-  return false;
-}
-
-/// A scalar to maximise that ranks outcomes like worse(): the settling time when settled,
+/// A scalar to maximise that ranks outcomes like worse_outcome(): the settling time when settled,
 /// above the horizon otherwise.
 double badness(const SimResult& r, double horizon) {
   if (r.status == SimStatus::settled) return r.settling_time.value_or(0.0);
@@ -106,7 +87,7 @@ WorstCase closed_loop_worst_case(const Problem& problem, const ClosedLoop& loop,
     std::vector<std::size_t> order(grid_count);
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return worse(wc.grid[a].result, wc.grid[b].result);
+      return worse_outcome(wc.grid[a].result, wc.grid[b].result);
     });
     const std::size_t starts = std::min<std::size_t>(static_cast<std::size_t>(o.adversarial_starts), grid_count);
     std::vector<double> lo(dim), hi(dim), cell(dim);
@@ -130,7 +111,7 @@ WorstCase closed_loop_worst_case(const Problem& problem, const ClosedLoop& loop,
         CaseResult c{q, simulate_case(loop, q, sim)};
         ++evaluations[s];
         const double b = badness(c.result, sim.horizon);
-        if (worse(c.result, best[s].result)) best[s] = std::move(c);
+        if (worse_outcome(c.result, best[s].result)) best[s] = std::move(c);
         return b;
       };
       using Obj = decltype(objective);
@@ -170,7 +151,7 @@ WorstCase closed_loop_worst_case(const Problem& problem, const ClosedLoop& loop,
       if (c.result.status == SimStatus::settled) ++settled;
       wc.statuses[std::string(to_string(c.result.status))]++;
     }
-    if (!have_worst || worse(c.result, wc.worst.result)) {
+    if (!have_worst || worse_outcome(c.result, wc.worst.result)) {
       wc.worst = c;
       have_worst = true;
     }

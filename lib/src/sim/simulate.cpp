@@ -138,9 +138,6 @@ bool runs_on_vector_engine(const ClosedLoop& loop, const SimOptions& opt) {
   return sim_detail::vector_euler_applies(sim_detail::make_layout(loop, opt), opt, false);
 }
 
-namespace {
-
-// Severity for the aggregate's worst job: diverged > work_limit > not_settled > settled.
 int severity(SimStatus s) {
   switch (s) {
     case SimStatus::diverged: return 3;
@@ -151,7 +148,11 @@ int severity(SimStatus s) {
   return 3;
 }
 
-}  // namespace
+bool worse_outcome(const SimResult& a, const SimResult& b) {
+  const int sa = severity(a.status), sb = severity(b.status);
+  if (sa != sb) return sa > sb;
+  return sa == 0 && a.settling_time.value_or(0.0) > b.settling_time.value_or(0.0);
+}
 
 BatchSummary simulate_batch(const ClosedLoop& loop, const std::vector<BatchJob>& jobs,
                             const SimOptions& opt, int threads) {

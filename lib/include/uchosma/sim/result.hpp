@@ -43,4 +43,10 @@ struct SimResult {
   std::optional<Trajectory> trajectory; ///< when requested
 };
 
+/// Severity of an outcome: settled 0 < not_settled 1 < work_limit 2 < diverged 3.
+int severity(SimStatus s);
+
+/// True when a is a worse outcome than b: the more severe status, or both settled and a later.
+bool worse_outcome(const SimResult& a, const SimResult& b);
+
 }  // namespace uchosma
