@@ -84,6 +84,10 @@ TEST(ControllerUchosma, SpecErrorsNameTheKey) {
   EXPECT_EQ(error_key(with("mu", {1.0, -1.0}), 2), "mu");
   EXPECT_EQ(error_key(with("delta0", {0.0}), 2), "delta0");
   EXPECT_EQ(error_key(with("delta0", {1.5}), 2), "delta0");
+  EXPECT_EQ(error_key(with("integral_start", {1.5}), 2), "integral_start");
+  EXPECT_EQ(error_key(with("integral_start", {-0.1}), 2), "integral_start");
+  EXPECT_EQ(error_key(with("integral_start", {nan}), 2), "integral_start");
+  EXPECT_EQ(error_key(with("integral_start", {0.5, 0.5}), 2), "integral_start");
   EXPECT_EQ(error_key(with("chi", {1.0, 1.0}), 2), "chi");        // both eta and chi
   EXPECT_EQ(error_key(with("alphas", {0.3, 0.5}), 2), "alphas");  // both alpha and alphas
   EXPECT_EQ(error_key(with("alphas_typo", {1.0}), 2), "alphas_typo");
@@ -110,6 +114,7 @@ TEST(ControllerUchosma, SpecRoundTrip) {
   explicit_alphas.variant = "printed_4_1";
   explicit_alphas.phi2 = "as_printed";
   explicit_alphas.params["delta0"] = {0.5};
+  explicit_alphas.params["integral_start"] = {0.7};
   specs.push_back(explicit_alphas);
   ControllerSpec chi = robot_arm_spec();
   chi.params.erase("eta");
@@ -138,6 +143,7 @@ TEST(ControllerUchosma, SpecRoundTrip) {
     EXPECT_EQ(a.sta.mu2, b.sta.mu2);
     EXPECT_EQ(a.sta.phi2, b.sta.phi2);
     EXPECT_EQ(a.delta0, b.delta0);
+    EXPECT_EQ(a.integral_start, b.integral_start);
     EXPECT_EQ(a.alpha, b.alpha);
     EXPECT_EQ(a.alpha_explicit, b.alpha_explicit);
     EXPECT_EQ(spec_from_uchosma_gains(b).params, back.params);  // stable after one trip
@@ -167,6 +173,26 @@ TEST(ControllerUchosma, ControlAndRatesByHand) {
   c.initial_internal(e, z0);
   EXPECT_EQ(z0[0], 0.0);  // I(0) = 0 so σ(0) = x_n(0)
   EXPECT_EQ(z0[1], 0.0);
+}
+
+TEST(ControllerUchosma, IntegralStartSetsTheInitialIntegralAndSigma) {
+  // I(0) = ι x_n(0), v(0) = 0, so σ(0) = x_n(0) − I(0) = (1 − ι) x_n(0); default ι = 0 (eq. 11).
+  const double e[2] = {0.8, -2.5};
+  for (double iota : {0.0, 0.3, 1.0}) {
+    ControllerSpec s = robot_arm_spec();
+    if (iota != 0.0) s.params["integral_start"] = {iota};
+    const UchosmaController c(uchosma_gains_from_spec(s, 2));
+    double z[2] = {99.0, 99.0};
+    c.initial_internal(e, z);
+    EXPECT_EQ(z[0], iota * e[1]);
+    EXPECT_EQ(z[1], 0.0);
+    // u(0) = u0(e) − λ1 φ1(σ(0)) + v(0), φ1(z) = μ1⌈z⌋^(1/2) + μ2⌈z⌋^(3/2) with μ = (2, 4).
+    const double sigma = (1.0 - iota) * e[1];
+    const double phi1 = 2.0 * signed_power(sigma, 0.5) + 4.0 * signed_power(sigma, 1.5);
+    EXPECT_NEAR(c.control(e, z), *c.nominal(e) - 4.4 * phi1, 1e-12);
+  }
+  EXPECT_EQ(spec_from_uchosma_gains(uchosma_gains_from_spec(robot_arm_spec(), 2)).params.count("integral_start"),
+            0u);  // the default is not written back: files of earlier versions stay byte-identical
 }
 
 TEST(ControllerUchosma, InvalidGainsThrow) {

@@ -42,6 +42,7 @@ TEST(GainsJson, UchosmaShapeMatchesTheVerifierOutput) {
   EXPECT_EQ(j["mu"], json({2.0, 4.0}));
   EXPECT_EQ(j["delta0"], 1.0);
   EXPECT_FALSE(j.contains("phi2"));
+  EXPECT_FALSE(j.contains("integral_start"));  // the default ι = 0 is not written
 }
 
 TEST(GainsJson, UchosmaRoundTripIsExact) {
@@ -54,7 +55,9 @@ TEST(GainsJson, UchosmaRoundTripIsExact) {
   ControllerSpec explicit_alphas = robot_arm_spec();
   explicit_alphas.params.erase("alpha");
   explicit_alphas.params["alphas"] = {0.3, 0.5};  // not the recursion (1/3, 1/2)
-  for (const ControllerSpec& spec : {robot_arm_spec(), chi_form, printed, explicit_alphas}) {
+  ControllerSpec on_surface = robot_arm_spec();
+  on_surface.params["integral_start"] = {1.0};
+  for (const ControllerSpec& spec : {robot_arm_spec(), chi_form, printed, explicit_alphas, on_surface}) {
     const json j1 = controller_to_json(spec, 2);
     std::string error = "unset";
     const ControllerSpec back = controller_from_json(j1, 2, &error);

@@ -84,6 +84,21 @@ TEST(SearchSpace, ChiIsConvertedThroughTheNewK) {
   EXPECT_DOUBLE_EQ(g.nominal.eta[1], 0.2);
 }
 
+TEST(SearchSpace, IntegralStartIsLinearInZeroToOneAndReachesTheGains) {
+  const Problem p = parse_problem(tiny_with_tuning("[tuning]\nfree = [\"integral_start\"]\n"), "iota.toml");
+  const SearchSpace s = SearchSpace::from_problem(p);
+  ASSERT_EQ(s.dimension(), 1);
+  const Coordinate& c = s.coordinates()[0];
+  EXPECT_EQ(c.name, "integral_start");
+  EXPECT_FALSE(c.log_scale);  // ι = 0 (the paper's I(0) = 0) must be reachable
+  EXPECT_EQ(c.lo, 0.0);
+  EXPECT_EQ(c.hi, 1.0);
+  EXPECT_EQ(s.start_theta(), std::vector<double>{0.0});  // tiny.toml does not set it
+  EXPECT_DOUBLE_EQ(s.from_unit({0.25})[0], 0.25);
+  const std::vector<ControllerSpec> specs = s.specs({0.75});
+  EXPECT_DOUBLE_EQ(uchosma_gains_from_spec(specs[0], 2).integral_start, 0.75);
+}
+
 struct Malformed {
   const char* name;
   const char* tuning;
@@ -121,6 +136,9 @@ INSTANTIATE_TEST_SUITE_P(
                   "tuning.bounds.alpha: must lie inside (0, 1)"},
         Malformed{"delta0_above_one", "[tuning]\nfree = [\"delta0\"]\nbounds = { delta0 = [0.5, 2.0] }\n",
                   "tuning.bounds.delta0: must lie inside (0, 1]"},
+        Malformed{"integral_start_above_one",
+                  "[tuning]\nfree = [\"integral_start\"]\nbounds = { integral_start = [0.0, 1.5] }\n",
+                  "tuning.bounds.integral_start: must lie inside [0, 1]"},
         Malformed{"empty_range", "[tuning]\nfree = [\"k\"]\nbounds = { k = [2.0, 2.0] }\n",
                   "tuning.bounds.k: empty range"},
         Malformed{"reversed", "[tuning]\nfree = [\"k\"]\nbounds = { k = [3.0, 2.0] }\n", "lo > hi"},

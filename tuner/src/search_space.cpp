@@ -14,7 +14,8 @@ namespace uchosma::tune {
 namespace {
 
 const std::vector<std::string>& known_free() {
-  static const std::vector<std::string> names{"k", "eta", "chi", "alpha", "lambda", "mu", "delta0"};
+  static const std::vector<std::string> names{"k", "eta", "chi", "alpha", "lambda", "mu", "delta0",
+                                               "integral_start"};
   return names;
 }
 
@@ -32,6 +33,7 @@ std::vector<double> values_of(const UchosmaGains& g, const std::string& p) {
   if (p == "alpha") return {g.alpha};
   if (p == "lambda") return {g.sta.lambda1, g.sta.lambda2};
   if (p == "mu") return {g.sta.mu1, g.sta.mu2};
+  if (p == "integral_start") return {g.integral_start};
   return {g.delta0};  // delta0
 }
 
@@ -105,7 +107,7 @@ SearchSpace SearchSpace::from_problem(const Problem& problem, const std::vector<
       const std::string key = "tuning.bounds." + p;
       const std::vector<double> v = values_of(g, p);
       double lo = 0, hi = 0;
-      const bool log_scale = p != "alpha";
+      const bool log_scale = p != "alpha" && p != "integral_start";  // ι may be 0
       if (auto it = t.bounds.find(p); it != t.bounds.end()) {
         lo = it->second.first;
         hi = it->second.second;
@@ -113,6 +115,8 @@ SearchSpace SearchSpace::from_problem(const Problem& problem, const std::vector<
         lo = 0.5, hi = 0.95;
       } else if (p == "delta0") {
         lo = 0.05, hi = 1.0;
+      } else if (p == "integral_start") {
+        lo = 0.0, hi = 1.0;
       } else {
         const double vmin = *std::min_element(v.begin(), v.end());
         const double vmax = *std::max_element(v.begin(), v.end());
@@ -128,6 +132,9 @@ SearchSpace SearchSpace::from_problem(const Problem& problem, const std::vector<
         throw fail(key, fmt::format("lo must be > 0 (searched on a log scale), got {}", lo));
       if (p == "alpha" && !(lo > 0 && hi < 1))
         throw fail(key, fmt::format("must lie inside (0, 1) (Theorem 1: 0 < alpha < 1), got [{}, {}]",
+                                    lo, hi));
+      if (p == "integral_start" && !(lo >= 0 && hi <= 1))
+        throw fail(key, fmt::format("must lie inside [0, 1] (I(0) = integral_start x_n(0)), got [{}, {}]",
                                     lo, hi));
       if (p == "delta0" && hi > 1)
         throw fail(key, fmt::format("must lie inside (0, 1] (Theorem 1: 0 < Delta0 <= 1), got [{}, {}]",
@@ -221,6 +228,7 @@ std::vector<UchosmaGains> SearchSpace::gains(const std::vector<double>& theta) c
     } else if (c.param == "alpha") g.alpha = v;
     else if (c.param == "lambda") (j == 0 ? g.sta.lambda1 : g.sta.lambda2) = v;
     else if (c.param == "mu") (j == 0 ? g.sta.mu1 : g.sta.mu2) = v;
+    else if (c.param == "integral_start") g.integral_start = v;
     else g.delta0 = v;
   }
   for (std::size_t tl = 0; tl < out.size(); ++tl) {

@@ -48,6 +48,7 @@ std::vector<ControllerKindInfo> build_registry() {
         {"lambda", "[λ1, λ2] > 0, super-twisting gains", true},
         {"mu", "[μ1 > 0, μ2 ≥ 0] of φ1(z) = μ1⌈z⌋^(1/2) + μ2⌈z⌋^(3/2)", true},
         {"delta0", "Δ0 ∈ (0, 1] of Theorem 1 (default 1; enters the conditions, not the law)", false},
+        {"integral_start", "ι ∈ [0, 1]: I(0) = ι x_n(0), so σ(0) = (1 − ι) x_n(0) (default 0, eq. 11; 1: no reaching phase)", false},
     };
     k.min_order = 1;
     k.max_order = -1;

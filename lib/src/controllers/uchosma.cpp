@@ -26,6 +26,10 @@ bool UchosmaGains::IsValid(std::string* why) const {
     if (why) *why = "alpha = " + detail::format_number(alpha) + " must lie in (0, 1)";
     return false;
   }
+  if (!(integral_start >= 0.0 && integral_start <= 1.0)) {
+    if (why) *why = "integral_start = " + detail::format_number(integral_start) + " must lie in [0, 1]";
+    return false;
+  }
   return true;
 }
 
@@ -88,6 +92,9 @@ UchosmaGains uchosma_gains_from_spec(const ControllerSpec& spec, int n) {
   g.delta0 = r.scalar_or("delta0", 1.0);
   detail::SpecReader::require("delta0", 0, g.delta0 > 0.0 && g.delta0 <= 1.0, g.delta0,
                               "must lie in (0, 1]");
+  g.integral_start = r.scalar_or("integral_start", 0.0);
+  detail::SpecReader::require("integral_start", 0, g.integral_start >= 0.0 && g.integral_start <= 1.0,
+                              g.integral_start, "must lie in [0, 1]");
   if (!spec.variant.empty() && !parse_uchosma_variant(spec.variant, &g.nominal.variant))
     throw ControllerSpecError("variant", "unknown variant '" + spec.variant +
                                              "' (theorem, printed_4_1, printed_4_2, printed_4_4)");
@@ -116,6 +123,7 @@ ControllerSpec spec_from_uchosma_gains(const UchosmaGains& g) {
   s.params["lambda"] = {g.sta.lambda1, g.sta.lambda2};
   s.params["mu"] = {g.sta.mu1, g.sta.mu2};
   s.params["delta0"] = {g.delta0};
+  if (g.integral_start != 0.0) s.params["integral_start"] = {g.integral_start};  // 0: eq. 11
   return s;
 }
 
@@ -126,6 +134,11 @@ UchosmaController::UchosmaController(UchosmaGains gains) : gains_(std::move(gain
   split_.sigma_state = gains_.nominal.n() - 1;
   split_.integral_index = 0;
   split_.v_index = 1;
+}
+
+void UchosmaController::initial_internal(const double* e, double* z) const {
+  z[0] = gains_.integral_start * e[gains_.nominal.n() - 1];  // I(0) = ι x_n(0)
+  z[1] = 0.0;                                                // v(0) = 0
 }
 
 double UchosmaController::control(const double* e, const double* z) const {
@@ -152,7 +165,8 @@ std::string UchosmaController::describe() const {
          ", " + detail::format_number(gains_.sta.lambda2) + "), μ = (" +
          detail::format_number(gains_.sta.mu1) + ", " + detail::format_number(gains_.sta.mu2) +
          "), Δ0 = " + detail::format_number(gains_.delta0) + ", φ2 " +
-         std::string(to_string(gains_.sta.phi2));
+         std::string(to_string(gains_.sta.phi2)) +
+         (gains_.integral_start != 0.0 ? ", I(0) = " + detail::format_number(gains_.integral_start) + " x_n(0)" : "");
 }
 
 }  // namespace uchosma

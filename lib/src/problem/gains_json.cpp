@@ -185,6 +185,7 @@ json controller_to_json(const ControllerSpec& spec, int n) {
     j["lambda"] = {g.sta.lambda1, g.sta.lambda2};
     j["mu"] = {g.sta.mu1, g.sta.mu2};
     j["delta0"] = g.delta0;
+    if (g.integral_start != 0.0) j["integral_start"] = g.integral_start;
     if (g.sta.phi2 != Phi2Form::corrected) j["phi2"] = std::string(to_string(g.sta.phi2));
     return j;
   }

@@ -567,7 +567,23 @@ class ProblemReader {
     scenario_t_ = root_.subtable("scenario");
     if (!scenario_t_) return;
     const TomlTable& t = *scenario_t_;
-    t.check_keys({"ic_box", "grid", "ics", "horizon", "eps", "divergence_limit"});
+    t.check_keys({"ic_box", "grid", "ics", "horizon", "eps", "divergence_limit", "measured_loops"});
+    if (auto names = t.strings("measured_loops")) {
+      std::string all;
+      for (const auto& li : loops_) all += (all.empty() ? "" : ", ") + li.name;
+      if (names->empty()) t.fail("measured_loops", "empty list: omit the key to measure every loop (" + all + ")");
+      for (const auto& n : *names) {
+        bool found = false;
+        for (const auto& li : loops_) found = found || li.name == n;
+        if (!found) t.fail("measured_loops", "'" + n + "' is not a loop of the plant (loops: " + all + ")");
+        if (std::count(names->begin(), names->end(), n) > 1) t.fail("measured_loops", "'" + n + "' is listed twice");
+      }
+      if (p_.plant->input_dim() != static_cast<int>(loops_.size()))
+        t.fail("measured_loops", "the plant has " + std::to_string(p_.plant->input_dim()) + " actuator inputs for " +
+                                     std::to_string(loops_.size()) +
+                                     " loops; measuring some loops needs one input per loop");
+      s.measured_loops = *names;
+    }
     if (auto h = t.number("horizon")) {
       if (*h <= 0) t.fail("horizon", "must be > 0, got " + format_number(*h));
       s.horizon = *h;

@@ -97,6 +97,28 @@ Layout make_layout(const ClosedLoop& loop, const SimOptions& opt) {
   }
   if (L.ne != L.plant->chain_dim())
     throw std::invalid_argument("plant chain_dim() disagrees with its loops()");
+  std::vector<char> measured(static_cast<std::size_t>(L.nloops), opt.measured_loops.empty() ? 1 : 0);
+  for (int l : opt.measured_loops) {
+    if (l < 0 || l >= L.nloops)
+      throw std::invalid_argument("SimOptions.measured_loops: loop index " + std::to_string(l) +
+                                  " out of range (the plant has " + std::to_string(L.nloops) + " loops)");
+    measured[static_cast<std::size_t>(l)] = 1;
+  }
+  L.measure_all = std::find(measured.begin(), measured.end(), 0) == measured.end();
+  if (!L.measure_all) {
+    if (L.nu != L.nloops)
+      throw std::invalid_argument("SimOptions.measured_loops: the plant has " + std::to_string(L.nu) +
+                                  " inputs for " + std::to_string(L.nloops) +
+                                  " loops; measuring some loops needs one input per loop");
+    L.u_measured = measured;
+    L.err_measured.assign(static_cast<std::size_t>(L.n_err()), 0);
+    int a = L.ne;
+    for (int l = 0; l < L.nloops; ++l) {
+      const LoopSlot& s = L.loops[static_cast<std::size_t>(l)];
+      for (int i = 0; i < s.order; ++i) L.err_measured[static_cast<std::size_t>(s.e_offset + i)] = measured[l];
+      if (s.aug == 1) L.err_measured[static_cast<std::size_t>(a++)] = measured[l];
+    }
+  }
   L.need_disturbance = opt.disturbance_metrics || opt.record_trajectory || L.n_aug > 0;
   return L;
 }
@@ -162,6 +184,9 @@ void settling_coordinates(const Layout& L, const double* e, const double* z, con
   int a = L.ne;
   for (int l = 0; l < L.nloops; ++l)
     if (L.loops[l].aug == 1) err[a++] = z[L.loops[l].v_z] + F[l];
+  if (!L.measure_all)
+    for (int i = 0; i < L.n_err(); ++i)
+      if (!L.err_measured[static_cast<std::size_t>(i)]) err[i] = 0.0;
 }
 
 void saturate(const std::vector<double>& u_limit, int nu, double* u) {
@@ -197,8 +222,9 @@ bool state_ok(const Layout& L, const double* x, const double* z, const double* u
 }
 
 // ---- metrics ----------------------------------------------------------------------------------
-MetricsAccumulator::MetricsAccumulator(double eps, int n_err, int nu)
-    : eps_(eps), n_err_(n_err), nu_(nu), u_prev_(static_cast<std::size_t>(nu), 0.0) {}
+MetricsAccumulator::MetricsAccumulator(double eps, int n_err, int nu, std::vector<char> u_measured)
+    : eps_(eps), n_err_(n_err), nu_(nu), u_prev_(static_cast<std::size_t>(nu), 0.0),
+      u_measured_(std::move(u_measured)) {}
 
 void MetricsAccumulator::observe(double t, double h, const double* err, const double* u,
                                  double sigma_abs, double dist_err) {
@@ -226,6 +252,7 @@ void MetricsAccumulator::observe(double t, double h, const double* err, const do
   last_inside_ = inside;
   double u2 = 0.0;
   for (int j = 0; j < nu_; ++j) {
+    if (!u_measured_.empty() && !u_measured_[static_cast<std::size_t>(j)]) continue;
     const double a = std::abs(u[j]);
     peak_u_ = std::max(peak_u_, a);
     u2 += u[j] * u[j];

@@ -59,6 +59,9 @@ struct Layout {
   int n_aug = 0;  ///< Σ augmented_dim: the initial condition has ne + n_aug entries
   std::vector<LoopSlot> loops;
   bool need_disturbance = false;  ///< F is needed at every step
+  /// SimOptions::measured_loops resolved: measure_all, or 1/0 per settling coordinate and input.
+  bool measure_all = true;
+  std::vector<char> err_measured, u_measured;
 
   int n_err() const { return ne + n_aug; }
 };
@@ -79,7 +82,8 @@ void evaluate_laws(const Layout& L, const double* e, const double* z, double* vc
 void disturbance_from_flow(const Layout& L, double t, const double* x, const double* dx,
                            const double* vchain, double* de, double* F);
 
-/// Settling coordinates: e followed by z2 = v + F for every augmented loop.
+/// Settling coordinates: e followed by z2 = v + F for every augmented loop (0 for the
+/// coordinates of loops that are not measured).
 void settling_coordinates(const Layout& L, const double* e, const double* z, const double* F,
                           double* err);
 
@@ -104,7 +108,8 @@ void finish_metrics(const MetricSums& m, SimResult* r, bool reached_end);
 /// Metrics of DESIGN.md §4 / issue 3 §2, accumulated point by point on the step grid.
 class MetricsAccumulator {
  public:
-  MetricsAccumulator(double eps, int n_err, int nu);
+  /// u_measured: 1/0 per input (Layout::u_measured); empty = every input.
+  MetricsAccumulator(double eps, int n_err, int nu, std::vector<char> u_measured = {});
   /// Grid point at time t; h is the step to the next point (0 for the last one).
   /// sigma_abs / dist_err: max over loops of |σ| and |(−v) − F| (NaN-free; 0 when none).
   void observe(double t, double h, const double* err, const double* u, double sigma_abs,
@@ -122,6 +127,7 @@ class MetricsAccumulator {
   double candidate_ts_ = 0.0;
   double sup_sigma_ = 0.0, sup_dist_ = 0.0;
   std::vector<double> u_prev_;
+  std::vector<char> u_measured_;
   double peak_u_ = 0.0, tv_ = 0.0, iu2_ = 0.0, itae_ = 0.0;
 };
 

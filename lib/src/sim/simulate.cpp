@@ -81,6 +81,12 @@ SimOptions sim_options_from_problem(const Problem& problem) {
   o.horizon = problem.scenario.horizon;
   o.eps = problem.scenario.eps;
   o.divergence_limit = problem.scenario.divergence_limit;
+  if (!problem.scenario.measured_loops.empty() && problem.plant) {
+    const std::vector<LoopInfo> loops = problem.plant->loops();
+    for (const std::string& name : problem.scenario.measured_loops)
+      for (std::size_t l = 0; l < loops.size(); ++l)
+        if (loops[l].name == name) o.measured_loops.push_back(static_cast<int>(l));
+  }
   return o;
 }
 

@@ -1,9 +1,14 @@
 #pragma once
 // UCHOSMA (paper Sec. 3, DESIGN.md §2): u = g⁻¹(u0 + u_D) with
 //   u0 from uchosma_law.hpp,
-//   σ = x_n − I,  I' = u0,  I(0) = 0          (eq. 11)
+//   σ = x_n − I,  I' = u0,  I(0) = ι x_n(0)   (eq. 11 has ι = 0, so σ(0) = x_n(0))
 //   u_D = −λ1 φ1(σ) + v,  v' = −λ2 φ2(σ),  v(0) = 0   (eqs. 10, 12; φ2 corrected)
 // Internal state z = (I, v). −v estimates the lumped disturbance once σ = 0 (eq. 7).
+// ι = `integral_start` ∈ [0, 1] (default 0, the paper's I(0) = 0) puts the start at σ(0) =
+// (1 − ι) x_n(0); ι = 1 starts on the surface σ = 0, the integral sliding mode without a reaching
+// phase (Utkin & Shi, CDC 1996): σ(0) does not enter u(0) = u0 − λ1 φ1(σ(0)), and with no
+// disturbance the loop follows the nominal x_n' = u0 from t = 0. Theorem 1 holds for any σ(0)
+// (the super-twisting part converges from every (σ, Ξ)), so ι changes no condition.
 #include <memory>
 #include <string>
 
@@ -19,6 +24,7 @@ struct UchosmaGains {
   NominalGains nominal;
   SuperTwistingGains sta;
   double delta0 = 1.0;          ///< Δ0 ∈ (0, 1] of Theorem 1 (enters the conditions, not the law)
+  double integral_start = 0.0;  ///< ι ∈ [0, 1]: I(0) = ι x_n(0) (0 = eq. 11)
   double alpha = 0.5;           ///< α = α_n
   bool alpha_explicit = false;  ///< α_i were given one by one (then `alpha_recursion` is checked)
 
@@ -27,7 +33,8 @@ struct UchosmaGains {
 };
 
 /// Reads a spec of kind "uchosma" (or "bhat_bernstein", which forces η = 0 and no u_D).
-/// Keys: alpha (α_n) or alphas (α_1..α_n), k, eta or chi, lambda [λ1, λ2], mu [μ1, μ2], delta0.
+/// Keys: alpha (α_n) or alphas (α_1..α_n), k, eta or chi, lambda [λ1, λ2], mu [μ1, μ2], delta0,
+/// integral_start.
 UchosmaGains uchosma_gains_from_spec(const ControllerSpec& spec, int n);
 /// The inverse: a spec that rebuilds the same gains (round-trip tested).
 ControllerSpec spec_from_uchosma_gains(const UchosmaGains& g);
@@ -39,6 +46,7 @@ class UchosmaController final : public Controller {
   std::string_view kind() const override { return "uchosma"; }
   int order() const override { return gains_.nominal.n(); }
   int internal_dim() const override { return 2; }
+  void initial_internal(const double* e, double* z) const override;  ///< (ι x_n(0), 0)
   double control(const double* e, const double* z) const override;
   void internal_rate(const double* e, const double* z, double* dz) const override;
   std::optional<double> nominal(const double* e) const override;

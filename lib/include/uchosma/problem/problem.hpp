@@ -26,6 +26,10 @@ struct ScenarioSettings {
   double horizon = 20.0;                           ///< T_end [s]
   double eps = 1e-3;                               ///< settling ball radius ε
   double divergence_limit = 1e12;                  ///< |x| above this: diverged
+  /// Loops the metrics measure (empty = every loop): t_s and ITAE over their chain coordinates,
+  /// peak |u|, ∫u² and total variation over their actuator inputs (one input per loop, in loop
+  /// order). For tuning or verifying one loop of a multi-loop plant, e.g. ["pitch"].
+  std::vector<std::string> measured_loops;
 
   /// Grid points over ic_box (row-major, last coordinate fastest) followed by `ics`.
   std::vector<std::vector<double>> initial_conditions() const;

@@ -42,6 +42,11 @@ struct SimOptions {
   /// across the trajectories of a block; vector cos/sin/∛/pow, within a few ulps of glibc's).
   /// false forces the scalar engine (tests compare the two). Ignored where it does not apply.
   bool vector_lanes = true;
+  /// Loops the metrics measure (indices into Plant::loops(); empty = every loop): settling time
+  /// and ITAE over their chain coordinates (and z2 of a first-order super-twisting loop), peak
+  /// |u|, ∫u² and total variation over their inputs, input l belonging to loop l (a plant with as
+  /// many inputs as loops, else std::invalid_argument). The dynamics are the whole loop's.
+  std::vector<int> measured_loops;
   double ode_rtol = 1e-9;        ///< CVODE tolerances for `sampled` on nonlinear plants
   double ode_atol = 1e-12;
 

@@ -116,7 +116,7 @@ bool vector_euler_applies(const Layout& L, const SimOptions& opt, bool implicit)
   if (implicit || opt.settings.method != SimulationMethod::euler || !opt.vector_lanes ||
       !cpu_runs_simd_kernels() || !lanes::step_kernel())
     return false;
-  if (L.nloops != 1 || L.n_aug != 0 || L.nu != 1) return false;
+  if (L.nloops != 1 || L.n_aug != 0 || L.nu != 1 || !L.measure_all) return false;
   const LoopSlot& s = L.loops[0];
   if (!s.fast || s.integral_z != 0 || s.v_z != 1 || s.z_dim != 2 || !s.has_nominal ||
       !uchosma_of(s))
