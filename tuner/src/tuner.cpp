@@ -293,6 +293,7 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   struct Candidate {
     std::vector<double> theta;
     double active_value = 0.0;
+    double full_value = 0.0;  ///< the exchange scan's full-grid value (tuning step)
   };
   std::vector<Candidate> pending;          // incumbents the exchange scan agreed with, in order
   std::vector<std::vector<double>> checked;  // θ scanned at the problem's step, in order
@@ -432,7 +433,7 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
       for (auto& x : to_add) active.push_back(std::move(x));
       continue;
     }
-    pending.push_back({theta, active_best.value});
+    pending.push_back({theta, active_best.value, cs.value});
     const bool agrees = to_add.empty();
     // The full grid agrees with the active set. Spend what is left of the budget on another
     // local round from the incumbent while rounds still improve by more than 1 % (the
@@ -462,6 +463,22 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   for (std::size_t k = pending.size(); k-- > 0 && !best_feasible && !interrupted;) {
     if (std::find(checked.begin(), checked.end(), pending[k].theta) != checked.end()) continue;
     (void)accept(pending[k].theta);
+  }
+  // Never worse than where the search started or passed: a min–max over a growing active set can
+  // end on gains whose full-grid worst case is above an earlier incumbent's or the start's. The
+  // start and the earlier incumbents whose full-grid value (tuning step) beats the accepted one
+  // are scanned at the problem's step, best first; accept() keeps the best feasible.
+  if (!interrupted) {
+    std::vector<Candidate> better;
+    better.push_back({theta0, 0.0, result.start_full.value});
+    for (const auto& c : pending) better.push_back(c);
+    std::stable_sort(better.begin(), better.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.full_value < b.full_value; });
+    for (const auto& c : better) {
+      if (have_best && best_feasible && !(c.full_value < result.best_full.value)) break;
+      if (std::find(checked.begin(), checked.end(), c.theta) != checked.end()) continue;
+      (void)accept(c.theta);
+    }
   }
 
   result.active_size = active.size();
