@@ -39,7 +39,7 @@ TEST_P(ShippedProblem, LoadsAndIsConsistent) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Problems, ShippedProblem,
-                         ::testing::Values("robot_arm", "car", "helicopter", "double_integrator",
+                         ::testing::Values("robot_arm", "car", "helicopter", "helicopter_pitch", "double_integrator",
                                            "chain3", "uniform_sta", "mass_spring_friction"));
 
 TEST(ShippedProblems, EveryTomlFileInProblemsIsListed) {
@@ -103,6 +103,15 @@ TEST(ShippedProblems, CarHelicopterAndStaShapes) {
     EXPECT_EQ(param(c, "lambda"), (std::vector<double>{2.0, 4.0}));
   }
   EXPECT_EQ(heli.scenario.initial_conditions().front().size(), 4u);
+  EXPECT_TRUE(heli.scenario.measured_loops.empty());
+
+  // The pitch-loop problem: the paper's pitch gains, yaw with lambda and Delta0 raised to
+  // Theorem 1, the pitch loop's metrics.
+  const Problem pitch = load_problem(problems_dir() / "helicopter_pitch.toml");
+  EXPECT_EQ(param(pitch.controllers[0], "lambda"), (std::vector<double>{2.0, 4.0}));
+  EXPECT_EQ(param(pitch.controllers[1], "lambda"), (std::vector<double>{3.3, 5.3}));
+  EXPECT_EQ(param(pitch.controllers[1], "delta0"), (std::vector<double>{0.2}));
+  EXPECT_EQ(pitch.scenario.measured_loops, (std::vector<std::string>{"pitch"}));
 
   const Problem sta = load_problem(problems_dir() / "uniform_sta.toml");
   EXPECT_EQ(sta.plant->chain_dim(), 1);

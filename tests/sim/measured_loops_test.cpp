@@ -6,6 +6,9 @@
 #include <stdexcept>
 
 #include "sim/doubles.hpp"
+#include "uchosma/problem/problem_file.hpp"
+
+#include <filesystem>
 
 namespace uchosma::testing {
 namespace {
@@ -100,6 +103,36 @@ TEST(MeasuredLoops, MisuseIsRejected) {
     EXPECT_NE(std::string(e.what()).find("one input per loop"), std::string::npos) << e.what();
   }
   EXPECT_NO_THROW(simulate(shared, {1.0, 1.0}, opts(SimulationMethod::euler)));  // all loops: fine
+}
+
+TEST(MeasuredLoops, HelicopterPitchMeasuresThePitchCoordinatesAndVp) {
+  const auto dir = std::filesystem::path(UCHOSMA_PROBLEMS_DIR);
+  EXPECT_TRUE(sim_options_from_problem(load_problem(dir / "helicopter.toml")).measured_loops.empty());
+  const Problem p = load_problem(dir / "helicopter_pitch.toml");
+  SimOptions o = sim_options_from_problem(p);
+  ASSERT_EQ(o.measured_loops, std::vector<int>{0});  // "pitch" is the plant's loop 0
+  o.horizon = 4.0;
+  o.record_trajectory = true;  // every step: the metrics are recomputed from it below
+  const ClosedLoop loop = make_closed_loop(p);
+  const std::vector<double> e0{0.5, -1.0, -0.5, 1.0};
+  const SimResult r = simulate(loop, e0, o);
+  SimOptions all = o;
+  all.measured_loops.clear();
+  const SimResult w = simulate(loop, e0, all);
+  ASSERT_EQ(r.status, SimStatus::settled);
+  ASSERT_EQ(w.status, SimStatus::settled);
+  // Independent recomputation from the recorded run: the last time max(|e1|, |e2|) > eps, and
+  // the peak of |V_p| = |u1|.
+  const Trajectory& tr = *r.trajectory;
+  double last_out = 0.0, peak_vp = 0.0;
+  for (std::size_t i = 0; i < tr.t.size(); ++i) {
+    if (std::max(std::abs(tr.e[i][0]), std::abs(tr.e[i][1])) > o.eps) last_out = tr.t[i];
+    peak_vp = std::max(peak_vp, std::abs(tr.u[i][0]));
+  }
+  EXPECT_NEAR(*r.settling_time, last_out, 1.5 * o.settings.step);
+  EXPECT_EQ(r.peak_u, peak_vp);
+  EXPECT_LE(*r.settling_time, *w.settling_time);
+  EXPECT_LE(r.peak_u, w.peak_u);
 }
 
 }  // namespace

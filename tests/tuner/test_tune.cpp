@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 
 #include "tuner_test_util.hpp"
 #include "uchosma/problem/gains_json.hpp"
@@ -151,6 +152,31 @@ TEST(Tune, AcceptedGainsMeetUmaxAtTheProblemsStepNotOnlyAtTheTuningStep) {
   EXPECT_DOUBLE_EQ(r.best_full.peak_u, fine);
   ASSERT_FALSE(r.peak_corrections.empty());
   EXPECT_GT(r.peak_corrections[0], 1.0) << "the coarse step under-estimates the peak here";
+}
+
+TEST(Tune, NeverEndsWorseThanTheStartOnTheFullGrid) {
+  // The invariant: the accepted gains are never worse over the full grid at the problem's step
+  // than the start (simulated directly here). A min-max over a growing active set can end on
+  // worse gains (helicopter, default pipeline: start 1.467 s, result 1.608 s before the
+  // safeguard; tuner/README.md); these short runs on the tiny problem do not end worse even
+  // without it (checked), so this holds the invariant rather than reproducing that case.
+  const Problem p = tiny_problem();
+  Problem q = p;
+  SimOptions so = sim_options_from_problem(q);
+  std::vector<BatchJob> jobs;
+  for (const auto& e0 : p.scenario.initial_conditions()) jobs.push_back(BatchJob{e0, nullptr});
+  const double start_worst = simulate_batch(make_closed_loop(q), jobs, so, 1).worst_settling_time;
+  ASSERT_TRUE(std::isfinite(start_worst));
+  for (const char* optimizer : {"nlopt:GN_ISRES", "nlopt:GN_CRS2_LM"}) {
+    for (long long budget : {5, 8, 12, 20}) {
+      TuneOptions o = small_options();
+      o.optimizer = optimizer;
+      o.budget = budget;
+      const TuneResult r = tune(p, o);
+      ASSERT_TRUE(r.feasible) << optimizer << " " << budget;
+      EXPECT_LE(r.best_full.worst_settling, start_worst) << optimizer << " budget " << budget;
+    }
+  }
 }
 
 TEST(Tune, ReducedScenarioIsCornersCentreAndIcs) {
