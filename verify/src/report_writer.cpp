@@ -65,6 +65,12 @@ void verdict_section(Document& doc, const Problem& problem, const VerificationRe
   about += fmt::format("Declared Δ = {} (bound on the rate of the lumped disturbance), horizon {} s, "
                        "settling ball ε = {}.",
                        num(problem.disturbance.Delta), num(problem.scenario.horizon), num(problem.scenario.eps));
+  if (!problem.scenario.measured_loops.empty()) {
+    std::string names;
+    for (const auto& n : problem.scenario.measured_loops) names += (names.empty() ? "" : ", ") + n;
+    about += " Settling times and peak |u| are of the measured loops only ([scenario] measured_loops: " + names +
+             "); every loop is simulated and its conditions checked.";
+  }
   doc.paragraph(about);
   if (r.interrupted)
     doc.paragraph("The run was interrupted: the report shows what was done before the stop.", "warn");
