@@ -131,6 +131,11 @@ TEST(MeasuredLoops, HelicopterPitchMeasuresThePitchCoordinatesAndVp) {
   }
   EXPECT_NEAR(*r.settling_time, last_out, 1.5 * o.settings.step);
   EXPECT_EQ(r.peak_u, peak_vp);
+  // sup |σ| after settling: the pitch loop's σ only.
+  double sup_sigma = 0.0;
+  for (std::size_t i = 0; i < tr.t.size(); ++i)
+    if (tr.t[i] >= *r.settling_time) sup_sigma = std::max(sup_sigma, std::abs(tr.sigma[i][0]));
+  EXPECT_EQ(r.sup_sigma_after_settling, sup_sigma);
   EXPECT_LE(*r.settling_time, *w.settling_time);
   EXPECT_LE(r.peak_u, w.peak_u);
 }

@@ -189,6 +189,21 @@ void settling_coordinates(const Layout& L, const double* e, const double* z, con
       if (!L.err_measured[static_cast<std::size_t>(i)]) err[i] = 0.0;
 }
 
+void sliding_errors(const Layout& L, const double* sigma, const double* z, const double* F,
+                    double* sigma_abs, double* dist_err) {
+  *sigma_abs = 0.0;
+  *dist_err = 0.0;
+  for (int l = 0; l < L.nloops; ++l) {
+    const LoopSlot& s = L.loops[l];
+    if (!s.split || (!L.measure_all && !L.u_measured[static_cast<std::size_t>(l)])) continue;
+    *sigma_abs = std::max(*sigma_abs, std::abs(sigma[l]));
+    if (L.need_disturbance) {
+      const std::optional<double> est = s.controller->disturbance_estimate(z + s.z_offset);
+      if (est) *dist_err = std::max(*dist_err, std::abs(*est - F[l]));
+    }
+  }
+}
+
 void saturate(const std::vector<double>& u_limit, int nu, double* u) {
   const int m = std::min<int>(nu, static_cast<int>(u_limit.size()));
   for (int j = 0; j < m; ++j)

@@ -87,6 +87,11 @@ void disturbance_from_flow(const Layout& L, double t, const double* x, const dou
 void settling_coordinates(const Layout& L, const double* e, const double* z, const double* F,
                           double* err);
 
+/// Max over the measured super-twisting loops of |σ| and, when F is evaluated, of |(−v) − F|
+/// (the disturbance estimate's error); 0 when there are none.
+void sliding_errors(const Layout& L, const double* sigma, const double* z, const double* F,
+                    double* sigma_abs, double* dist_err);
+
 /// Clamps u to ±u_limit where a limit is set (0 = none).
 void saturate(const std::vector<double>& u_limit, int nu, double* u);
 

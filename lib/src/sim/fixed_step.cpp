@@ -82,7 +82,6 @@ class FixedStepLane {
   /// once the run has ended (reached T, diverged or spent its step budget).
   bool step(long long k) {
     const Plant& plant = *L_.plant;
-    const int nl = L_.nloops;
     const double t = grid_.t(k);
     const double h = k < grid_.K ? grid_.step(k) : 0.0;
     plant.chain_from_state(t, x_, e_);
@@ -103,15 +102,7 @@ class FixedStepLane {
 
     settling_coordinates(L_, e_, z_, F_, err_);
     double sigma_abs = 0.0, dist_err = 0.0;
-    for (int l = 0; l < nl; ++l) {
-      const LoopSlot& s = L_.loops[l];
-      if (!s.split) continue;
-      sigma_abs = std::max(sigma_abs, std::abs(sigma_[l]));
-      if (L_.need_disturbance) {
-        const std::optional<double> est = s.controller->disturbance_estimate(z_ + s.z_offset);
-        if (est) dist_err = std::max(dist_err, std::abs(*est - F_[l]));
-      }
-    }
+    sliding_errors(L_, sigma_, z_, F_, &sigma_abs, &dist_err);
     metrics_.observe(t, h, err_, u_, sigma_abs, dist_err);
     if (rec_.wants(k) || k == grid_.K) rec_.record(t, e_, x_, u_, sigma_, F_, z_);
 

@@ -229,15 +229,7 @@ SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimO
     }
     settling_coordinates(L, e.data(), z.data(), F.data(), err.data());
     double sigma_abs = 0.0, dist_err = 0.0;
-    for (int l = 0; l < nl; ++l) {
-      const LoopSlot& s = L.loops[l];
-      if (!s.split) continue;
-      sigma_abs = std::max(sigma_abs, std::abs(sigma[l]));
-      if (L.need_disturbance) {
-        const std::optional<double> est = s.controller->disturbance_estimate(z.data() + s.z_offset);
-        if (est) dist_err = std::max(dist_err, std::abs(*est - F[l]));
-      }
-    }
+    sliding_errors(L, sigma.data(), z.data(), F.data(), &sigma_abs, &dist_err);
     metrics.observe(t, h, err.data(), u.data(), sigma_abs, dist_err);
     if (rec.wants(k) || k == grid.K)
       rec.record(t, e.data(), x.data(), u.data(), sigma.data(), F.data(), z.data());
