@@ -7,8 +7,9 @@ set(_w ${CMAKE_CURRENT_BINARY_DIR}/verify_work)
 file(MAKE_DIRECTORY ${_w})
 
 # Verdict of --conditions-only on every shipped problem (DESIGN.md §3.5: the paper's robot-arm and
-# helicopter gains violate Theorem 1 for the declared Delta; the others satisfy it).
-foreach(pair robot_arm:1 helicopter:1 car:0 chain3:0 double_integrator:0 uniform_sta:0)
+# helicopter gains violate Theorem 1 for the declared Delta, in helicopter_pitch the pitch loop;
+# the others satisfy it).
+foreach(pair robot_arm:1 helicopter:1 helicopter_pitch:1 car:0 chain3:0 double_integrator:0 uniform_sta:0)
   string(REPLACE ":" ";" pv ${pair})
   list(GET pv 0 name)
   list(GET pv 1 code)
