@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "tuner_test_util.hpp"
 #include "uchosma/theory/conditions.hpp"
@@ -46,6 +47,29 @@ TEST(SettlingObjective, ConstraintsAgreeWithCheckTheorem1) {
     EXPECT_EQ(dominance, c[0] < 0 && c[1] < 0) << "the margin 1e-3 is not crossed in these points";
     // hurwitz: required margin (0.1) minus the margin check_theorem1 computes.
     EXPECT_NEAR(c[2], 0.1 - rep.hurwitz.margin, 1e-9);
+  }
+}
+
+TEST(SettlingObjective, MuScaledSuperTwistingConstraintsWhenMuIsFree) {
+  // λ1 μ1 > 2√Δ and λ2 μ1²/2 > Δ (search_space.hpp), as 1.001·bound/λ − 1 ≤ 0; tiny's Δ = 0.5.
+  const Problem p = parse_problem(testing::tiny_with_tuning(
+                                      "[tuning]\nfree = [\"lambda\", \"mu\"]\n"
+                                      "bounds = { lambda = [0.5, 40.0], mu = [0.2, 2.0] }\n"),
+                                  "mu.toml");
+  const SearchSpace s = SearchSpace::from_problem(p);
+  ASSERT_TRUE(s.mu_free());
+  const SettlingObjective obj(p, s, reduced_initial_conditions(p), tiny_sim(p), 1);
+  ASSERT_EQ(obj.constraint_names(),
+            (std::vector<std::string>{"gain_dominance[1]", "gain_dominance[2]", "hurwitz", "sta_gain_1_mu",
+                                      "sta_gain_2_mu"}));
+  for (const auto& [l1, l2, m1] : {std::tuple{3.0, 5.0, 0.5}, std::tuple{1.5, 1.2, 1.7}, std::tuple{2.0, 3.9, 0.5}}) {
+    const std::vector<double> theta{l1, l2, m1, 1.0};  // lambda[1], lambda[2], mu[1], mu[2]
+    const std::vector<double> c = obj.analytic_constraints(theta);
+    ASSERT_EQ(c.size(), 5u);
+    // μ1 < 1: the μ-scaled bounds 2√Δ/μ1, 2Δ/μ1²; μ1 ≥ 1: Theorem 1's 2√Δ, 2Δ.
+    const double b1 = 2.0 * std::sqrt(0.5) / std::min(m1, 1.0), b2 = 2.0 * 0.5 / std::min(m1 * m1, 1.0);
+    EXPECT_NEAR(c[3], 1.001 * b1 / l1 - 1.0, 1e-12);
+    EXPECT_NEAR(c[4], 1.001 * b2 / l2 - 1.0, 1e-12);
   }
 }
 

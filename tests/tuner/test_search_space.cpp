@@ -84,6 +84,17 @@ TEST(SearchSpace, ChiIsConvertedThroughTheNewK) {
   EXPECT_DOUBLE_EQ(g.nominal.eta[1], 0.2);
 }
 
+TEST(SearchSpace, FixedSmallMuRaisesTheLambdaBounds) {
+  // μ1 = 0.5 fixed: λ1 ≥ 1.001·2√Δ/μ1, λ2 ≥ 1.001·2Δ/μ1² (Δ = 0.5), above Theorem 1's.
+  std::string text = tiny_with_tuning("[tuning]\nfree = [\"lambda\"]\nbounds = { lambda = [0.5, 40.0] }\n");
+  text.replace(text.find("mu = [1.0, 1.0]"), 15, "mu = [0.5, 1.0]");
+  const SearchSpace s = SearchSpace::from_problem(parse_problem(text, "mu_fixed.toml"));
+  ASSERT_EQ(s.dimension(), 2);
+  EXPECT_FALSE(s.mu_free());
+  EXPECT_NEAR(s.coordinates()[0].lo, 1.001 * 2.0 * std::sqrt(0.5) / 0.5, 1e-12);
+  EXPECT_NEAR(s.coordinates()[1].lo, 1.001 * 2.0 * 0.5 / 0.25, 1e-12);
+}
+
 TEST(SearchSpace, IntegralStartIsLinearInZeroToOneAndReachesTheGains) {
   const Problem p = parse_problem(tiny_with_tuning("[tuning]\nfree = [\"integral_start\"]\n"), "iota.toml");
   const SearchSpace s = SearchSpace::from_problem(p);

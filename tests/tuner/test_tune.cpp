@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "tuner_test_util.hpp"
+#include "uchosma/controllers/uchosma.hpp"
 #include "uchosma/problem/gains_json.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/sim/simulate.hpp"
@@ -177,6 +178,21 @@ TEST(Tune, NeverEndsWorseThanTheStartOnTheFullGrid) {
       EXPECT_LE(r.best_full.worst_settling, start_worst) << optimizer << " budget " << budget;
     }
   }
+}
+
+TEST(Tune, WithMuFreeTheResultKeepsTheMuScaledSuperTwistingConditions) {
+  const Problem p = parse_problem(testing::tiny_with_tuning(
+                                      "[tuning]\nfree = [\"k\", \"lambda\", \"mu\"]\nu_max = 60.0\n"
+                                      "bounds = { k = [0.5, 30.0], lambda = [0.5, 40.0], mu = [0.1, 2.0] }\n"),
+                                  "mu_free.toml");
+  const TuneResult r = tune(p, small_options());
+  ASSERT_TRUE(r.feasible) << r.BriefReport();
+  const UchosmaGains g = uchosma_gains_from_spec(r.specs[0], 2);
+  const double Delta = p.disturbance.Delta;
+  EXPECT_GT(g.sta.lambda1 * g.sta.mu1, 2.0 * std::sqrt(Delta));
+  EXPECT_GT(g.sta.lambda2 * g.sta.mu1 * g.sta.mu1 / 2.0, Delta);
+  EXPECT_GT(g.sta.lambda1, 2.0 * std::sqrt(Delta));  // and Theorem 1 as printed
+  EXPECT_GT(g.sta.lambda2, 2.0 * Delta);
 }
 
 TEST(Tune, ReducedScenarioIsCornersCentreAndIcs) {

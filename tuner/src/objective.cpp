@@ -64,6 +64,10 @@ SettlingObjective::SettlingObjective(const Problem& problem, const SearchSpace& 
     const int n = infos[static_cast<std::size_t>(space.tuned_loops()[tl])].order;
     for (int i = 0; i < n; ++i) names_.push_back(fmt::format("{}gain_dominance[{}]", prefix, i + 1));
     names_.push_back(prefix + "hurwitz");
+    if (space.mu_free()) {
+      names_.push_back(prefix + "sta_gain_1_mu");
+      names_.push_back(prefix + "sta_gain_2_mu");
+    }
   }
   n_analytic_ = static_cast<int>(names_.size());
   if (problem.tuning.u_max > 0) names_.push_back("u_max");
@@ -84,6 +88,11 @@ std::vector<double> SettlingObjective::analytic_constraints(const std::vector<do
                   nom.eta[static_cast<std::size_t>(i)] * nom.k[static_cast<std::size_t>(i)]);
     }
     g.push_back(finite(m_req - stability_margin(monic_from_paper_coefficients(a))));
+    if (space_->mu_free()) {  // λ1 ≥ lambda1_lower_bound(Δ, μ1), λ2 ≥ lambda2_lower_bound(Δ, μ1)
+      const double Delta = problem_->disturbance.Delta;
+      g.push_back(finite(lambda1_lower_bound(Delta, gains.sta.mu1) / gains.sta.lambda1 - 1.0));
+      g.push_back(finite(lambda2_lower_bound(Delta, gains.sta.mu1) / gains.sta.lambda2 - 1.0));
+    }
   }
   return g;
 }

@@ -39,6 +39,19 @@ std::vector<double> values_of(const UchosmaGains& g, const std::string& p) {
 
 }  // namespace
 
+double lambda1_lower_bound(double Delta, double mu1) {
+  return (1.0 + kStrictMargin) * 2.0 * std::sqrt(Delta) * std::max(1.0, 1.0 / mu1);
+}
+double lambda2_lower_bound(double Delta, double mu1) {
+  return (1.0 + kStrictMargin) * 2.0 * Delta * std::max(1.0, 1.0 / (mu1 * mu1));
+}
+
+bool SearchSpace::mu_free() const {
+  for (const auto& c : coords_)
+    if (c.param == "mu") return true;
+  return false;
+}
+
 SearchSpace SearchSpace::from_problem(const Problem& problem, const std::vector<std::string>& loops) {
   const auto fail = [&](const std::string& key, const std::string& reason) -> ProblemError {
     return ProblemError(problem.file, 0, 0, key, reason);
@@ -150,12 +163,16 @@ SearchSpace SearchSpace::from_problem(const Problem& problem, const std::vector<
         const std::string prefix = several ? s.loop_names_[tl] + "." : "";
         c.name = v.size() == 1 ? prefix + p : fmt::format("{}{}[{}]", prefix, p, i + 1);
         if (p == "lambda") {  // Theorem 1's sta_gain_1 / sta_gain_2 by parametrisation
-          const double need = (1.0 + kStrictMargin) * (i == 0 ? 2.0 * std::sqrt(s.Delta_) : 2.0 * s.Delta_);
-          const std::string cond = i == 0 ? "sta_gain_1 (lambda1 > 2 sqrt(Delta))" : "sta_gain_2 (lambda2 > 2 Delta)";
+          // With μ fixed, the μ-scaled conditions too (lambda1_lower_bound); with μ free they are
+          // constraints of the objective.
+          const double mu1 = free.count("mu") ? 1.0 : g.sta.mu1;
+          const double need = i == 0 ? lambda1_lower_bound(s.Delta_, mu1) : lambda2_lower_bound(s.Delta_, mu1);
+          const std::string cond = i == 0 ? "sta_gain_1 (lambda1 > 2 sqrt(Delta), and lambda1 mu1 > 2 sqrt(Delta))"
+                                          : "sta_gain_2 (lambda2 > 2 Delta, and lambda2 mu1^2 / 2 > Delta)";
           if (hi <= need)
             throw InfeasibleError(fmt::format(
-                "{}: upper bound {} is below {} = {:.6g} for Delta = {}: no lambda in the box satisfies {}",
-                key, hi, i == 0 ? "2 sqrt(Delta)" : "2 Delta", need / (1.0 + kStrictMargin), s.Delta_, cond));
+                "{}: upper bound {} is below {:.6g} for Delta = {} and mu1 = {}: no lambda in the box satisfies {}",
+                key, hi, need / (1.0 + kStrictMargin), s.Delta_, mu1, cond));
           c.lo = std::max(lo, need);
         }
         s.coords_.push_back(c);

@@ -42,6 +42,15 @@ class InfeasibleError : public std::runtime_error {
 /// λ1 ≥ (1 + kStrictMargin) 2√Δ, and so on).
 inline constexpr double kStrictMargin = 1e-3;
 
+/// Lower bounds on λ1, λ2 that the tuner enforces for a given μ1: Theorem 1's λ1 > 2√Δ,
+/// λ2 > 2Δ, and the same conditions on the super-twisting gains the law actually has,
+/// k1 = λ1 μ1 > 2√Δ and k2 = λ2 μ1²/2 > Δ (φ1 ≈ μ1⌈σ⌋^{1/2}, φ2's discontinuous term is
+/// (μ1²/2) sign σ): Theorem 1 states them for μ1 = 1 and does not involve μ, and with μ1 < 1
+/// the σ-subsystem need not converge (found by uchosma-verify's Lemma 1 test on a tune with
+/// μ free, tuner/README.md). Both times (1 + kStrictMargin).
+double lambda1_lower_bound(double Delta, double mu1);
+double lambda2_lower_bound(double Delta, double mu1);
+
 struct Coordinate {
   std::string name;    ///< e.g. "k[2]", "lambda[1]", "alpha", "pitch.k[1]" for several loops
   int loop = 0;        ///< index into Problem::controllers
@@ -62,6 +71,10 @@ class SearchSpace {
   const std::vector<Coordinate>& coordinates() const { return coords_; }
   const std::vector<int>& tuned_loops() const { return loops_; }
   const std::vector<std::string>& loop_names() const { return loop_names_; }
+  /// μ is a free parameter: then the objective adds the μ-scaled super-twisting constraints
+  /// λ1 μ1 > 2√Δ and λ2 μ1²/2 > Δ (SettlingObjective); with μ fixed, λ's lower bounds include
+  /// them (from_problem).
+  bool mu_free() const;
 
   /// θ of the problem's own gains, clamped into the box (so the start point is always inside).
   std::vector<double> start_theta() const;
