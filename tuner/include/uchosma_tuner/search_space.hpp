@@ -54,7 +54,7 @@ double lambda2_lower_bound(double Delta, double mu1);
 struct Coordinate {
   std::string name;    ///< e.g. "k[2]", "lambda[1]", "alpha", "pitch.k[1]" for several loops
   int loop = 0;        ///< index into Problem::controllers
-  std::string param;   ///< "k", "eta", "chi", "alpha", "lambda", "mu", "delta0"
+  std::string param;   ///< "k", "eta", "chi", "alpha", "lambda", "mu", "delta0", "integral_start"
   int index = 0;       ///< entry within the parameter (0-based)
   double lo = 0.0, hi = 0.0;
   bool log_scale = true;
