@@ -217,6 +217,11 @@ inline ClosedLoop make_loop(std::shared_ptr<const Plant> p,
   return cl;
 }
 
+/// The method's name, for test messages.
+inline const char* name(SimulationMethod m) {
+  return m == SimulationMethod::euler ? "euler" : m == SimulationMethod::implicit ? "implicit" : "sampled";
+}
+
 inline SimOptions options(SimulationMethod m, double h, double horizon, double eps = 1e-3) {
   SimOptions o;
   o.settings.method = m;

@@ -12,10 +12,6 @@
 namespace uchosma::testing {
 namespace {
 
-const char* name(SimulationMethod m) {
-  return m == SimulationMethod::euler ? "euler" : m == SimulationMethod::implicit ? "implicit" : "sampled";
-}
-
 std::shared_ptr<const Controller> uchosma_law(double iota) {
   ControllerSpec s{"uchosma", "", "", {{"alpha", {0.6}}, {"k", {3.0, 4.0}}, {"eta", {0.0, 0.0}},
                                        {"lambda", {4.0, 5.0}}, {"mu", {1.0, 2.0}}}};

@@ -13,10 +13,6 @@
 namespace uchosma::testing {
 namespace {
 
-const char* name(SimulationMethod m) {
-  return m == SimulationMethod::euler ? "euler" : m == SimulationMethod::implicit ? "implicit" : "sampled";
-}
-
 SimOptions opts(SimulationMethod m, std::vector<int> measured = {}) {
   SimOptions o = options(m, 1e-3, 30.0);
   if (m == SimulationMethod::sampled) o.settings.sample_period = 2e-3;
