@@ -110,7 +110,7 @@ Layout make_layout(const ClosedLoop& loop, const SimOptions& opt) {
       throw std::invalid_argument("SimOptions.measured_loops: the plant has " + std::to_string(L.nu) +
                                   " inputs for " + std::to_string(L.nloops) +
                                   " loops; measuring some loops needs one input per loop");
-    L.u_measured = measured;
+    L.loop_measured = measured;
     L.err_measured.assign(static_cast<std::size_t>(L.n_err()), 0);
     int a = L.ne;
     for (int l = 0; l < L.nloops; ++l) {
@@ -195,7 +195,7 @@ void sliding_errors(const Layout& L, const double* sigma, const double* z, const
   *dist_err = 0.0;
   for (int l = 0; l < L.nloops; ++l) {
     const LoopSlot& s = L.loops[l];
-    if (!s.split || (!L.measure_all && !L.u_measured[static_cast<std::size_t>(l)])) continue;
+    if (!s.split || (!L.measure_all && !L.loop_measured[static_cast<std::size_t>(l)])) continue;
     *sigma_abs = std::max(*sigma_abs, std::abs(sigma[l]));
     if (L.need_disturbance) {
       const std::optional<double> est = s.controller->disturbance_estimate(z + s.z_offset);

@@ -59,9 +59,10 @@ struct Layout {
   int n_aug = 0;  ///< Σ augmented_dim: the initial condition has ne + n_aug entries
   std::vector<LoopSlot> loops;
   bool need_disturbance = false;  ///< F is needed at every step
-  /// SimOptions::measured_loops resolved: measure_all, or 1/0 per settling coordinate and input.
+  /// SimOptions::measured_loops resolved: measure_all, or 1/0 per loop (and so per input: input l
+  /// belongs to loop l, checked in make_layout) and per settling coordinate.
   bool measure_all = true;
-  std::vector<char> err_measured, u_measured;
+  std::vector<char> loop_measured, err_measured;
 
   int n_err() const { return ne + n_aug; }
 };
@@ -113,7 +114,7 @@ void finish_metrics(const MetricSums& m, SimResult* r, bool reached_end);
 /// Metrics of DESIGN.md §4 / issue 3 §2, accumulated point by point on the step grid.
 class MetricsAccumulator {
  public:
-  /// u_measured: 1/0 per input (Layout::u_measured); empty = every input.
+  /// u_measured: 1/0 per input (Layout::loop_measured); empty = every input.
   MetricsAccumulator(double eps, int n_err, int nu, std::vector<char> u_measured = {});
   /// Grid point at time t; h is the step to the next point (0 for the last one).
   /// sigma_abs / dist_err: max over loops of |σ| and |(−v) − F| (NaN-free; 0 when none).

@@ -41,7 +41,7 @@ class FixedStepLane {
   FixedStepLane(FixedStepLane&&) = default;  // moving buf_ keeps its heap block
   FixedStepLane& operator=(FixedStepLane&&) = delete;
   FixedStepLane(const Layout& L, const SimOptions& opt, const TimeGrid& grid, bool implicit)
-      : L_(L), opt_(opt), grid_(grid), metrics_(opt.eps, L.n_err(), L.nu, L.u_measured), rec_(L, opt, grid.h) {
+      : L_(L), opt_(opt), grid_(grid), metrics_(opt.eps, L.n_err(), L.nu, L.loop_measured), rec_(L, opt, grid.h) {
     bool any_split = false;
     for (const LoopSlot& s : L.loops) any_split = any_split || s.split != nullptr;
     implicit_ = implicit && any_split;
