@@ -55,13 +55,15 @@ struct Options {
   std::vector<std::string> loops;
   double tune_step = 0.0;
   std::string verify = "full";
+  std::string start;  ///< gains file to start from instead of the problem's [controller]
 };
 
 std::string fmt_time(double v) { return std::isfinite(v) ? fmt::format("{:.4g} s", v) : "not settled"; }
 
 int run(const Options& opt) {
   namespace fs = std::filesystem;
-  const Problem problem = load_problem(opt.problem);
+  Problem problem = load_problem(opt.problem);
+  if (!opt.start.empty()) apply_gains_file(problem, opt.start);  // --start: the search's start gains
   const fs::path out(opt.out);
   const bool progress = !opt.quiet && isatty(STDERR_FILENO);
 
@@ -253,6 +255,11 @@ int main(int argc, char** argv) {
                  "final verification: 'full' (uchosma-verify's full verification, report in DIR/report) or "
                  "'conditions' (Theorem 1 conditions only, DIR/report/conditions.json)")
       ->check(CLI::IsMember({"full", "conditions"}))->capture_default_str();
+  app.add_option("--start", opt.start,
+                 "start the search from these gains instead of the problem's [controller]: a gains file "
+                 "(JSON, the shape of DIR/gains.json, e.g. an earlier run's result or gains found by another "
+                 "tool); the summary's 'start' is then these gains. Start values outside the [tuning] bounds "
+                 "are clamped to them");
   if (const auto code = uchosma::cli::parse_command_line(app, argc, argv, kExitBadInput)) return *code;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

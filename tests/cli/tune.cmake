@@ -1,5 +1,5 @@
 # uchosma-tune: a small tune of tests/tuner/tiny.toml (exit 0, gains.json read by uchosma-verify,
-# history.csv header), and bad input (exit 2).
+# history.csv header), --start, and bad input (exit 2).
 set(_t $<TARGET_FILE:uchosma-tune>)
 set(_tw ${CMAKE_CURRENT_BINARY_DIR}/tune_work)
 file(MAKE_DIRECTORY ${_tw})
@@ -30,5 +30,9 @@ file(WRITE ${_tw}/infeasible.toml
 add_test(NAME cli.tune.infeasible
          COMMAND ${CMAKE_COMMAND} -DCODE=3 -DMATCH=sta_gain_2
                  "-DCMD=${_t}|${_tw}/infeasible.toml|--out|${_tw}/infeasible|--quiet" -P ${_x})
-set_tests_properties(cli.tune.tiny cli.tune.bad_tuning cli.tune.missing_file cli.tune.bad_option
+# --start: a run from an earlier run's gains.json starts where that one ended; --resume checks it.
+add_test(NAME cli.tune.start
+         COMMAND python3 ${UCHOSMA_CLI_TEST_DIR}/tune_start.py ${_t} ${UCHOSMA_TESTS_DIR}/tuner/tiny.toml
+                 ${_tw}/start)
+set_tests_properties(cli.tune.tiny cli.tune.start cli.tune.bad_tuning cli.tune.missing_file cli.tune.bad_option
                      cli.tune.infeasible PROPERTIES LABELS cli TIMEOUT 300)

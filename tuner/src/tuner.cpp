@@ -16,7 +16,8 @@
 namespace uchosma::tune {
 namespace {
 
-constexpr int kCheckpointVersion = 2;  // 2: full-grid scans at the problem's step, ρ-corrected u_max
+constexpr int kCheckpointVersion = 3;  // 2: full-grid scans at the problem's step, ρ-corrected u_max;
+                                        // 3: the start gains ("start") must match
 
 nlohmann::json eval_to_json(const LogEntry& e) {
   nlohmann::json j;
@@ -223,14 +224,19 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   header["check_step"] = result.check_step;
   header["dimension"] = space.dimension();
   header["max_rounds"] = options.max_rounds;
+  header["start"] = gains_json(problem, problem.controllers);  // [controller] or uchosma-tune --start
 
   std::vector<LogEntry> replay;
   if (options.resume) {
     const nlohmann::json& c = *options.resume;
     for (const char* key : {"version", "problem", "optimizer", "seed", "budget", "loops", "tune_step",
-                            "check_step", "dimension", "max_rounds"}) {
-      if (!c.contains(key) || c.at(key) != header.at(key))
-        throw std::invalid_argument(fmt::format(
+                            "check_step", "dimension", "max_rounds", "start"}) {
+      if (c.contains(key) && c.at(key) == header.at(key)) continue;
+      if (std::string_view(key) == "start" && c.contains(key))
+        throw std::invalid_argument(
+            "checkpoint: the start gains differ from this run's (the problem's [controller], or the gains "
+            "file of --start): resume with the same problem file and --start");
+      throw std::invalid_argument(fmt::format(
             "checkpoint: '{}' is {} in the checkpoint but {} in this run: resume with the same "
             "problem and options", key, c.contains(key) ? c.at(key).dump() : "missing", header.at(key).dump()));
     }
