@@ -7,3 +7,5 @@ foreach(src IN LISTS bench_srcs)
   target_link_libraries(${name} PRIVATE uchosma::uchosma benchmark::benchmark uchosma_warnings)
   target_compile_definitions(${name} PRIVATE UCHOSMA_PROBLEMS_DIR="${PROJECT_SOURCE_DIR}/problems")
 endforeach()
+# pitch_law_limit searches with NLopt's Nelder-Mead (bench/README.md).
+target_link_libraries(pitch_law_limit PRIVATE NLopt::nlopt)
