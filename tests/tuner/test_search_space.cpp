@@ -84,6 +84,30 @@ TEST(SearchSpace, ChiIsConvertedThroughTheNewK) {
   EXPECT_DOUBLE_EQ(g.nominal.eta[1], 0.2);
 }
 
+TEST(SearchSpace, ScalingTheNominalPartScalesKAndChiAndKeepsEta) {
+  // k and chi free: both times s, so eta = chi / k is unchanged and u0 (linear in k at fixed eta)
+  // is s u0; the other coordinates are untouched.
+  const Problem p = parse_problem(tiny_with_tuning("[tuning]\nfree = [\"k\", \"chi\", \"lambda\"]\n"
+                                                   "bounds = { k = [1.0, 10.0], chi = [0.1, 5.0], lambda = [0.5, 40.0] }\n"),
+                                  "chi_scale.toml");
+  const SearchSpace s = SearchSpace::from_problem(p);
+  const std::vector<double> theta{4.0, 5.0, 2.0, 1.0, 3.0, 7.0};  // k, chi, lambda
+  const auto scaled = s.scale_nominal_part(theta, 0.5);
+  ASSERT_TRUE(scaled.has_value());
+  EXPECT_EQ(*scaled, (std::vector<double>{2.0, 2.5, 1.0, 0.5, 3.0, 7.0}));
+  const UchosmaGains before = s.gains(theta)[0], after = s.gains(*scaled)[0];
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_DOUBLE_EQ(after.nominal.eta[i], before.nominal.eta[i]);
+    EXPECT_DOUBLE_EQ(after.nominal.k[i], 0.5 * before.nominal.k[i]);
+  }
+  // A scaled value below its bound (k = 4 x 0.2 < 1), or k not free: nothing to scale.
+  EXPECT_FALSE(s.scale_nominal_part(theta, 0.2).has_value());
+  const SearchSpace no_k = SearchSpace::from_problem(
+      parse_problem(tiny_with_tuning("[tuning]\nfree = [\"lambda\"]\nbounds = { lambda = [0.5, 40.0] }\n"), "l.toml"));
+  EXPECT_FALSE(no_k.scale_nominal_part({3.0, 7.0}, 0.9).has_value());
+  EXPECT_THROW((void)s.scale_nominal_part({1.0}, 0.9), std::invalid_argument);
+}
+
 TEST(SearchSpace, FixedSmallMuRaisesTheLambdaBounds) {
   // μ1 = 0.5 fixed: λ1 ≥ 1.001·2√Δ/μ1, λ2 ≥ 1.001·2Δ/μ1² (Δ = 0.5), above Theorem 1's.
   std::string text = tiny_with_tuning("[tuning]\nfree = [\"lambda\"]\nbounds = { lambda = [0.5, 40.0] }\n");

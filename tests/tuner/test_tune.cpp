@@ -180,6 +180,39 @@ TEST(Tune, NeverEndsWorseThanTheStartOnTheFullGrid) {
   }
 }
 
+TEST(Tune, GainsJustAboveUmaxAreRestoredByScalingTheNominalPart) {
+  // u_max a hair below the start gains' peak (measured directly, at the problem's step) and
+  // COBYLA's smallest budget: its first steps are +0.1 along k1, k2, eta1, eta2 (unit
+  // coordinates), which all raise the peak, so no evaluated gains meet u_max, the acceptance scan
+  // of the best (the start) fails on u_max only, and the u_max restoration scales the nominal
+  // gains k down by one of its factors until the full grid meets u_max. The result: feasible, at
+  // or below u_max (simulated directly), the start's other coordinates unchanged.
+  const Problem base = tiny_problem();
+  const auto ics = base.scenario.initial_conditions();
+  const double start_peak = direct_peak(base, base.controllers, ics, base.simulation.step);
+  Problem p = base;
+  p.tuning.u_max = 0.9995 * start_peak;
+  TuneOptions o = small_options();
+  o.tune_step = 0.0;  // the problem's step: one fidelity, no peak correction
+  o.optimizer = "nlopt:LN_COBYLA";
+  o.budget = 5;
+  const TuneResult r = tune(p, o);
+  bool restored = false;
+  for (const auto& stage : r.stages) restored = restored || stage.find("u_max restoration") != std::string::npos;
+  ASSERT_TRUE(restored) << "premise: the search itself found no gains within u_max\n" << r.BriefReport();
+  ASSERT_TRUE(r.feasible) << r.BriefReport();
+  EXPECT_LE(direct_peak(p, r.specs, ics, p.simulation.step), p.tuning.u_max);
+  const SearchSpace space = SearchSpace::from_problem(p);
+  const std::vector<double> start = space.start_theta();
+  ASSERT_EQ(r.theta.size(), start.size());
+  const double factor = r.theta[0] / start[0];
+  EXPECT_LT(factor, 1.0);
+  EXPECT_GE(factor, 0.95);
+  EXPECT_NEAR(r.theta[1] / start[1], factor, 1e-12);  // both k_i by the same factor
+  for (std::size_t i = 2; i < start.size(); ++i)  // (through the unit cube's log map: not bitwise)
+    EXPECT_NEAR(r.theta[i], start[i], 1e-12 * std::abs(start[i])) << space.coordinates()[i].name;
+}
+
 TEST(Tune, WithMuFreeTheResultKeepsTheMuScaledSuperTwistingConditions) {
   const Problem p = parse_problem(testing::tiny_with_tuning(
                                       "[tuning]\nfree = [\"k\", \"lambda\", \"mu\"]\nu_max = 60.0\n"

@@ -205,6 +205,22 @@ std::vector<double> SearchSpace::start_theta() const {
   return theta;
 }
 
+std::optional<std::vector<double>> SearchSpace::scale_nominal_part(const std::vector<double>& theta,
+                                                                   double s) const {
+  if (theta.size() != coords_.size()) throw std::invalid_argument("scale_nominal_part: wrong length of theta");
+  std::vector<double> out = theta;
+  bool any_k = false;
+  for (std::size_t i = 0; i < coords_.size(); ++i) {
+    const Coordinate& c = coords_[i];
+    if (c.param != "k" && c.param != "chi") continue;
+    any_k = any_k || c.param == "k";
+    out[i] = theta[i] * s;
+    if (out[i] < c.lo || out[i] > c.hi) return std::nullopt;
+  }
+  if (!any_k) return std::nullopt;
+  return out;
+}
+
 std::vector<double> SearchSpace::to_unit(const std::vector<double>& theta) const {
   std::vector<double> u(theta.size());
   for (std::size_t i = 0; i < coords_.size(); ++i) {

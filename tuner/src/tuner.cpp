@@ -16,6 +16,8 @@
 namespace uchosma::tune {
 namespace {
 
+// Factors of the u_max restoration (below), nearest first: the violations it is for are small.
+constexpr double kRestoreScales[] = {0.9999, 0.9995, 0.999, 0.998, 0.995, 0.99, 0.98, 0.95};
 constexpr int kCheckpointVersion = 3;  // 2: full-grid scans at the problem's step, ρ-corrected u_max;
                                         // 3: the start gains ("start") must match
 
@@ -484,6 +486,30 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
       if (have_best && best_feasible && !(c.full_value < result.best_full.value)) break;
       if (std::find(checked.begin(), checked.end(), c.theta) != checked.end()) continue;
       (void)accept(c.theta);
+    }
+  }
+
+  // u_max restoration: no accepted gains, and the best fails only u_max at the problem's step
+  // (found on the disturbance-free helicopter pitch loop: a default run of 1500 evaluations ended
+  // 0.01 % above u_max, its last rounds unable to regain feasibility on the grown active set).
+  // u0 is linear in the k_i (SearchSpace::scale_nominal_part), so the nominal part is scaled
+  // down by the first factor of kRestoreScales whose full-grid scan at the problem's step is
+  // feasible; accept() keeps it.
+  if (!interrupted && have_best && !best_feasible && problem.tuning.u_max > 0 &&
+      result.best_full.peak_u > problem.tuning.u_max &&
+      (!problem.tuning.max_total_variation || result.best_full.max_total_variation <= *problem.tuning.max_total_variation)) {
+    bool analytic_ok = true;
+    for (double g : check_all.analytic_constraints(result.theta)) analytic_ok = analytic_ok && g <= tol;
+    const std::vector<double> base = result.theta;
+    for (double factor : kRestoreScales) {
+      if (!analytic_ok) break;
+      const auto theta = space.scale_nominal_part(base, factor);
+      if (!theta) break;
+      bool scaled_ok = true;
+      for (double g : check_all.analytic_constraints(*theta)) scaled_ok = scaled_ok && g <= tol;
+      if (!scaled_ok) break;  // smaller factors only lower the Hurwitz coefficients further
+      result.stages.push_back(fmt::format("u_max restoration: nominal gains k x {:g}", factor));
+      if (accept(*theta).ok) break;
     }
   }
 

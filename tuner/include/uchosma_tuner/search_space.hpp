@@ -21,6 +21,7 @@
 // (1 + 1e-3)·2Δ — so every back end honours them exactly, with no constraint function.
 // chi_positive and alpha_range hold by construction too (positive log-scale bounds, α bounds in
 // (0, 1)). The coupled conditions are constraints (objective.hpp).
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -85,6 +86,11 @@ class SearchSpace {
   std::vector<UchosmaGains> gains(const std::vector<double>& theta) const;
   /// The problem's controllers with the tuned loops replaced by θ's gains.
   std::vector<ControllerSpec> specs(const std::vector<double>& theta) const;
+  /// θ with the nominal part scaled by s: u0 = −Σ k_i ⌈s_i⌋^{α_i} is linear in the k_i at fixed
+  /// η_i, so every free k_i (and every free χ_i = η_i k_i, which keeps η_i) is multiplied by s and
+  /// u0 becomes s·u0. nullopt when k is not free or a scaled value leaves its bounds. The tuner's
+  /// u_max restoration (tuner.hpp) uses it.
+  std::optional<std::vector<double>> scale_nominal_part(const std::vector<double>& theta, double s) const;
   /// θ read back from gains (the inverse of gains(), used by the round-trip tests).
   std::vector<double> theta_from_gains(const std::vector<UchosmaGains>& gains) const;
 

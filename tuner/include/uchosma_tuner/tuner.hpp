@@ -27,6 +27,10 @@
 // at h, the ICs above it join the active set and the next round re-measures ρ on this incumbent.
 // The best gains are chosen by their full-grid worst case at h (feasible first); start_full is at
 // h_tune (for the summary only).
+// u_max restoration: when no gains were accepted and the best fail only u_max at h, the nominal
+// part is scaled down (u0 is linear in the k_i at fixed η_i: SearchSpace::scale_nominal_part) by
+// the first of 0.9999, 0.9995, …, 0.95 whose full-grid scan at h meets u_max, so a search that
+// ends a hair above the bound still returns usable gains.
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
