@@ -61,6 +61,34 @@ DeltaObservation observe_delta(const Problem& problem, int samples) {
   return obs;
 }
 
+namespace {
+
+// The super-twisting conditions on the gains the law has (not a Theorem 1 condition, so a
+// warning): φ1 ≈ μ1⌈σ⌋^{1/2} near σ = 0 and φ2's discontinuous term is (μ1²/2) sign σ, so the
+// effective super-twisting gains are λ1 μ1 and λ2 μ1²/2, and the classical conditions are
+// λ1 μ1 > 2√Δ and λ2 μ1²/2 > Δ. Theorem 1 states them for μ1 = 1 (λ1 > 2√Δ, λ2 > 2Δ); with
+// μ1 < 1 they can fail while Theorem 1's hold, and σ need not converge (found on a tune with μ
+// free: tuner/README.md; the tuner enforces them). Empty when they hold or Theorem 1's fail
+// (those are reported as conditions already).
+std::optional<std::string> mu_scaled_warning(const std::string& loop, const SuperTwistingGains& g, double Delta) {
+  const double bound1 = 2.0 * std::sqrt(Delta);
+  if (!(g.lambda1 > bound1) || !(g.lambda2 > 2.0 * Delta)) return std::nullopt;
+  const double k1 = g.lambda1 * g.mu1, k2 = g.lambda2 * g.mu1 * g.mu1 / 2.0;
+  std::vector<std::string> fails;
+  if (!(k1 > bound1)) fails.push_back(fmt::format("lambda1 mu1 = {:.6g} <= 2 sqrt(Delta) = {:.6g}", k1, bound1));
+  if (!(k2 > Delta)) fails.push_back(fmt::format("lambda2 mu1^2/2 = {:.6g} <= Delta = {:.6g}", k2, Delta));
+  if (fails.empty()) return std::nullopt;
+  std::string list = fails[0];
+  if (fails.size() > 1) list += " and " + fails[1];
+  return fmt::format(
+      "loop '{}': mu1 = {:.6g}: the super-twisting gains the law has fail the classical conditions "
+      "({}); Theorem 1 states them for mu1 = 1 and holds, but sigma need not converge: the Lemma 1 "
+      "test decides",
+      loop, g.mu1, list);
+}
+
+}  // namespace
+
 ConditionsCheck check_conditions(const Problem& problem) {
   ConditionsCheck check;
   check.problem = problem.name;
@@ -76,9 +104,11 @@ ConditionsCheck check_conditions(const Problem& problem) {
     const auto controller = make_controller(spec, loops[l].order);
     if (const auto* u = dynamic_cast<const UchosmaController*>(controller.get())) {
       lc.report = check_theorem1(u->gains(), Delta);
+      if (auto w = mu_scaled_warning(lc.loop, u->gains().sta, Delta)) check.warnings.push_back(*w);
     } else if (const SuperTwistingSplit* st = controller->super_twisting();
                st != nullptr && controller->augmented_dim() == 1) {
       lc.report = check_lemma1(st->gains, Delta);
+      if (auto w = mu_scaled_warning(lc.loop, st->gains, Delta)) check.warnings.push_back(*w);
     } else {
       lc.note = fmt::format(
           "kind '{}' has no analytic conditions in Theorem 1 or Lemma 1; only simulation "
