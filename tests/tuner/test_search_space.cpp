@@ -87,9 +87,10 @@ TEST(SearchSpace, ChiIsConvertedThroughTheNewK) {
 TEST(SearchSpace, ScalingTheNominalPartScalesKAndChiAndKeepsEta) {
   // k and chi free: both times s, so eta = chi / k is unchanged and u0 (linear in k at fixed eta)
   // is s u0; the other coordinates are untouched.
-  const Problem p = parse_problem(tiny_with_tuning("[tuning]\nfree = [\"k\", \"chi\", \"lambda\"]\n"
-                                                   "bounds = { k = [1.0, 10.0], chi = [0.1, 5.0], lambda = [0.5, 40.0] }\n"),
-                                  "chi_scale.toml");
+  const Problem p = parse_problem(
+      tiny_with_tuning("[tuning]\nfree = [\"k\", \"chi\", \"lambda\"]\n"
+                       "bounds = { k = [1.0, 10.0], chi = [0.1, 5.0], lambda = [0.5, 40.0] }\n"),
+      "chi_scale.toml");
   const SearchSpace s = SearchSpace::from_problem(p);
   const std::vector<double> theta{4.0, 5.0, 2.0, 1.0, 3.0, 7.0};  // k, chi, lambda
   const auto scaled = s.scale_nominal_part(theta, 0.5);

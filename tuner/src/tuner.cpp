@@ -495,9 +495,10 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   // u0 is linear in the k_i (SearchSpace::scale_nominal_part), so the nominal part is scaled
   // down by the first factor of kRestoreScales whose full-grid scan at the problem's step is
   // feasible; accept() keeps it.
+  const auto& tv_max = problem.tuning.max_total_variation;
   if (!interrupted && have_best && !best_feasible && problem.tuning.u_max > 0 &&
       result.best_full.peak_u > problem.tuning.u_max &&
-      (!problem.tuning.max_total_variation || result.best_full.max_total_variation <= *problem.tuning.max_total_variation)) {
+      (!tv_max || result.best_full.max_total_variation <= *tv_max)) {
     bool analytic_ok = true;
     for (double g : check_all.analytic_constraints(result.theta)) analytic_ok = analytic_ok && g <= tol;
     const std::vector<double> base = result.theta;

@@ -82,8 +82,8 @@ std::optional<std::string> mu_scaled_warning(const std::string& loop, const Supe
   if (fails.size() > 1) list += " and " + fails[1];
   return fmt::format(
       "loop '{}': mu1 = {:.6g}: the super-twisting gains the law has fail the classical conditions "
-      "({}); Theorem 1 states them for mu1 = 1 and holds, but sigma need not converge: the Lemma 1 "
-      "test decides",
+      "({}); Theorem 1 states them for mu1 = 1, and its own conditions hold, but sigma need not "
+      "converge: the Lemma 1 test decides",
       loop, g.mu1, list);
 }
 
