@@ -1,7 +1,7 @@
 // uchosma-verify's analytic part: the warning for super-twisting gains that meet Theorem 1's
 // conditions as printed (λ1 > 2√Δ, λ2 > 2Δ, the μ1 = 1 case) but not the classical conditions on
-// the gains the law has, λ1 μ1 > 2√Δ and λ2 μ1²/2 > Δ (conditions_check.cpp). Δ = 0.5 here, so
-// the bounds are 2√Δ = 1.41421, 2Δ = 1 and Δ = 0.5.
+// the gains the law has, λ1 μ1 > 2√Δ and λ2 μ1²/2 > Δ (conditions_check.cpp). On
+// problems/double_integrator.toml, Δ = 1: the bounds are 2√Δ = 2, 2Δ = 2 and Δ = 1.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -13,30 +13,11 @@
 namespace uchosma::verify {
 namespace {
 
-Problem with_sta(const std::string& lambda, const std::string& mu) {
-  return parse_problem(R"toml(
-name = "mu_scaled"
-[plant]
-kind = "chain"
-order = 2
-[disturbance]
-d = "0.5*sin(t)"
-Delta = 0.5
-[controller]
-kind = "uchosma"
-alpha = 0.5
-k = [5.0, 6.0]
-eta = [0.5, 0.5]
-lambda = )toml" + lambda + R"toml(
-mu = )toml" + mu + R"toml(
-delta0 = 0.5
-[scenario]
-ics = [[1.0, 0.0]]
-horizon = 2.0
-[simulation]
-step = 1e-3
-)toml",
-                       "mu_scaled.toml");
+Problem with_sta(std::vector<double> lambda, std::vector<double> mu) {
+  Problem p = load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/double_integrator.toml");  // Δ = 1
+  p.controllers.at(0).params["lambda"] = std::move(lambda);
+  p.controllers.at(0).params["mu"] = std::move(mu);
+  return p;
 }
 
 std::vector<std::string> mu_warnings(const ConditionsCheck& c) {
@@ -49,14 +30,14 @@ std::vector<std::string> mu_warnings(const ConditionsCheck& c) {
 using testing::HasSubstr;
 
 TEST(ConditionsCheck, WarnsWhenTheMuScaledSuperTwistingConditionsFail) {
-  // μ1 = 0.5: λ1 μ1 = 1 <= 1.41421 and λ2 μ1²/2 = 2.5 * 0.25 / 2 = 0.3125 <= 0.5.
-  const ConditionsCheck c = check_conditions(with_sta("[2.0, 2.5]", "[0.5, 1.0]"));
+  // μ1 = 0.5, λ = (3, 3): λ1 μ1 = 1.5 <= 2 and λ2 μ1²/2 = 3 * 0.25 / 2 = 0.375 <= 1.
+  const ConditionsCheck c = check_conditions(with_sta({3.0, 3.0}, {0.5, 1.0}));
   EXPECT_TRUE(c.all_hold()) << "Theorem 1 as printed holds: a warning, not a failed condition";
   const auto w = mu_warnings(c);
   ASSERT_EQ(w.size(), 1u);
   EXPECT_THAT(w[0], HasSubstr("loop 'x'"));
-  EXPECT_THAT(w[0], HasSubstr("lambda1 mu1 = 1 <= 2 sqrt(Delta) = 1.41421"));
-  EXPECT_THAT(w[0], HasSubstr("lambda2 mu1^2/2 = 0.3125 <= Delta = 0.5"));
+  EXPECT_THAT(w[0], HasSubstr("lambda1 mu1 = 1.5 <= 2 sqrt(Delta) = 2"));
+  EXPECT_THAT(w[0], HasSubstr("lambda2 mu1^2/2 = 0.375 <= Delta = 1"));
   // In the JSON of --conditions-only too.
   const nlohmann::json j = to_json(c);
   ASSERT_TRUE(j.contains("warnings"));
@@ -64,20 +45,20 @@ TEST(ConditionsCheck, WarnsWhenTheMuScaledSuperTwistingConditionsFail) {
 }
 
 TEST(ConditionsCheck, NamesOnlyTheMuScaledConditionThatFails) {
-  // μ1 = 0.9, λ = (2, 1.2): λ1 μ1 = 1.8 > 1.41421 holds; λ2 μ1²/2 = 1.2 * 0.81 / 2 = 0.486 <= 0.5.
-  const auto w = mu_warnings(check_conditions(with_sta("[2.0, 1.2]", "[0.9, 1.0]")));
+  // μ1 = 0.9, λ = (3, 2.4): λ1 μ1 = 2.7 > 2 holds; λ2 μ1²/2 = 2.4 * 0.81 / 2 = 0.972 <= 1.
+  const auto w = mu_warnings(check_conditions(with_sta({3.0, 2.4}, {0.9, 1.0})));
   ASSERT_EQ(w.size(), 1u);
-  EXPECT_THAT(w[0], HasSubstr("lambda2 mu1^2/2 = 0.486 <= Delta = 0.5"));
+  EXPECT_THAT(w[0], HasSubstr("lambda2 mu1^2/2 = 0.972 <= Delta = 1"));
   EXPECT_THAT(w[0], testing::Not(HasSubstr("lambda1 mu1 =")));
 }
 
 TEST(ConditionsCheck, NoMuWarningWhenTheyHoldOrTheoremOneAlreadyFails) {
   // μ1 = 1: the classical conditions are Theorem 1's (λ2/2 > Δ ⇔ λ2 > 2Δ).
-  EXPECT_TRUE(mu_warnings(check_conditions(with_sta("[2.0, 2.5]", "[1.0, 1.0]"))).empty());
+  EXPECT_TRUE(mu_warnings(check_conditions(with_sta({3.0, 3.0}, {1.0, 1.0}))).empty());
   // μ1 = 2 > 1 only raises the effective gains.
-  EXPECT_TRUE(mu_warnings(check_conditions(with_sta("[2.0, 1.2]", "[2.0, 1.0]"))).empty());
-  // λ1 = 1 < 1.41421: Theorem 1's sta_gain_1 fails and is reported as a condition; no warning.
-  const ConditionsCheck c = check_conditions(with_sta("[1.0, 2.5]", "[0.5, 1.0]"));
+  EXPECT_TRUE(mu_warnings(check_conditions(with_sta({3.0, 2.4}, {2.0, 1.0}))).empty());
+  // λ1 = 1.5 < 2: Theorem 1's sta_gain_1 fails and is reported as a condition; no warning.
+  const ConditionsCheck c = check_conditions(with_sta({1.5, 3.0}, {0.5, 1.0}));
   EXPECT_FALSE(c.all_hold());
   EXPECT_TRUE(mu_warnings(c).empty());
 }
