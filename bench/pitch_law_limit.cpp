@@ -122,6 +122,7 @@ int main(int argc, char** argv) {
   std::printf("%d samples (seed %u), Vmax %.5g: %zu feasible kept, best %.4f s\n", samples, seed,
               vmax, best.size(), best.empty() ? NAN : best.front().first);
 
+  double vmax_data = vmax;  // the objective's data pointer
   double overall = kInfeasible;
   std::vector<double> argbest;
   for (const auto& [start_value, start] : best) {
@@ -134,7 +135,7 @@ int main(int argc, char** argv) {
         [](unsigned, const double* x, double*, void* data) {
           return worst_settling(Law::from(x), *static_cast<double*>(data), kHorizon);
         },
-        const_cast<double*>(&vmax));
+        &vmax_data);
     std::vector<double> x = start;
     double value = start_value;
     try {

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma_verify/conditions_check.hpp"
