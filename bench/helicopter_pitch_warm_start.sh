@@ -36,6 +36,7 @@ PY
   [ "$rc" -eq 0 ] || exit "$rc"
   start="$dir/gains.json"
 done
+rc=0
 "$verify" "$problem" --gains "$start" --quiet --json "$out/verify.json" --out "$out/report" || rc=$?
 python3 - "$out/verify.json" <<'PY'
 import json, sys
@@ -45,3 +46,4 @@ t = "not settled" if w.get("settling_time") is None else f"{w['settling_time']:.
 print(f"uchosma-verify (grid + adversarial search): {v['verdict']}, worst-case settling time {t}, "
       f"peak |V_p| {w['peak_u']:.6g}")
 PY
+exit "$rc"  # the verifier's exit code (0 verified, 1 violated, 3 inconclusive)

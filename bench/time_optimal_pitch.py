@@ -20,7 +20,7 @@ def run(th0,om0,s,t1,Vmax):
     th,om,t=th0,om0,0.0
     while t<t1: th,om=step(th,om,s*Vmax,H); t+=H
     # second arc until omega changes sign (comes to rest)
-    s2=-s; om_sign=math.copysign(1,om) if om!=0 else -s2
+    s2=-s
     while True:
         th2,om2=step(th,om,s2*Vmax,H)
         if om2*om<=0 or t>5: return th2,t+H

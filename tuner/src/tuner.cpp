@@ -312,18 +312,21 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   // The acceptance scan of θ: the full grid at the problem's step; keeps the best gains (feasible
   // first, then by the full-grid value).
   SettlingObjective check_all(problem, space, full, check_sim, options.threads);
+  const auto& tv_max = problem.tuning.max_total_variation;
+  auto analytic_ok = [&](const std::vector<double>& theta) {  // Theorem 1's coupled conditions
+    for (double g : check_all.analytic_constraints(theta))
+      if (!(g <= tol)) return false;
+    return true;
+  };
   auto accept = [&](const std::vector<double>& theta) {
     Acceptance a;
     a.scan = scan(check_all, theta, full);
     scan_sims += a.scan.simulations;
     checked.push_back(theta);
     const double u_max = problem.tuning.u_max;
-    const auto& tv_max = problem.tuning.max_total_variation;
     a.peak_ok = u_max <= 0 || a.scan.peak_u <= u_max;
     const bool tv_ok = !tv_max || a.scan.max_total_variation <= *tv_max;
-    bool analytic_ok = true;
-    for (double g : check_all.analytic_constraints(theta)) analytic_ok = analytic_ok && g <= tol;
-    a.ok = analytic_ok && a.peak_ok && tv_ok;
+    a.ok = analytic_ok(theta) && a.peak_ok && tv_ok;
     double active_value = 0.0;
     for (const auto& c : pending)
       if (c.theta == theta) active_value = c.active_value;
@@ -495,20 +498,14 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   // u0 is linear in the k_i (SearchSpace::scale_nominal_part), so the nominal part is scaled
   // down by the first factor of kRestoreScales whose full-grid scan at the problem's step is
   // feasible; accept() keeps it.
-  const auto& tv_max = problem.tuning.max_total_variation;
   if (!interrupted && have_best && !best_feasible && problem.tuning.u_max > 0 &&
       result.best_full.peak_u > problem.tuning.u_max &&
-      (!tv_max || result.best_full.max_total_variation <= *tv_max)) {
-    bool analytic_ok = true;
-    for (double g : check_all.analytic_constraints(result.theta)) analytic_ok = analytic_ok && g <= tol;
+      (!tv_max || result.best_full.max_total_variation <= *tv_max) && analytic_ok(result.theta)) {
     const std::vector<double> base = result.theta;
     for (double factor : kRestoreScales) {
-      if (!analytic_ok) break;
       const auto theta = space.scale_nominal_part(base, factor);
-      if (!theta) break;
-      bool scaled_ok = true;
-      for (double g : check_all.analytic_constraints(*theta)) scaled_ok = scaled_ok && g <= tol;
-      if (!scaled_ok) break;  // smaller factors only lower the Hurwitz coefficients further
+      // Smaller factors only lower the Hurwitz coefficients further.
+      if (!theta || !analytic_ok(*theta)) break;
       result.stages.push_back(fmt::format("u_max restoration: nominal gains k x {:g}", factor));
       if (accept(*theta).ok) break;
     }
