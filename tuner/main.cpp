@@ -113,6 +113,13 @@ int run(const Options& opt) {
         problem.name, reduced_initial_conditions(problem).size(), full_initial_conditions(problem).size(),
         to.tune_step > 0 ? to.tune_step : automatic_tune_step(problem), problem.simulation.step);
   }
+  // A law Theorem 1 does not cover can be tuned (the search is the same), but never ends
+  // "verified": say so before the search, not only after it.
+  if (const verify::ConditionsCheck start = verify::check_conditions(problem);
+      start.verdict() == verify::ConditionsVerdict::not_covered) {
+    std::cerr << "uchosma-tune: warning: Theorem 1 does not cover " << start.uncovered()
+              << "; the tuned gains cannot be verified under it (exit 1 at best)\n";
+  }
   const TuneResult r = uchosma::tune::tune(problem, to);
   if (progress) std::fputs("\n", stderr);
 
@@ -158,9 +165,11 @@ int run(const Options& opt) {
   Problem tuned = problem;
   tuned.controllers = r.specs;
   const verify::ConditionsCheck cc = verify::check_conditions(tuned);
-  bool ok = cc.all_hold();
+  bool ok = cc.verdict() == verify::ConditionsVerdict::holds;
   std::vector<std::string> reasons;
-  if (!ok) reasons.push_back("a Theorem 1 condition fails");
+  if (cc.verdict() == verify::ConditionsVerdict::fails) reasons.push_back("a Theorem 1 condition fails: " + cc.failing());
+  if (cc.verdict() == verify::ConditionsVerdict::not_covered)
+    reasons.push_back("Theorem 1 does not cover " + cc.uncovered() + ": the gains are not verified under it");
   if (opt.verify == "full") {
     verify::VerifyOptions vo;
     vo.threads = opt.threads;
@@ -227,7 +236,8 @@ int main(int argc, char** argv) {
       "Outputs in --out DIR: gains.json (the `controller` object read by uchosma-verify --gains and\n"
       "uchosma-sim --gains), history.csv, checkpoint.json, summary.json and report/ (the verifier's\n"
       "report on the tuned gains). Every file is written atomically.\n\n"
-      "Exit codes: 0 tuned and verified; 1 tuned but verification fails (stderr says why);\n"
+      "Exit codes: 0 tuned and verified; 1 tuned but verification fails (stderr says why; always\n"
+      "for a law Theorem 1 does not cover, e.g. a printed variant or phi2 = \"as_printed\");\n"
       "2 bad input (problem file, [tuning] section, option, checkpoint); 3 no feasible gains found;\n"
       "130 interrupted by SIGINT/SIGTERM (best gains and checkpoint written; --resume continues)."};
   app.add_option("PROBLEM", opt.problem, "problem file (TOML, see problems/README.md)")->required();

@@ -112,15 +112,17 @@ int run(const Options& opt) {
   if (!opt.json.empty()) write_file_atomically(opt.json, to_json(check).dump(2) + "\n");
   if (!opt.quiet) std::cout << format_table(check) << std::flush;
   for (const auto& w : check.warnings) std::cerr << "uchosma-verify: warning: " << w << "\n";
-  if (check.all_hold()) return kExitVerified;
-  std::string failed;
-  for (const auto& loop : check.loops) {
-    if (!loop.report) continue;
-    for (const auto& c : loop.report->conditions) {
-      if (!c.holds) failed += fmt::format("{}{} (loop {})", failed.empty() ? "" : ", ", c.id, loop.loop);
-    }
+  switch (check.verdict()) {
+    case ConditionsVerdict::holds:
+      return kExitVerified;
+    case ConditionsVerdict::not_covered:
+      std::cerr << "uchosma-verify: not covered: no analytic result covers " << check.uncovered()
+                << "; its conditions are shown for reference only\n";
+      return kExitInconclusive;
+    case ConditionsVerdict::fails:
+      break;
   }
-  std::cerr << "uchosma-verify: conditions fail: " << failed << "\n";
+  std::cerr << "uchosma-verify: conditions fail: " << check.failing() << "\n";
   return kExitViolated;
 }
 
@@ -135,7 +137,9 @@ int main(int argc, char** argv) {
       "scenario (grid + adversarial refinement), and how settling time grows with |x0|.\n\n"
       "Exit codes: 0 verified (every condition holds, no bound violated in the tests),\n"
       "1 violated (stderr says which), 2 bad input (message on stderr, nothing written),\n"
-      "3 inconclusive (e.g. a case does not settle within the horizon, or interrupted)."};
+      "3 inconclusive (a case does not settle within the horizon, the run was interrupted, or\n"
+      "no analytic result covers a loop's law: a printed variant, phi2 = \"as_printed\", a kind\n"
+      "without conditions; its conditions are then shown for reference only)."};
   app.add_option("PROBLEM", opt.problem, "problem file (TOML, see problems/README.md)")
       ->required();
   app.add_option("--gains", opt.gains,

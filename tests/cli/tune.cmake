@@ -30,9 +30,18 @@ file(WRITE ${_tw}/infeasible.toml
 add_test(NAME cli.tune.infeasible
          COMMAND ${CMAKE_COMMAND} -DCODE=3 -DMATCH=sta_gain_2
                  "-DCMD=${_t}|${_tw}/infeasible.toml|--out|${_tw}/infeasible|--quiet" -P ${_x})
+# The tiny problem under the printed Sec. 4.1 law: tuned, but Theorem 1 does not cover it, so
+# never "verified" (exit 1), with a warning before the search and the reason after it.
+file(READ ${UCHOSMA_TESTS_DIR}/tuner/tiny.toml _tiny_text)
+string(REPLACE "kind = \"uchosma\"" "kind = \"uchosma\"\nvariant = \"printed_4_1\"" _tiny_text "${_tiny_text}")
+file(WRITE ${_tw}/tiny_printed.toml "${_tiny_text}")
+add_test(NAME cli.tune.not_covered
+         COMMAND ${CMAKE_COMMAND} -DCODE=1 "-DMATCH=verification: Theorem 1 does not cover loop x (variant"
+                 "-DCMD=${_t}|${_tw}/tiny_printed.toml|--budget|20|--threads|1|--seed|3|--out|${_tw}/not_covered|--verify|conditions|--quiet"
+                 -P ${_x})
 # --start: a run from an earlier run's gains.json starts where that one ended; --resume checks it.
 add_test(NAME cli.tune.start
          COMMAND python3 ${UCHOSMA_CLI_TEST_DIR}/tune_start.py ${_t} ${UCHOSMA_TESTS_DIR}/tuner/tiny.toml
                  ${_tw}/start)
 set_tests_properties(cli.tune.tiny cli.tune.start cli.tune.bad_tuning cli.tune.missing_file cli.tune.bad_option
-                     cli.tune.infeasible PROPERTIES LABELS cli TIMEOUT 300)
+                     cli.tune.infeasible cli.tune.not_covered PROPERTIES LABELS cli TIMEOUT 300)

@@ -40,6 +40,14 @@ file(WRITE ${_w}/good_gains.json
   "{\"kind\": \"uchosma\", \"variant\": \"theorem\", \"n\": 2, \"alpha\": [0.3333333333333333, 0.5], \"k\": [5, 6], \"eta\": [1, 1], \"lambda\": [6, 17], \"mu\": [2, 4], \"delta0\": 0.5}")
 add_test(NAME cli.verify.good_gains
          COMMAND ${_expect} 0 -- ${_v} ${_p}/robot_arm.toml --gains ${_w}/good_gains.json --conditions-only --quiet)
+# The same gains under the printed Sec. 4.1 law: Theorem 1 does not cover it, so the conditions
+# (which hold) are shown for reference and the verdict is 3, not 0.
+file(WRITE ${_w}/printed_gains.json
+  "{\"kind\": \"uchosma\", \"variant\": \"printed_4_1\", \"n\": 2, \"alpha\": [0.3333333333333333, 0.5], \"k\": [5, 6], \"eta\": [1, 1], \"lambda\": [6, 17], \"mu\": [2, 4], \"delta0\": 0.5}")
+add_test(NAME cli.verify.not_covered
+         COMMAND ${_expect} 3 --present ${_w}/printed.json --stderr "not covered: no analytic result covers loop x (variant"
+                 -- ${_v} ${_p}/robot_arm.toml --gains ${_w}/printed_gains.json --conditions-only --quiet
+                 --json ${_w}/printed.json)
 add_test(NAME cli.verify.help COMMAND ${_expect} 0 -- ${_v} --help)
 
 # Comparison runs (issue 6) on a tiny problem (compare_tiny.toml: 2 x 2 grid, 8 s, a few seconds a

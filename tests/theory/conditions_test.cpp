@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -171,6 +172,58 @@ TEST(TheoryConditions, Lemma1) {
   EXPECT_NEAR(r.tmax_lemma1, 0.6 * std::pow(10.0 / 6.0, 4) + (2.0 / 6.0) * std::pow(0.6, 0.75), 1e-12);
   EXPECT_TRUE(r.all_hold());
   EXPECT_FALSE(r.notes.empty());
+}
+
+// Theorem 1 is proved for eq. (9) with φ2 = φ1′φ1 only: every other law gets the same
+// conditions (for reference) and a reason why they decide nothing.
+TEST(TheoryConditions, TheoremOneCoversOnlyEquationNineWithTheCorrectedPhi2) {
+  UchosmaGains g = robot_arm();
+  ASSERT_EQ(g.nominal.variant, UchosmaVariant::theorem);
+  EXPECT_FALSE(theorem1_not_covered(g).has_value());
+  EXPECT_TRUE(check_theorem1(g, 8.0).applies());
+
+  for (UchosmaVariant v : {UchosmaVariant::printed_4_1, UchosmaVariant::printed_4_2, UchosmaVariant::printed_4_4}) {
+    UchosmaGains p = robot_arm();
+    p.nominal.variant = v;
+    p.nominal.finalize();
+    const std::string name(to_string(v));
+    const std::optional<std::string> why = theorem1_not_covered(p);
+    ASSERT_TRUE(why.has_value()) << name;
+    EXPECT_TRUE(contains(*why, "variant \"" + name + "\"")) << *why;
+    EXPECT_TRUE(contains(*why, "eq. (9)")) << *why;
+    const TheoremReport r = check_theorem1(p, 8.0);
+    EXPECT_FALSE(r.applies()) << name;
+    EXPECT_EQ(r.not_covered, why);
+    // The conditions are still computed, the same numbers as for the theorem variant.
+    const TheoremReport ref = check_theorem1(robot_arm(), 8.0);
+    ASSERT_EQ(r.conditions.size(), ref.conditions.size());
+    for (std::size_t i = 0; i < r.conditions.size(); ++i) EXPECT_EQ(r.conditions[i].value, ref.conditions[i].value);
+  }
+
+  UchosmaGains printed_phi2 = robot_arm();
+  printed_phi2.sta.phi2 = Phi2Form::as_printed;
+  const std::optional<std::string> why = theorem1_not_covered(printed_phi2);
+  ASSERT_TRUE(why.has_value());
+  EXPECT_TRUE(contains(*why, "as_printed")) << *why;
+  EXPECT_FALSE(contains(*why, "variant")) << *why;
+  // Both reasons when both differ.
+  printed_phi2.nominal.variant = UchosmaVariant::printed_4_1;
+  const std::optional<std::string> both = theorem1_not_covered(printed_phi2);
+  ASSERT_TRUE(both.has_value());
+  EXPECT_TRUE(contains(*both, "printed_4_1") && contains(*both, "as_printed")) << *both;
+}
+
+TEST(TheoryConditions, LemmaOneCoversOnlyTheCorrectedPhi2) {
+  SuperTwistingGains g;
+  g.lambda1 = 6.0;
+  g.lambda2 = 10.0;
+  EXPECT_TRUE(check_lemma1(g, 4.0).applies());
+  g.phi2 = Phi2Form::as_printed;
+  const TheoremReport r = check_lemma1(g, 4.0);
+  EXPECT_FALSE(r.applies());
+  ASSERT_TRUE(r.not_covered.has_value());
+  EXPECT_TRUE(contains(*r.not_covered, "φ1′φ1")) << *r.not_covered;
+  EXPECT_TRUE(r.all_hold()) << "the conditions themselves hold; they just decide nothing";
 }
 
 TEST(TheoryConditions, InvalidInputsThrow) {

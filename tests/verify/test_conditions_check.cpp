@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "uchosma/controllers/registry.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma_verify/conditions_check.hpp"
 
@@ -63,6 +64,59 @@ TEST(ConditionsCheck, NoMuWarningWhenTheyHoldOrTheoremOneAlreadyFails) {
   const ConditionsCheck c = check_conditions(with_sta({1.5, 3.0}, {0.5, 1.0}));
   EXPECT_FALSE(c.all_hold());
   EXPECT_TRUE(mu_warnings(c).empty());
+}
+
+// The verdict: a law no result covers is `not_covered` whatever its reference conditions say;
+// only a covered loop's failing condition makes it `fails`.
+TEST(ConditionsCheck, VerdictOfALawTheoremOneDoesNotCover) {
+  Problem covered = with_sta({3.0, 3.0}, {1.0, 1.0});
+  EXPECT_EQ(check_conditions(covered).verdict(), ConditionsVerdict::holds);
+
+  Problem printed = covered;
+  printed.controllers.at(0).variant = "printed_4_1";
+  const ConditionsCheck c = check_conditions(printed);
+  EXPECT_TRUE(c.all_hold()) << "the conditions shown hold";
+  EXPECT_EQ(c.verdict(), ConditionsVerdict::not_covered);
+  ASSERT_EQ(c.loops.size(), 1u);
+  EXPECT_FALSE(c.loops[0].applies());
+  EXPECT_THAT(c.uncovered(), HasSubstr("loop x (variant \"printed_4_1\""));
+  const nlohmann::json j = to_json(c);
+  EXPECT_EQ(j["verdict"], "not_covered");
+  EXPECT_EQ(j["applies"], false);
+  EXPECT_EQ(j["holds"], true);
+  EXPECT_EQ(j["loops"][0]["applies"], false);
+  EXPECT_THAT(j["loops"][0]["not_covered"].get<std::string>(), HasSubstr("printed_4_1"));
+  const std::string table = format_table(c);
+  EXPECT_THAT(table, HasSubstr("NOT COVERED: variant \"printed_4_1\""));
+  EXPECT_THAT(table, HasSubstr("verdict: NOT COVERED"));
+  EXPECT_THAT(table, testing::Not(HasSubstr("every analytic condition holds")));
+
+  // Failing reference conditions of an uncovered law are not a violation of the theorem.
+  Problem printed_failing = with_sta({1.5, 3.0}, {1.0, 1.0});  // λ1 = 1.5 < 2√Δ = 2
+  printed_failing.controllers.at(0).variant = "printed_4_2";
+  const ConditionsCheck f = check_conditions(printed_failing);
+  EXPECT_FALSE(f.all_hold());
+  EXPECT_EQ(f.verdict(), ConditionsVerdict::not_covered);
+  EXPECT_EQ(f.failing(), "");
+  // The same gains under eq. (9): a real failure, named.
+  const ConditionsCheck t = check_conditions(with_sta({1.5, 3.0}, {1.0, 1.0}));
+  EXPECT_EQ(t.verdict(), ConditionsVerdict::fails);
+  EXPECT_EQ(t.failing(), "sta_gain_1 (loop x)");
+  EXPECT_EQ(to_json(t)["verdict"], "fails");
+
+  // The printed φ2 is another law too.
+  Problem phi2 = covered;
+  phi2.controllers.at(0).phi2 = "as_printed";
+  EXPECT_EQ(check_conditions(phi2).verdict(), ConditionsVerdict::not_covered);
+}
+
+TEST(ConditionsCheck, AKindWithoutConditionsIsNotCovered) {
+  Problem p = with_sta({3.0, 3.0}, {1.0, 1.0});
+  p.controllers.at(0) = find_controller_kind("linear")->example(2);
+  const ConditionsCheck c = check_conditions(p);
+  ASSERT_FALSE(c.loops.at(0).report.has_value());
+  EXPECT_EQ(c.verdict(), ConditionsVerdict::not_covered);
+  EXPECT_THAT(c.uncovered(), HasSubstr("kind 'linear' has no analytic conditions"));
 }
 
 }  // namespace

@@ -151,6 +151,30 @@ TEST(Verifier, VerdictsAndExitCodes) {
   EXPECT_NE(s.worst_case.worst.result.status, SimStatus::settled);
 }
 
+// The same settling runs under a law Theorem 1 does not cover: at best inconclusive, never
+// verified; with eq. (9)'s law and the same options the verdict is `verified` (so the test is
+// discriminating: only the coverage differs).
+TEST(Verifier, ALawTheoremOneDoesNotCoverIsNeverVerified) {
+  VerifyOptions o = quick();
+  o.lemma1 = false;
+  o.uniformity = false;
+  o.adversarial_starts = 0;
+  const VerificationResult theorem = verify_problem(double_integrator(), o);
+  ASSERT_EQ(theorem.worst_case.worst.result.status, SimStatus::settled);
+  EXPECT_EQ(theorem.verdict, "verified");
+
+  Problem printed = double_integrator();
+  printed.controllers.at(0).variant = "printed_4_1";
+  const VerificationResult r = verify_problem(printed, o);
+  ASSERT_EQ(r.worst_case.worst.result.status, SimStatus::settled) << "the printed law settles here too";
+  EXPECT_EQ(r.verdict, "inconclusive");
+  EXPECT_EQ(r.exit_code(), 3);
+  bool named = false;
+  for (const auto& reason : r.reasons) named = named || reason.find("no analytic result covers loop x") != std::string::npos;
+  EXPECT_TRUE(named) << to_json(r)["reasons"].dump();
+  EXPECT_EQ(to_json(r)["verdict"], "inconclusive");
+}
+
 TEST(Verifier, SameJsonForAnyThreadCount) {
   VerifyOptions o1 = quick(), o2 = quick();
   o1.threads = 1;

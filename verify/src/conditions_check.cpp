@@ -12,10 +12,50 @@
 
 namespace uchosma::verify {
 
+std::string_view to_string(ConditionsVerdict v) {
+  switch (v) {
+    case ConditionsVerdict::holds: return "holds";
+    case ConditionsVerdict::fails: return "fails";
+    case ConditionsVerdict::not_covered: return "not_covered";
+  }
+  return "?";
+}
+
+std::string LoopConditions::not_covered() const {
+  if (!report) return note;
+  return report->not_covered.value_or("");
+}
+
 bool ConditionsCheck::all_hold() const {
   return std::all_of(loops.begin(), loops.end(), [](const LoopConditions& l) {
     return !l.report || l.report->all_hold();
   });
+}
+
+ConditionsVerdict ConditionsCheck::verdict() const {
+  bool covered = true;
+  for (const auto& l : loops) {
+    if (!l.applies()) covered = false;
+    else if (!l.report->all_hold()) return ConditionsVerdict::fails;
+  }
+  return covered ? ConditionsVerdict::holds : ConditionsVerdict::not_covered;
+}
+
+std::string ConditionsCheck::failing() const {
+  std::string out;
+  for (const auto& l : loops) {
+    if (!l.applies()) continue;
+    for (const auto& c : l.report->conditions)
+      if (!c.holds) out += fmt::format("{}{} (loop {})", out.empty() ? "" : ", ", c.id, l.loop);
+  }
+  return out;
+}
+
+std::string ConditionsCheck::uncovered() const {
+  std::string out;
+  for (const auto& l : loops)
+    if (!l.applies()) out += fmt::format("{}loop {} ({})", out.empty() ? "" : "; ", l.loop, l.not_covered());
+  return out;
 }
 
 DeltaObservation observe_delta(const Problem& problem, int samples) {
@@ -154,6 +194,8 @@ nlohmann::json loop_json(const LoopConditions& l) {
     j["notes"] = nlohmann::json::array({l.note});
     j["holds"] = true;
   }
+  j["applies"] = l.applies();
+  j["not_covered"] = l.applies() ? nlohmann::json(nullptr) : nlohmann::json(l.not_covered());
   return j;
 }
 
@@ -174,6 +216,9 @@ nlohmann::json to_json(const ConditionsCheck& check) {
   j["loops"] = loops;
   j["warnings"] = check.warnings;
   j["holds"] = check.all_hold();
+  j["applies"] = std::all_of(check.loops.begin(), check.loops.end(),
+                             [](const LoopConditions& l) { return l.applies(); });
+  j["verdict"] = std::string(to_string(check.verdict()));
   return j;
 }
 
@@ -186,6 +231,9 @@ std::string format_table(const ConditionsCheck& check) {
       out << "  " << l.note << "\n";
       continue;
     }
+    if (!l.applies())
+      out << "  NOT COVERED: " << l.not_covered()
+          << ".\n  The conditions below are shown for reference only: they certify nothing for this law.\n";
     out << fmt::format("  {:<16} {:<6} {:>12} {:>12} {:>12}\n", "condition", "holds", "value",
                        "bound", "margin");
     for (const auto& c : l.report->conditions) {
@@ -209,8 +257,18 @@ std::string format_table(const ConditionsCheck& check) {
       "\nDelta: declared {:.6g}, observed on the reference trajectory {:.6g} ({} samples)\n",
       check.delta.declared, check.delta.observed, check.delta.samples);
   for (const auto& w : check.warnings) out << "warning: " << w << "\n";
-  out << (check.all_hold() ? "verdict: every analytic condition holds\n"
-                           : "verdict: at least one condition FAILS\n");
+  switch (check.verdict()) {
+    case ConditionsVerdict::holds: out << "verdict: every analytic condition holds\n"; break;
+    case ConditionsVerdict::fails: out << "verdict: at least one condition FAILS\n"; break;
+    case ConditionsVerdict::not_covered: {
+      std::string names;
+      for (const auto& l : check.loops)
+        if (!l.applies()) names += (names.empty() ? "" : ", ") + l.loop;
+      out << "verdict: NOT COVERED: no analytic result (Theorem 1, Lemma 1) covers the law of loop "
+          << names << " (see above); nothing is certified analytically\n";
+      break;
+    }
+  }
   return out.str();
 }
 

@@ -84,9 +84,14 @@ void conditions_section(Document& doc, const ConditionsCheck& c) {
   for (const auto& l : c.loops) {
     doc.heading(3, fmt::format("Loop {} — controller {} (order {})", l.loop, l.kind, l.order));
     if (!l.report) {
-      doc.paragraph(l.note, "note");
+      doc.paragraph(l.note, "warn");
       continue;
     }
+    if (!l.applies())
+      doc.paragraph(fmt::format("Not covered: {}. The conditions below are shown for reference only: they "
+                                "certify nothing for this law.",
+                                l.not_covered()),
+                    "warn");
     Table t;
     t.header = {"condition", "holds", "value", "bound", "margin", "explanation"};
     for (const auto& cond : l.report->conditions)

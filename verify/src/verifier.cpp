@@ -429,8 +429,10 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
   // does not settle (or diverges) makes an otherwise clean run "inconclusive". The uniformity
   // finding is reported beside the verdict, not in it (DESIGN.md §3.4: the theorem variant is
   // finite-time but not fixed-time, so "grows" is the expected, documented behaviour).
+  // The conditions of a law no result covers are shown for reference and decide nothing; such
+  // a law is at best "inconclusive" (README.md, "What Theorem 1 covers").
   for (const auto& lc : res.conditions.loops) {
-    if (!lc.report) continue;
+    if (!lc.applies()) continue;
     for (const auto& c : lc.report->conditions) {
       if (!c.holds) res.reasons.push_back(fmt::format("condition {} fails on loop {}: {}", c.id, lc.loop, c.text));
     }
@@ -454,8 +456,14 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
                                       to_string(wc.worst.result.status),
                                       nlohmann::json(wc.worst.ic).dump()));
   }
+  const bool uncovered = res.conditions.verdict() == ConditionsVerdict::not_covered;
+  if (uncovered) {
+    res.reasons.push_back("no analytic result covers " + res.conditions.uncovered() +
+                          ": the simulations stand alone, nothing is certified");
+  }
   if (res.interrupted) res.reasons.push_back("interrupted before every stage ran");
-  res.verdict = violated ? "violated" : (unsettled || res.interrupted ? "inconclusive" : "verified");
+  res.verdict = violated ? "violated"
+                         : (unsettled || res.interrupted || uncovered ? "inconclusive" : "verified");
   res.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report_progress(o, "done", 1.0);
   return res;
@@ -526,13 +534,15 @@ std::string format_summary(const VerificationResult& r) {
   std::string out = fmt::format("Problem {}\n", r.conditions.problem);
   int failed = 0, total = 0;
   for (const auto& lc : r.conditions.loops) {
-    if (!lc.report) continue;
+    if (!lc.applies()) continue;
     for (const auto& c : lc.report->conditions) {
       ++total;
       if (!c.holds) ++failed;
     }
   }
   out += fmt::format("  conditions: {} of {} hold\n", total - failed, total);
+  if (r.conditions.verdict() == ConditionsVerdict::not_covered)
+    out += fmt::format("  not covered: {} (conditions shown for reference only)\n", r.conditions.uncovered());
   for (std::size_t i = 0; i < r.lemma1.size(); ++i) {
     const Lemma1Result& l = r.lemma1[i];
     out += fmt::format("  Lemma 1 ({}): {} — {} {:.4g} s vs T_max {:.4g} s (from ({:.3g}, {:.3g}), "

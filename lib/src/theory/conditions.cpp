@@ -104,6 +104,33 @@ std::vector<Condition> super_twisting_conditions(const SuperTwistingGains& g, do
   return out;
 }
 
+std::optional<std::string> lemma1_not_covered(const SuperTwistingGains& g) {
+  if (g.phi2 == Phi2Form::corrected) return std::nullopt;
+  return "φ2 = \"as_printed\" (eq. 12 as printed, with 2μ1μ2|z|) is not φ1′φ1, the form the "
+         "proofs of Lemma 1 and Theorem 1 need";
+}
+
+std::optional<std::string> theorem1_not_covered(const UchosmaGains& g) {
+  std::string why;
+  switch (g.nominal.variant) {
+    case UchosmaVariant::theorem:
+      break;
+    case UchosmaVariant::printed_4_1:
+    case UchosmaVariant::printed_4_4:
+      why = "variant \"" + std::string(to_string(g.nominal.variant)) +
+            "\" (s_i = x_i + η_i ⌈x_i⌋^α_i, as printed) is not eq. (9)'s law "
+            "(s_i = x_i + η_i ⌈x_i⌋^(1/α_i)), the one Theorem 1 is proved for";
+      break;
+    case UchosmaVariant::printed_4_2:
+      why = "variant \"printed_4_2\" (outer exponents 1/α_i for i ≥ 2, as printed in Sec. 4.2) is "
+            "not eq. (9)'s law (outer exponents α_i), the one Theorem 1 is proved for";
+      break;
+  }
+  if (auto st = lemma1_not_covered(g.sta)) why += (why.empty() ? "" : "; ") + *st;
+  if (why.empty()) return std::nullopt;
+  return why;
+}
+
 TheoremReport check_theorem1(const UchosmaGains& g, double Delta) {
   validate_delta(Delta, "check_theorem1");
   const NominalGains& nom = g.nominal;
@@ -245,6 +272,7 @@ TheoremReport check_theorem1(const UchosmaGains& g, double Delta) {
   rep.notes.push_back("Lemma 1's T_max = " + num(rep.tmax_lemma1) +
                       " is the paper's claim (it ignores μ1, μ2); it is tested by simulation, not "
                       "assumed.");
+  rep.not_covered = theorem1_not_covered(g);
   return rep;
 }
 
@@ -258,6 +286,7 @@ TheoremReport check_lemma1(const SuperTwistingGains& g, double Delta) {
   rep.notes.push_back("Lemma 1's T_max = " + num(rep.tmax_lemma1) +
                       " is the paper's claim (it ignores μ1, μ2 and does not scale like a time); it "
                       "is tested by simulation, not assumed.");
+  rep.not_covered = lemma1_not_covered(g);
   return rep;
 }
 

@@ -4,6 +4,7 @@
 // sampled estimate of the lumped-disturbance rate beside the declared Δ.
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -24,6 +25,14 @@ struct DeltaObservation {
   bool too_small() const { return declared < observed * (1.0 - 1e-6); }
 };
 
+/// What the analytic conditions say, all loops together (README.md, "What Theorem 1 covers"):
+///   holds        every loop's law is covered by Theorem 1 or Lemma 1 and every condition holds;
+///   fails        a condition of a covered loop fails;
+///   not_covered  none fails, but some loop's law is not covered (a printed variant, the printed
+///                φ2, a kind without analytic conditions): nothing is certified for it.
+enum class ConditionsVerdict { holds, fails, not_covered };
+std::string_view to_string(ConditionsVerdict v);
+
 /// Conditions of one loop.
 struct LoopConditions {
   std::string loop;                 ///< loop name ("x", "pitch", "yaw")
@@ -32,6 +41,10 @@ struct LoopConditions {
   nlohmann::json controller;        ///< the `controller` object (gains-file shape)
   std::optional<TheoremReport> report;  ///< empty for laws without analytic conditions
   std::string note;                 ///< why there are no conditions, when report is empty
+  /// A covering result exists (report present, and it applies to this law).
+  bool applies() const { return report && report->applies(); }
+  /// Why no result covers this loop's law (empty when one does).
+  std::string not_covered() const;
 };
 
 struct ConditionsCheck {
@@ -39,8 +52,14 @@ struct ConditionsCheck {
   std::vector<LoopConditions> loops;
   DeltaObservation delta;
   std::vector<std::string> warnings;
-  /// Every analytic condition of every loop holds (vacuously true for a loop without any).
+  /// Every analytic condition shown holds, covered or not (vacuously true for a loop without
+  /// any). What they are worth is `verdict()`.
   bool all_hold() const;
+  ConditionsVerdict verdict() const;
+  /// "condition id (loop name)" of every failing condition of a covered loop, comma-separated.
+  std::string failing() const;
+  /// "loop: why" of every loop whose law no result covers, semicolon-separated.
+  std::string uncovered() const;
 };
 
 /// Checks a loaded problem. Throws ControllerSpecError if a controller spec is invalid.

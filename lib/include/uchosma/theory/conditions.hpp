@@ -11,6 +11,12 @@
 //   hurwitz          s^n + a_n s^{n−1} + … + a_1 Hurwitz, a_i = k_i Δ0^{α_i−1} + χ_i
 // The theorem further needs α ∈ (1 − ε, 1) for an unknown ε: not checkable analytically; it is
 // reported as a note and left to simulation.
+//
+// Theorem 1 is proved for one law: eq. (9)'s exponents (variant `theorem`: p_i = α_i,
+// q_i = 1/α_i) with φ2 = φ1′φ1 (the corrected form). The printed variants and the printed φ2 are
+// other laws: their reports carry the same conditions for reference, with `not_covered` saying
+// why they decide nothing (README.md, "What Theorem 1 covers"). Lemma 1 likewise covers the
+// uniform super-twisting algorithm with the corrected φ2 only.
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,7 +46,11 @@ struct TheoremReport {
   HurwitzReport hurwitz;
   double tmax_lemma1 = 0.0;
   std::vector<std::string> notes;    ///< e.g. the α-near-1 requirement
+  /// Why the result does not cover the law these gains define (empty when it does); the
+  /// conditions are then shown for reference only.
+  std::optional<std::string> not_covered;
   bool all_hold() const;
+  bool applies() const { return !not_covered.has_value(); }
 };
 
 /// Lemma 1's claimed bound T_max = (6/λ2)(λ2/λ1)^4 + (2/λ1)(λ1/λ2)^{3/4} (eq. 6), as printed.
@@ -50,7 +60,14 @@ double lemma1_tmax(double lambda1, double lambda2);
 /// The super-twisting conditions (sta_gain_1, sta_gain_2) for gains g and disturbance bound Δ.
 std::vector<Condition> super_twisting_conditions(const SuperTwistingGains& g, double Delta);
 
-/// Every Theorem 1 condition for UCHOSMA gains and the declared Δ.
+/// Why Theorem 1 does not cover the law of these gains (a printed variant, the printed φ2), or
+/// nothing when it does.
+std::optional<std::string> theorem1_not_covered(const UchosmaGains& g);
+
+/// Why Lemma 1 does not cover the super-twisting law of these gains (the printed φ2), or nothing.
+std::optional<std::string> lemma1_not_covered(const SuperTwistingGains& g);
+
+/// Every Theorem 1 condition for UCHOSMA gains and the declared Δ (and `not_covered`).
 TheoremReport check_theorem1(const UchosmaGains& g, double Delta);
 
 /// Lemma 1 conditions only (uniform/standard STA on a first-order plant).
