@@ -69,6 +69,7 @@ nlohmann::json to_json(const SimResult& r) {
   nlohmann::json j;
   j["status"] = std::string(to_string(r.status));
   j["settling_time"] = r.settling_time ? nlohmann::json(*r.settling_time) : nlohmann::json(nullptr);
+  j["entered_at"] = r.entered_at ? nlohmann::json(*r.entered_at) : nlohmann::json(nullptr);
   j["peak_u"] = r.peak_u;
   j["total_variation"] = r.total_variation;
   j["integral_u2"] = r.integral_u2;
@@ -225,6 +226,10 @@ int run(const Options& opt) {
                                "simulation.max_steps = {}",
                                so.horizon, so.settings.step, std::ceil(so.horizon / so.settings.step),
                                so.settings.max_steps));
+  if (opt.horizon > 0.0 && so.dwell >= so.horizon)
+    throw BadInput(fmt::format("--horizon: {:g} s must exceed scenario.dwell = {:g} s (a run must stay in the "
+                               "ball that long before the horizon to count as settled)",
+                               so.horizon, so.dwell));
   const bool need_traj = !opt.csv.empty() || !opt.plot.empty();
   so.record_trajectory = need_traj;
   so.output_rate = opt.rate;
@@ -273,10 +278,13 @@ int run(const Options& opt) {
       std::string ic;
       for (double v : ics[i]) ic += (ic.empty() ? "" : ",") + num(v);
       std::cout << fmt::format("ic [{}]: {}  settling_time {}  peak_u {:.6g}  total_variation {:.6g}  "
-                               "integral_u2 {:.6g}  itae {:.6g}  steps {}{}\n",
+                               "integral_u2 {:.6g}  itae {:.6g}  steps {}{}{}\n",
                                ic, to_string(r.status),
                                r.settling_time ? fmt::format("{:.6g}", *r.settling_time) : "-",
                                r.peak_u, r.total_variation, r.integral_u2, r.itae, r.steps,
+                               r.entered_at ? fmt::format("  (entered the ball at {:.6g} s, too late to confirm)",
+                                                          *r.entered_at)
+                                            : "",
                                r.message.empty() ? "" : "  (" + r.message + ")");
     }
   }
@@ -311,7 +319,7 @@ int main(int argc, char** argv) {
                  "write plots with gnuplot (FILE.svg or FILE.png): states, control, sigma, "
                  "disturbance against its estimate");
   app.add_option("--json", opt.json,
-                 "write the metrics as JSON: {status, settling_time (null unless settled), peak_u, "
+                 "write the metrics as JSON: {status, settling_time (null unless settled), entered_at (null unless not settled inside the ball: entered too late to confirm), peak_u, "
                  "total_variation, integral_u2, itae, steps}; a list when several ICs");
   app.add_option("--method", opt.method, "override [simulation] method: euler, implicit or sampled");
   app.add_option("--horizon", opt.horizon, "override [scenario] horizon [s]")->check(CLI::PositiveNumber);

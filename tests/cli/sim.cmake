@@ -68,6 +68,12 @@ add_test(NAME cli.sim.bad_plot_extension
          COMMAND ${_check} --exit 2 "--stderr=--plot:" --absent ${_w}/plot.pdf
                  -- ${_sim} ${_p}/robot_arm.toml --horizon 0.2 --plot ${_w}/plot.pdf)
 
+# A run that enters the ball too late to be confirmed (the paper's car start enters it at 19.4 s of
+# the 20 s horizon, inside the 1 s dwell): not_settled with its entry time in the JSON.
+add_test(NAME cli.sim.entered_too_late
+         COMMAND ${_check} --exit 0 --json ${_w}/car_late.json --entered-late
+                 -- ${_sim} ${_p}/car.toml --step 2e-4 --json ${_w}/car_late.json --quiet)
+
 get_property(_sim_tests DIRECTORY PROPERTY TESTS)
 list(FILTER _sim_tests INCLUDE REGEX "^cli\\.sim\\.")
 set_tests_properties(${_sim_tests} PROPERTIES LABELS cli TIMEOUT 120)

@@ -2,14 +2,17 @@
 """sim_check.py: runs uchosma-sim and checks what it did (tests/cli/sim.cmake).
 
   sim_check.py --exit CODE [--absent F]... [--stderr TEXT]... [--json F] [--runs N]
-               [--status S] [--steps K] [--settled-before T] [--csv F --header H] [--svg F]
+               [--status S] [--steps K] [--settled-before T] [--entered-late] [--csv F --header H]
+               [--svg F]
                -- COMMAND...
 
 Output files named by --absent/--json/--csv/--svg are removed first. Then: the exit code is CODE;
 --absent files were not written; --json is an object (--runs 1) or a list of N objects with
-exactly the documented fields (status, settling_time, peak_u, total_variation, integral_u2,
-itae, steps), settling_time a number iff status is "settled", the metrics finite and >= 0;
---status / --steps / --settled-before check every run; --csv starts with the header line H and
+exactly the documented fields (status, settling_time, entered_at, peak_u, total_variation,
+integral_u2, itae, steps), settling_time a number iff status is "settled", entered_at null unless
+the status is "not_settled" (then a time no later than the run's end), the metrics finite and >= 0;
+--status / --steps / --settled-before / --entered-late (not_settled with an entry time)
+check every run; --csv starts with the header line H and
 has rows with as many cells; --svg is a non-empty SVG document.
 """
 import argparse
@@ -19,7 +22,7 @@ import os
 import subprocess
 import sys
 
-FIELDS = {"status", "settling_time", "peak_u", "total_variation", "integral_u2", "itae", "steps"}
+FIELDS = {"status", "settling_time", "entered_at", "peak_u", "total_variation", "integral_u2", "itae", "steps"}
 STATUSES = {"settled", "not_settled", "diverged", "work_limit"}
 
 
@@ -38,6 +41,9 @@ def check_run(i, r, a):
     ts = r["settling_time"]
     if (r["status"] == "settled") != (ts is not None):
         fail(f"run {i}: settling_time {ts!r} with status {r['status']}")
+    entered = r["entered_at"]
+    if entered is not None and (r["status"] != "not_settled" or not isinstance(entered, (int, float)) or entered < 0):
+        fail(f"run {i}: entered_at {entered!r} with status {r['status']}")
     for k in ("peak_u", "total_variation", "integral_u2", "itae"):
         v = r[k]
         if not isinstance(v, (int, float)) or not math.isfinite(v) or v < 0:
@@ -48,6 +54,8 @@ def check_run(i, r, a):
         fail(f"run {i}: status {r['status']}, expected {a.status}")
     if a.steps is not None and r["steps"] != a.steps:
         fail(f"run {i}: steps {r['steps']}, expected {a.steps}")
+    if a.entered_late and not (r["status"] == "not_settled" and entered is not None):
+        fail(f"run {i}: status {r['status']}, entered_at {entered!r}: expected a late entry")
     if a.settled_before is not None and not (ts is not None and 0 < ts < a.settled_before):
         fail(f"run {i}: settling_time {ts!r} not in (0, {a.settled_before})")
 
@@ -66,6 +74,7 @@ def main():
     p.add_argument("--status")
     p.add_argument("--steps", type=int)
     p.add_argument("--settled-before", type=float)
+    p.add_argument("--entered-late", action="store_true")
     p.add_argument("--csv")
     p.add_argument("--header")
     p.add_argument("--svg")

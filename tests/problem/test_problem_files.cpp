@@ -184,11 +184,23 @@ k = [1, 2]
   const uchosma::ScenarioSettings s;
   EXPECT_EQ(p.scenario.horizon, s.horizon);
   EXPECT_EQ(p.scenario.eps, s.eps);
+  EXPECT_FALSE(p.scenario.dwell.has_value());  // the simulation's default
   EXPECT_TRUE(p.scenario.initial_conditions().empty());
   EXPECT_EQ(p.simulation.method, uchosma::SimulationMethod::implicit);
   EXPECT_FALSE(p.tuning.present);
   // Integers are accepted where numbers are expected.
   EXPECT_EQ(param(p.controllers[0], "k"), (std::vector<double>{1.0, 2.0}));
+}
+
+TEST(ProblemReader, DwellIsReadAndChecked) {
+  const std::string base = "name = \"lin\"\n[plant]\nkind = \"chain\"\norder = 1\n[controller]\nkind = \"linear\"\n"
+                           "k = [1]\n[scenario]\nhorizon = 4.0\n";
+  const Problem p = parse_problem(base + "dwell = 0.5\n", "mem.toml");
+  ASSERT_TRUE(p.scenario.dwell.has_value());
+  EXPECT_EQ(*p.scenario.dwell, 0.5);
+  EXPECT_EQ(*parse_problem(base + "dwell = 0\n", "mem.toml").scenario.dwell, 0.0);
+  EXPECT_THROW(parse_problem(base + "dwell = 4.0\n", "mem.toml"), ProblemError);
+  EXPECT_THROW(parse_problem(base + "dwell = -1\n", "mem.toml"), ProblemError);
 }
 
 TEST(ProblemReader, ErrorWithoutPositionOmitsLineAndColumn) {

@@ -258,6 +258,38 @@ TEST(SuperTwisting, ImplicitStaysExactlyOnTheSlidingSetWhileTheDisturbanceRateIs
   EXPECT_LT(chatter, 1e-4);
 }
 
+TEST(SuperTwisting, ImplicitTakesTheLastSamplesControlFromTheImplicitStepToo) {
+  // The control at t = T of a run ending there equals the control at t = T of a run going on
+  // past it: the last grid point is no different from the others (it used to take the explicit
+  // law, which in the sliding regime differs by about h |Ḟ| through v).
+  const SuperTwistingGains g = sta_gains(1.5, 3.0, 1.0, 0.5);
+  const ClosedLoop loop = sta_loop(g, [](double t) { return 0.5 * std::sin(t); });
+  const double h = 1e-3;
+  SimOptions o = options(SimulationMethod::implicit, h, 10.0, 1e-3);
+  o.record_trajectory = true;
+  const std::vector<double> z0 = {2.0, 0.5};
+  const SimResult shorter = simulate(loop, z0, o);
+  o.horizon = 10.0 + 20 * h;
+  const SimResult longer = simulate(loop, z0, o);
+  const Trajectory& a = *shorter.trajectory;
+  const Trajectory& b = *longer.trajectory;
+  ASSERT_EQ(a.t.size(), 10001u);
+  ASSERT_GT(b.t.size(), a.t.size());
+  const std::size_t K = a.t.size() - 1;
+  ASSERT_EQ(b.t[K], a.t[K]);
+  EXPECT_EQ(a.u[K][0], b.u[K][0]);
+  // The explicit law at the same point would differ (the test can fail): −λ1 φ1(σ_K) + v_K.
+  EXPECT_NE(a.u[K][0], -g.lambda1 * phi1(g, a.sigma[K][0]) - a.disturbance_estimate[K][0]);
+  // Total variation and peak |u| of the shorter run are those of its recorded controls.
+  double tv = 0.0, peak = 0.0;
+  for (std::size_t j = 0; j <= K; ++j) {
+    peak = std::max(peak, std::abs(a.u[j][0]));
+    if (j > 0) tv += std::abs(a.u[j][0] - a.u[j - 1][0]);
+  }
+  EXPECT_EQ(shorter.peak_u, peak);
+  EXPECT_NEAR(shorter.total_variation, tv, 1e-12 * tv);
+}
+
 TEST(SuperTwisting, ExplicitEulerDivergesFromAHugeStateWhereImplicitConverges) {
   // Uniform STA with the paper's Sec. 4.1 gains; at |σ| = 1e6 the ⌈σ⌋^{3/2}, ⌈σ⌋² terms are stiff:
   // h λ1 μ2 |σ|^{1/2} ≈ 18 ≫ 2.

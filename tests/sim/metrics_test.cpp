@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "sim/doubles.hpp"
+#include "uchosma/problem/problem_file.hpp"
 
 namespace uchosma::testing {
 namespace {
@@ -70,6 +71,92 @@ TEST_F(FirstOrder, WorkLimitStopsWithoutASettlingTime) {
   EXPECT_FALSE(r.settling_time.has_value());
   EXPECT_EQ(r.steps, 100);
   EXPECT_NE(r.message.find("work limit"), std::string::npos);
+}
+
+// Settling needs a dwell: inside the ball for at least SimOptions::effective_dwell() before T.
+TEST(Dwell, DefaultIsFivePercentOfTheHorizonAtLeastHundredStepsAtMostHalf) {
+  SimOptions o = options(SimulationMethod::euler, 1e-3, 5.0);
+  EXPECT_DOUBLE_EQ(o.effective_dwell(), 0.25);   // 5 % of 5 s
+  o.horizon = 1.0;
+  EXPECT_DOUBLE_EQ(o.effective_dwell(), 0.1);    // 100 steps of 1e-3 > 5 % of 1 s
+  o.horizon = 0.15;
+  EXPECT_DOUBLE_EQ(o.effective_dwell(), 0.075);  // 100 steps would be 2/3 of the horizon
+  o.dwell = 0.03;
+  EXPECT_DOUBLE_EQ(o.effective_dwell(), 0.03);   // given
+  o.dwell = 0.0;
+  EXPECT_DOUBLE_EQ(o.effective_dwell(), 0.0);
+  std::string why;
+  o.dwell = 0.15;  // the whole horizon
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("dwell"), std::string::npos) << why;
+  o.dwell = std::nan("");
+  EXPECT_FALSE(o.IsValid(&why));
+}
+
+TEST(Dwell, TheProblemsDwellReachesTheSimulation) {
+  const std::string base = "name = \"lin\"\n[plant]\nkind = \"chain\"\norder = 1\n[controller]\nkind = \"linear\"\n"
+                           "k = [1]\n[scenario]\nhorizon = 4.0\n";
+  EXPECT_EQ(sim_options_from_problem(parse_problem(base + "dwell = 0.5\n", "mem.toml")).effective_dwell(), 0.5);
+  // Absent: 5 % of the 4 s horizon (100 steps of the default 1e-4 s are less).
+  EXPECT_DOUBLE_EQ(sim_options_from_problem(parse_problem(base, "mem.toml")).effective_dwell(), 0.2);
+}
+
+TEST_F(FirstOrder, EnteringTheBallWithinTheDwellIsNotSettledAndSaysWhen) {
+  const double q = 1.0 - k * h;
+  long long j = 0;
+  for (double x = x0; x > eps; x *= q) ++j;
+  const double entry = static_cast<double>(j) * h;  // ≈ 4.003 s, closed form as above
+  // Horizon 0.2 s after the entry: inside at T, but for less than the 0.25 s default dwell.
+  opt.horizon = entry + 0.2;
+  ASSERT_DOUBLE_EQ(opt.effective_dwell(), 0.05 * opt.horizon > 0.1 ? 0.05 * opt.horizon : 0.1);
+  ASSERT_GT(opt.effective_dwell(), 0.2);
+  const SimResult late = simulate(loop, {x0}, opt);
+  EXPECT_EQ(late.status, SimStatus::not_settled);
+  EXPECT_FALSE(late.settling_time.has_value());
+  ASSERT_TRUE(late.entered_at.has_value());
+  EXPECT_DOUBLE_EQ(*late.entered_at, entry);
+  EXPECT_EQ(late.sup_sigma_after_settling, 0.0);
+  EXPECT_NE(describe_settling(late).find("too late to confirm"), std::string::npos) << describe_settling(late);
+  // A dwell of 0.2 s (what the run had) or less confirms it: settled at the same time.
+  for (double dwell : {0.2, 0.1, 0.0}) {
+    opt.dwell = dwell;
+    const SimResult r = simulate(loop, {x0}, opt);
+    ASSERT_EQ(r.status, SimStatus::settled) << "dwell " << dwell;
+    EXPECT_DOUBLE_EQ(*r.settling_time, entry);
+    EXPECT_FALSE(r.entered_at.has_value());
+  }
+  // One step less than the dwell is too late.
+  opt.dwell = 0.2 + h;
+  EXPECT_EQ(simulate(loop, {x0}, opt).status, SimStatus::not_settled);
+}
+
+TEST_F(FirstOrder, ARunOutsideTheBallAtTheEndHasNoEntryTime) {
+  opt.horizon = 1.0;
+  const SimResult r = simulate(loop, {x0}, opt);
+  EXPECT_EQ(r.status, SimStatus::not_settled);
+  EXPECT_FALSE(r.entered_at.has_value());
+}
+
+// The rule is the engines' shared metric, but each engine feeds it: every method, from the
+// entry time of its own run over a horizon long enough to confirm it.
+TEST(Dwell, EveryMethodReportsALateEntryAsNotSettled) {
+  const ClosedLoop loop = make_loop(std::make_shared<ChainDouble>(1),
+                                    {std::make_shared<LinearLaw>(std::vector<double>{2.0})});
+  for (SimulationMethod m : {SimulationMethod::euler, SimulationMethod::implicit, SimulationMethod::sampled}) {
+    SimOptions o = options(m, 1e-3, 8.0);
+    const SimResult full = simulate(loop, {3.0}, o);
+    ASSERT_EQ(full.status, SimStatus::settled);
+    const double entry = *full.settling_time;
+    o.horizon = entry + 0.05;  // dwell: 100 steps = 0.1 s > 0.05 s
+    const SimResult late = simulate(loop, {3.0}, o);
+    EXPECT_EQ(late.status, SimStatus::not_settled) << name(m);
+    ASSERT_TRUE(late.entered_at.has_value()) << name(m);
+    EXPECT_DOUBLE_EQ(*late.entered_at, entry) << name(m);
+    o.dwell = 0.05;
+    const SimResult confirmed = simulate(loop, {3.0}, o);
+    ASSERT_EQ(confirmed.status, SimStatus::settled) << name(m);
+    EXPECT_DOUBLE_EQ(*confirmed.settling_time, entry) << name(m);
+  }
 }
 
 TEST(Divergence, AboveTheLimitStopsEarlyWithStatusDiverged) {

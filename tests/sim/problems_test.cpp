@@ -58,7 +58,9 @@ TEST_P(PaperPlants, ConvergeFromThePapersInitialConditionsUnderThePapersGains) {
 
 INSTANTIATE_TEST_SUITE_P(Shipped, PaperPlants,
                          ::testing::Values(PaperCase{"robot_arm", 2e-4, 12.0},
-                                           PaperCase{"car", 2e-4, 0.0},
+                                           // The paper's start enters the ball at 19.4 s of the file's 20:
+                                           // 25 s confirms it (the dwell is 5 % of the horizon).
+                                           PaperCase{"car", 2e-4, 25.0},
                                            PaperCase{"helicopter", 1e-4, 3.0},
                                            PaperCase{"uniform_sta", 1e-4, 4.0}),
                          [](const auto& info) { return info.param.problem; });

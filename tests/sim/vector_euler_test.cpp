@@ -146,6 +146,32 @@ TEST(VectorEuler, AgreesWithTheScalarEngineWithinTheStatedTolerances) {
   }
 }
 
+// The dwell rule on the vector engine: a horizon that ends shortly after the entry into the ball
+// gives not_settled with the entry time, as on the scalar engine; a dwell it meets confirms it.
+TEST(VectorEuler, AnEntryTooLateToConfirmIsNotSettledAsOnTheScalarEngine) {
+  const Problem p = shipped("robot_arm");
+  const ClosedLoop loop = make_closed_loop(p);
+  SimOptions o = euler_options(p, 1e-4, 20.0);
+  if (!runs_on_vector_engine(loop, o)) GTEST_SKIP() << "no vector engine in this build/CPU";
+  const std::vector<double> ic = ics_of(p, 1).back();
+  const SimResult full = simulate(loop, ic, o);
+  ASSERT_EQ(full.status, SimStatus::settled);
+  const double entry = *full.settling_time;
+  o.dwell = 0.5;
+  o.horizon = entry + 0.25;
+  const SimResult late = simulate(loop, ic, o), late_scalar = simulate(loop, ic, scalar(o));
+  EXPECT_EQ(late.status, SimStatus::not_settled);
+  ASSERT_TRUE(late.entered_at.has_value());
+  EXPECT_EQ(*late.entered_at, entry);
+  EXPECT_EQ(late_scalar.status, SimStatus::not_settled);
+  ASSERT_TRUE(late_scalar.entered_at.has_value());
+  EXPECT_LE(std::abs(*late_scalar.entered_at - entry), 1.0001e-4);
+  o.dwell = 0.25;
+  const SimResult confirmed = simulate(loop, ic, o);
+  ASSERT_EQ(confirmed.status, SimStatus::settled);
+  EXPECT_EQ(*confirmed.settling_time, entry);
+}
+
 TEST(VectorEuler, HugeAnglesTakeTheLibmCosineLaneByLane) {
   // |x1| > 2^19 π/2 is beyond the vector range reduction (lane_math.hpp): those lanes take
   // std::cos, so a block mixing them with ordinary lanes agrees with the scalar engine as well.

@@ -200,6 +200,7 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   SimOptions sim = sim_options_from_problem(problem);
   TuneResult result;
   result.tune_step = options.tune_step > 0 ? options.tune_step : automatic_tune_step(problem);
+  sim.dwell = sim.effective_dwell();  // the problem step's dwell, also at the coarser tuning step
   sim.settings.step = result.tune_step;
   sim.disturbance_metrics = false;  // the objective needs none of them (first-order STA loops
                                     // switch them on themselves)

@@ -150,6 +150,7 @@ nlohmann::json to_json(const Comparison& c) {
       j["error"] = row.error;
     } else {
       j["settling_time"] = settling_json(row.worst);
+      j["entered_at"] = row.worst.entered_at ? nlohmann::json(*row.worst.entered_at) : nlohmann::json(nullptr);
       j["status"] = std::string(to_string(row.worst.status));
       j["ic"] = row.worst_ic;
       j["cases"] = row.cases;

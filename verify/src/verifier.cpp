@@ -341,6 +341,10 @@ nlohmann::json settling_json(const SimResult& r) {
   return r.settling_time ? nlohmann::json(*r.settling_time) : nlohmann::json(nullptr);
 }
 
+nlohmann::json entered_json(const SimResult& r) {
+  return r.entered_at ? nlohmann::json(*r.entered_at) : nlohmann::json(nullptr);
+}
+
 nlohmann::json lemma1_json(const Lemma1Result& l, const std::string& loop) {
   return {{"loop", loop},
           {"verdict", l.verdict},
@@ -370,6 +374,7 @@ nlohmann::json case_json(const CaseResult& c) {
   return {{"ic", c.ic},
           {"status", std::string(to_string(c.result.status))},
           {"settling_time", settling_json(c.result)},
+          {"entered_at", entered_json(c.result)},
           {"peak_u", c.result.peak_u}};
 }
 
@@ -453,7 +458,7 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
   const bool unsettled = wc.worst.result.status != SimStatus::settled;
   if (unsettled) {
     res.reasons.push_back(fmt::format("the scenario does not settle everywhere: worst case {} from {}",
-                                      to_string(wc.worst.result.status),
+                                      describe_settling(wc.worst.result),
                                       nlohmann::json(wc.worst.ic).dump()));
   }
   const bool uncovered = res.conditions.verdict() == ConditionsVerdict::not_covered;
@@ -484,6 +489,7 @@ nlohmann::json to_json(const VerificationResult& r) {
   nlohmann::json explicit_ics = nlohmann::json::array();
   for (const auto& c : wc.explicit_ics) explicit_ics.push_back(case_json(c));
   j["worst_case"] = {{"settling_time", settling_json(wc.worst.result)},
+                     {"entered_at", entered_json(wc.worst.result)},
                      {"ic", wc.worst.ic},
                      {"status", std::string(to_string(wc.worst.result.status))},
                      {"disturbance", wc.disturbance},
@@ -554,9 +560,7 @@ std::string format_summary(const VerificationResult& r) {
   }
   const WorstCase& wc = r.worst_case;
   out += fmt::format("  worst case: {} from {} ({} of the scenario settled; {} adversarial runs)\n",
-                     wc.worst.result.settling_time
-                         ? fmt::format("settles at {:.4g} s", *wc.worst.result.settling_time)
-                         : std::string(to_string(wc.worst.result.status)),
+                     describe_settling(wc.worst.result),
                      nlohmann::json(wc.worst.ic).dump(), fmt::format("{:.0f}%", 100 * wc.settled_fraction),
                      wc.adversarial_evaluations);
   out += fmt::format("  peak |u| = {:.4g} at {}; chattering: total variation up to {:.4g} per s\n",

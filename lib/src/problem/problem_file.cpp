@@ -567,7 +567,7 @@ class ProblemReader {
     scenario_t_ = root_.subtable("scenario");
     if (!scenario_t_) return;
     const TomlTable& t = *scenario_t_;
-    t.check_keys({"ic_box", "grid", "ics", "horizon", "eps", "divergence_limit", "measured_loops"});
+    t.check_keys({"ic_box", "grid", "ics", "horizon", "eps", "divergence_limit", "dwell", "measured_loops"});
     if (auto names = t.strings("measured_loops")) {
       std::string all;
       for (const auto& li : loops_) all += (all.empty() ? "" : ", ") + li.name;
@@ -598,6 +598,12 @@ class ProblemReader {
     }
     if (s.divergence_limit <= s.eps) {
       t.fail("divergence_limit", "must be larger than eps (" + format_number(s.eps) + ")");
+    }
+    if (auto d = t.number("dwell")) {
+      if (*d < 0) t.fail("dwell", "must be >= 0, got " + format_number(*d));
+      if (*d >= s.horizon)
+        t.fail("dwell", "must be smaller than the horizon (" + format_number(s.horizon) + "), got " + format_number(*d));
+      s.dwell = *d;
     }
     const std::size_t dim = static_cast<std::size_t>(ic_dim_);
     if (auto box = t.number_rows("ic_box")) {

@@ -237,8 +237,9 @@ bool state_ok(const Layout& L, const double* x, const double* z, const double* u
 }
 
 // ---- metrics ----------------------------------------------------------------------------------
-MetricsAccumulator::MetricsAccumulator(double eps, int n_err, int nu, std::vector<char> u_measured)
-    : eps_(eps), n_err_(n_err), nu_(nu), u_prev_(static_cast<std::size_t>(nu), 0.0),
+MetricsAccumulator::MetricsAccumulator(double eps, double dwell, int n_err, int nu,
+                                       std::vector<char> u_measured)
+    : eps_(eps), dwell_(dwell), n_err_(n_err), nu_(nu), u_prev_(static_cast<std::size_t>(nu), 0.0),
       u_measured_(std::move(u_measured)) {}
 
 void MetricsAccumulator::observe(double t, double h, const double* err, const double* u,
@@ -289,19 +290,25 @@ void MetricsAccumulator::finish(SimResult* r, bool reached_end) const {
   m.tv = tv_;
   m.iu2 = iu2_;
   m.itae = itae_;
-  finish_metrics(m, r, reached_end);
+  finish_metrics(m, r, reached_end, dwell_);
 }
 
-void finish_metrics(const MetricSums& m, SimResult* r, bool reached_end) {
+void finish_metrics(const MetricSums& m, SimResult* r, bool reached_end, double dwell) {
   r->peak_u = m.peak_u;
   r->total_variation = m.tv;
   r->integral_u2 = m.iu2;
   r->itae = m.itae;
   r->settling_time.reset();
+  r->entered_at.reset();
   r->sup_sigma_after_settling = 0.0;
   r->disturbance_error_after_settling = 0.0;
   if (!reached_end) return;
-  if (m.last_inside) {
+  // Inside for at least the dwell (a relative slack for the rounding of grid times k·h).
+  const bool confirmed = r->t_end - m.candidate_ts >= dwell - 1e-12 * std::max(1.0, r->t_end);
+  if (m.last_inside && !confirmed) {
+    r->status = SimStatus::not_settled;
+    r->entered_at = m.candidate_ts;
+  } else if (m.last_inside) {
     r->status = SimStatus::settled;
     r->settling_time = m.candidate_ts;
     r->sup_sigma_after_settling = m.sup_sigma;

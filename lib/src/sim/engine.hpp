@@ -108,25 +108,27 @@ struct MetricSums {
   double peak_u = 0.0, tv = 0.0, iu2 = 0.0, itae = 0.0;
 };
 
-/// Fills the metric fields of r from the sums (MetricsAccumulator::finish).
-void finish_metrics(const MetricSums& m, SimResult* r, bool reached_end);
+/// Fills the metric fields of r from the sums (MetricsAccumulator::finish), r->t_end already set:
+/// settled only when inside the ball since candidate_ts with t_end − candidate_ts ≥ dwell.
+void finish_metrics(const MetricSums& m, SimResult* r, bool reached_end, double dwell);
 
 /// Metrics of DESIGN.md §4 / issue 3 §2, accumulated point by point on the step grid.
 class MetricsAccumulator {
  public:
-  /// u_measured: 1/0 per input (Layout::loop_measured); empty = every input.
-  MetricsAccumulator(double eps, int n_err, int nu, std::vector<char> u_measured = {});
+  /// dwell: SimOptions::effective_dwell(); u_measured: 1/0 per input (Layout::loop_measured);
+  /// empty = every input.
+  MetricsAccumulator(double eps, double dwell, int n_err, int nu, std::vector<char> u_measured = {});
   /// Grid point at time t; h is the step to the next point (0 for the last one).
   /// sigma_abs / dist_err: max over loops of |σ| and |(−v) − F| (NaN-free; 0 when none).
   void observe(double t, double h, const double* err, const double* u, double sigma_abs,
                double dist_err);
-  /// Fills the metric fields of r. `reached_end`: the run reached T_end (else the status is
-  /// already set to diverged / work_limit and no settling time is reported).
+  /// Fills the metric fields of r (r->t_end already set). `reached_end`: the run reached T_end
+  /// (else the status is already set to diverged / work_limit and no settling time is reported).
   void finish(SimResult* r, bool reached_end) const;
   bool inside() const { return last_inside_; }
 
  private:
-  double eps_;
+  double eps_, dwell_;
   int n_err_, nu_;
   bool have_prev_ = false;
   bool last_inside_ = false;

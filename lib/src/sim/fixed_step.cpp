@@ -13,7 +13,8 @@
 //             rounded v_k − w/h leaves a residue of order ulp(v_k)/h that puts the state a
 //             subnormal-sized step off the sliding set instead of on it. This keeps the loop
 //             exactly on σ = 0 while |Ḟ| < λ2 μ1²/2, and the implicit positive-degree terms keep
-//             it stable for huge σ.
+//             it stable for huge σ. The last grid point's control (nothing is advanced from it)
+//             is the implicit one of a step of the last step's size, as at every other point.
 //
 // One trajectory is a FixedStepLane. The batch engine runs a block of lanes in lockstep (grid
 // point k of every lane, then k + 1), so time-only terms — r(t), r'(t), d(t) through
@@ -41,7 +42,7 @@ class FixedStepLane {
   FixedStepLane(FixedStepLane&&) = default;  // moving buf_ keeps its heap block
   FixedStepLane& operator=(FixedStepLane&&) = delete;
   FixedStepLane(const Layout& L, const SimOptions& opt, const TimeGrid& grid, bool implicit)
-      : L_(L), opt_(opt), grid_(grid), metrics_(opt.eps, L.n_err(), L.nu, L.loop_measured), rec_(L, opt, grid.h) {
+      : L_(L), opt_(opt), grid_(grid), metrics_(opt.eps, opt.effective_dwell(), L.n_err(), L.nu, L.loop_measured), rec_(L, opt, grid.h) {
     bool any_split = false;
     for (const LoopSlot& s : L.loops) any_split = any_split || s.split != nullptr;
     implicit_ = implicit && any_split;
@@ -86,7 +87,9 @@ class FixedStepLane {
     const double h = k < grid_.K ? grid_.step(k) : 0.0;
     plant.chain_from_state(t, x_, e_);
     evaluate_laws(L_, e_, z_, vchain_, dz_, sigma_, u0_);
-    if (implicit_) implicit_update(t, h);
+    // The last grid point (h = 0) takes its control from the implicit solve with the step that
+    // led to it, like every other point, not from the explicit law (peak |u|, total variation).
+    if (implicit_) implicit_update(t, k < grid_.K ? h : grid_.step(grid_.K - 1));
     for (int j = 0; j < L_.nu; ++j) u_[j] = 0.0;
     plant.actuator_from_chain(t, x_, vchain_, u_);
     saturate(opt_.settings.u_limit, L_.nu, u_);

@@ -184,7 +184,7 @@ SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimO
   else ode = std::make_unique<CvodeIntegrator>(plant, opt.ode_rtol, opt.ode_atol);
 
   const std::vector<double>& counts = opt.settings.encoder_counts;
-  MetricsAccumulator metrics(opt.eps, L.n_err(), L.nu, L.loop_measured);
+  MetricsAccumulator metrics(opt.eps, opt.effective_dwell(), L.n_err(), L.nu, L.loop_measured);
   TrajectoryRecorder rec(L, opt, grid.h);
   SimResult r;
   long long k = 0;

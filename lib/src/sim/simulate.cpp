@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <limits>
 #include <stdexcept>
@@ -37,6 +38,19 @@ bool parse_sim_status(std::string_view text, SimStatus* out) {
   return false;
 }
 
+std::string describe_settling(const SimResult& r) {
+  char buf[96];
+  if (r.status == SimStatus::settled && r.settling_time) {
+    std::snprintf(buf, sizeof buf, "settled at %.6g s", *r.settling_time);
+    return buf;
+  }
+  if (r.status == SimStatus::not_settled && r.entered_at) {
+    std::snprintf(buf, sizeof buf, "not settled (entered the ball at %.6g s, too late to confirm)", *r.entered_at);
+    return buf;
+  }
+  return std::string(to_string(r.status));
+}
+
 bool SimOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
@@ -53,6 +67,9 @@ bool SimOptions::IsValid(std::string* why) const {
   if (!(eps > 0.0) || !std::isfinite(eps)) return fail("eps = " + num(eps) + ": must be > 0");
   if (!(divergence_limit > 0.0))
     return fail("divergence_limit = " + num(divergence_limit) + ": must be > 0");
+  if (std::isnan(dwell) || dwell >= horizon)
+    return fail("dwell = " + num(dwell) + ": must be smaller than the horizon " + num(horizon) +
+                " (< 0 for the default)");
   if (!(output_rate >= 0.0) || !std::isfinite(output_rate))
     return fail("output_rate = " + num(output_rate) + ": must be finite and >= 0");
   if (settings.max_steps < 1)
@@ -75,12 +92,18 @@ bool SimOptions::IsValid(std::string* why) const {
   return true;
 }
 
+double SimOptions::effective_dwell() const {
+  if (dwell >= 0.0) return dwell;
+  return std::min(std::max(0.05 * horizon, 100.0 * settings.step), 0.5 * horizon);
+}
+
 SimOptions sim_options_from_problem(const Problem& problem) {
   SimOptions o;
   o.settings = problem.simulation;
   o.horizon = problem.scenario.horizon;
   o.eps = problem.scenario.eps;
   o.divergence_limit = problem.scenario.divergence_limit;
+  o.dwell = problem.scenario.dwell.value_or(-1.0);
   if (!problem.scenario.measured_loops.empty() && problem.plant) {
     const std::vector<LoopInfo> loops = problem.plant->loops();
     for (const std::string& name : problem.scenario.measured_loops)

@@ -26,6 +26,9 @@ struct ScenarioSettings {
   double horizon = 20.0;                           ///< T_end [s]
   double eps = 1e-3;                               ///< settling ball radius ε
   double divergence_limit = 1e12;                  ///< |x| above this: diverged
+  /// How long a run must stay in the ε-ball before T_end to count as settled [s]; empty = the
+  /// default of SimOptions::effective_dwell (5 % of the horizon, at least 100 steps).
+  std::optional<double> dwell;
   /// Loops the metrics measure (empty = every loop): t_s and ITAE over their chain coordinates,
   /// peak |u|, ∫u² and total variation over their actuator inputs (one input per loop, in loop
   /// order). For tuning or verifying one loop of a multi-loop plant, e.g. ["pitch"].

@@ -9,8 +9,10 @@ namespace uchosma {
 
 /// How a run ended. Every value says whether the metrics are usable.
 enum class SimStatus {
-  settled,      ///< stayed in the ε-ball from settling_time to T_end: all metrics usable
-  not_settled,  ///< outside the ε-ball at T_end: no settling time; other metrics usable
+  settled,      ///< stayed in the ε-ball from settling_time to T_end, at least the dwell
+                ///< (SimOptions::effective_dwell): all metrics usable
+  not_settled,  ///< outside the ε-ball at T_end, or inside for less than the dwell (then
+                ///< entered_at says since when): no settling time; other metrics usable
   diverged,     ///< non-finite value or |x| above the divergence limit: metrics up to that point
   work_limit,   ///< step budget spent before T_end: metrics up to that point, no settling time
 };
@@ -31,6 +33,9 @@ struct Trajectory {
 struct SimResult {
   SimStatus status = SimStatus::not_settled;
   std::optional<double> settling_time;  ///< t_s(ε); empty unless status == settled
+  /// not_settled runs inside the ε-ball at T_end: the time they entered it for the last time,
+  /// too late to confirm (T_end − entered_at < dwell). Empty otherwise.
+  std::optional<double> entered_at;
   double t_end = 0.0;                   ///< time reached
   long long steps = 0;
   double peak_u = 0.0;                  ///< max over time and inputs of |u|
@@ -42,6 +47,9 @@ struct SimResult {
   std::string message;                  ///< why it stopped, for diverged / work_limit / errors
   std::optional<Trajectory> trajectory; ///< when requested
 };
+
+/// "settled at t s", "not settled (entered the ball at t s, too late to confirm)", or the status.
+std::string describe_settling(const SimResult& r);
 
 /// Severity of an outcome: settled 0 < not_settled 1 < work_limit 2 < diverged 3.
 int severity(SimStatus s);

@@ -29,6 +29,10 @@ struct SimOptions {
   double horizon = 20.0;
   double eps = 1e-3;
   double divergence_limit = 1e12;
+  /// A run is settled only when it stays in the ε-ball for at least `dwell` seconds before the
+  /// horizon; one inside at T_end that entered later is not_settled, with SimResult::entered_at.
+  /// < 0 = the default (effective_dwell); 0 = inside at the last grid point suffices.
+  double dwell = -1.0;
   double output_rate = 0.0;      ///< samples per second of the recorded trajectory; 0 = every step
   bool record_trajectory = false;
   /// Evaluate the true lumped disturbance F at every step (one extra Plant::chain_rate per step).
@@ -51,6 +55,9 @@ struct SimOptions {
   double ode_atol = 1e-12;
 
   bool IsValid(std::string* why) const;
+  /// `dwell`, or when it is < 0 the default: 5 % of the horizon and at least 100 steps (of
+  /// `settings.step`), at most half the horizon.
+  double effective_dwell() const;
 };
 
 /// Options from a problem's [simulation] and [scenario] sections.

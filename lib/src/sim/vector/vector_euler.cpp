@@ -195,7 +195,7 @@ void run_vector_euler_block(const Layout& L, const std::vector<const double*>& i
     m.tv = at(lanes::kTv, col);
     m.iu2 = at(lanes::kIu2, col);
     m.itae = at(lanes::kItae, col);
-    finish_metrics(m, &job.r, reached_end);
+    finish_metrics(m, &job.r, reached_end, opt.effective_dwell());
     job.rec.finish(&job.r);
     job.running = false;
     *results[col_job[col]] = std::move(job.r);
