@@ -560,7 +560,9 @@ std::string format_summary(const VerificationResult& r) {
   }
   const WorstCase& wc = r.worst_case;
   out += fmt::format("  worst case: {} from {} ({} of the scenario settled; {} adversarial runs)\n",
-                     describe_settling(wc.worst.result),
+                     wc.worst.result.settling_time
+                         ? fmt::format("settles at {:.4g} s", *wc.worst.result.settling_time)
+                         : describe_settling(wc.worst.result),
                      nlohmann::json(wc.worst.ic).dump(), fmt::format("{:.0f}%", 100 * wc.settled_fraction),
                      wc.adversarial_evaluations);
   out += fmt::format("  peak |u| = {:.4g} at {}; chattering: total variation up to {:.4g} per s\n",

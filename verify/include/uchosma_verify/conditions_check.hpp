@@ -58,7 +58,7 @@ struct ConditionsCheck {
   ConditionsVerdict verdict() const;
   /// "condition id (loop name)" of every failing condition of a covered loop, comma-separated.
   std::string failing() const;
-  /// "loop: why" of every loop whose law no result covers, semicolon-separated.
+  /// "loop NAME (why)" of every loop whose law no result covers, semicolon-separated.
   std::string uncovered() const;
 };
 
