@@ -70,5 +70,35 @@ TEST(ImplicitSuperTwisting, StandardSuperTwistingHasAClosedForm) {
   }
 }
 
+// √z of the standard algorithm from the stable form of the quadratic's root, r = 2C/(a + √(a² + 4C)),
+// C = |w| − b/2 (no cancellation for tiny r).
+double closed_form_root(double a, double b, double w) {
+  const double C = std::abs(w) - 0.5 * b;
+  return 2.0 * C / (a + std::sqrt(a * a + 4.0 * C));
+}
+
+// A tiny root (σ far below 1): the solve is as accurate relative to r as for r near 1 (an absolute
+// stopping tolerance of 1e-15 on r left a relative error of up to ~1e-6 at r = 1e-12).
+TEST(ImplicitSuperTwisting, TinyRootsAreAccurateRelativeToTheirSize) {
+  SuperTwistingGains g{.lambda1 = 1.0, .lambda2 = 1.0, .mu1 = 1.0, .mu2 = 0.0};
+  const double a = 1e-3, b = 1e-30;
+  for (double r_true : {1e-6, 1e-9, 1e-12, 3e-14, 1e-15}) {
+    const double w = r_true * r_true + a * r_true + 0.5 * b;
+    const double r_ref = closed_form_root(a, b, w);
+    const double r = std::sqrt(solve_implicit_super_twisting(g, a, b, w).z);
+    EXPECT_NEAR(r, r_ref, 8e-16 * r_ref) << "root " << r_true;
+  }
+}
+
+// A root the iteration lands on exactly is kept: q(1/2) = 1/4 + 1/2 + 1/2 = 5/4 exactly for a = b =
+// μ1 = 1, μ2 = 0, so w = 5/4 must give z = 1/4 to the bit.
+TEST(ImplicitSuperTwisting, AnExactRootIsKept) {
+  SuperTwistingGains g{.lambda1 = 1.0, .lambda2 = 1.0, .mu1 = 1.0, .mu2 = 0.0};
+  EXPECT_EQ(solve_implicit_super_twisting(g, 1.0, 1.0, 1.25).z, 0.25);
+  EXPECT_EQ(solve_implicit_super_twisting(g, 1.0, 1.0, -1.25).z, -0.25);
+  // r = 1: q = 1 + 1 + 1/2.
+  EXPECT_EQ(solve_implicit_super_twisting(g, 1.0, 1.0, 2.5).z, 1.0);
+}
+
 }  // namespace
 }  // namespace uchosma

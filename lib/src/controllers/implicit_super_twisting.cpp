@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace uchosma {
 
@@ -34,14 +35,18 @@ ImplicitSuperTwistingStep solve_implicit_super_twisting(const SuperTwistingGains
   if (a * g.mu1 > 0.0) hi = std::min(hi, target / (a * g.mu1));
   hi = std::max(hi, 1e-300);
   for (int i = 0; i < 2000 && q(hi) < target; ++i) hi *= 2.0;
+  // Safeguarded Newton: a step that leaves the bracket (lo, hi) is a bisection. The tolerances are
+  // relative to r, which is √|σ| and so may be far below 1.
+  constexpr double tol = 4.0 * std::numeric_limits<double>::epsilon();
   double r = 0.5 * (lo + hi);
   for (int it = 0; it < 200; ++it) {
     const double f = q(r) - target;
+    if (f == 0.0) break;  // an exact root: keep it (a bisection step would leave it)
     if (f > 0.0) hi = r; else lo = r;
     const double d = dq(r);
     double next = d > 0.0 ? r - f / d : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (std::abs(next - r) <= 1e-15 * std::max(1.0, r) || hi - lo <= 1e-15 * std::max(1e-300, hi)) {
+    if (std::abs(next - r) <= tol * r || hi - lo <= tol * hi) {
       r = next;
       break;
     }
