@@ -24,6 +24,10 @@ void pow_positive(const double* x, double p, double* r) {
 
 void sign(const double* x, double* r) { L::store(r, L::sign(L::load(x))); }
 
+void signed_power(int kind, int n, double p, const double* x, double* r) {
+  L::store(r, L::signed_power(kind, n, p, L::load(x)));
+}
+
 void std_max(const double* a, const double* b, double* r) {
   L::store(r, L::std_max(L::load(a), L::load(b)));
 }

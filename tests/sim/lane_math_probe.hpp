@@ -13,6 +13,8 @@ void sin_cos(const double* x, double* s, double* c);
 void cbrt_positive(const double* x, double* r);
 void pow_positive(const double* x, double p, double* r);
 void sign(const double* x, double* r);
+/// ⌈x⌋^p with the SignedPowerForm kind (as an int, Kind order) and integer n of lanes::signed_power.
+void signed_power(int kind, int n, double p, const double* x, double* r);
 void std_max(const double* a, const double* b, double* r);
 
 }  // namespace uchosma::lane_probe

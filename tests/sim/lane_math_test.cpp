@@ -325,6 +325,34 @@ TEST_F(LaneMath, CbrtIsTheScalarEnginesToTheBit) {
   EXPECT_LE(cube, 2.1L);  // 3 × 0.667 ulps of a mantissa near 1: 2·2^-52
 }
 
+// ⌈x⌋^{2/3} and ⌈x⌋^{5/3} go through ∛(x²): where x² underflows to 0 for a nonzero x the scalar
+// law gives 0 (std::cbrt(0)); the lanes gave NaN (cbrt_positive leaves 0 unspecified). Both
+// engines must agree to the bit there, at the underflow boundary and on ordinary values.
+TEST_F(LaneMath, TwoAndFiveThirdsPowersOfTinyArgumentsAreTheScalarLaws) {
+  const double xs[] = {1e-170, -1e-170, 1e-200, -3e-250, 0x1p-538, std::nextafter(0x1p-537, 1.0),
+                       1e-161, 1e-160, 0x1p-1074, -0x1p-1074, 0.0, -0.0, 0.7, -2.5, 1e100};
+  const std::size_t n = sizeof xs / sizeof xs[0];
+  for (const double p : {2.0 / 3.0, 5.0 / 3.0}) {
+    const SignedPowerForm form(p);
+    ASSERT_TRUE(form.kind() == SignedPowerForm::Kind::two_thirds ||
+                form.kind() == SignedPowerForm::Kind::five_thirds);
+    for (std::size_t i = 0; i < n; i += static_cast<std::size_t>(w)) {
+      double in[kMaxW], r[kMaxW];
+      for (int j = 0; j < w; ++j) in[j] = xs[std::min(i + static_cast<std::size_t>(j), n - 1)];
+      P::signed_power(static_cast<int>(form.kind()), 1, p, in, r);
+      for (int j = 0; j < w; ++j) {
+        const double want = form(in[j]);
+        EXPECT_FALSE(std::isnan(r[j])) << "p = " << p << ", x = " << in[j];
+        EXPECT_TRUE(same_bits(r[j], want) || (r[j] == 0.0 && want == 0.0))
+            << "p = " << p << ", x = " << in[j] << ": lanes " << r[j] << ", scalar " << want;
+      }
+    }
+  }
+  // Where x² underflows the value is 0 (a few hundred orders of magnitude below anything the
+  // law adds it to), on both engines.
+  EXPECT_EQ(SignedPowerForm(2.0 / 3.0)(1e-170), 0.0);
+}
+
 TEST_F(LaneMath, CbrtOfInfAndNaNIsLibm) {
   double in[kMaxW], r[kMaxW];
   const double xs[] = {kInf, kNaN, 2.0, 0x1p-1074};

@@ -210,6 +210,14 @@ inline Vec huge_to_pow(const Vec& x, double p, const Vec& value) {
   return xsimd::select(huge, pow_positive(x, p), value);
 }
 
+/// ∛(x²) for x > 0 as the scalar SignedPowerForm computes it: 0 where x² underflows to 0
+/// (|x| < 2^-537), which cbrt_positive leaves unspecified (NaN), so that ⌈x⌋^{2/3} and ⌈x⌋^{5/3}
+/// of a tiny nonzero x are 0 on both engines.
+inline Vec cbrt_of_square(const Vec& x) {
+  const Vec xx = x * x;
+  return xsimd::select(xx > Vec(0.0), cbrt_positive(xx), Vec(0.0));
+}
+
 /// |x|^p for x > 0 with the exponent kind resolved (SignedPowerForm::positive, lane by lane).
 /// Kinds (SignedPowerForm::Kind order): one, half, third, quarter, three_quarters, two_thirds,
 /// four_thirds, five_thirds, three_halves, integer, general.
@@ -223,9 +231,9 @@ inline Vec positive_power(int kind, int n, double p, const Vec& x) {
       const Vec r = xsimd::sqrt(x);
       return r * xsimd::sqrt(r);
     }
-    case 5: return huge_to_pow(x, p, cbrt_positive(x * x));
+    case 5: return huge_to_pow(x, p, cbrt_of_square(x));
     case 6: return x * cbrt_positive(x);
-    case 7: return huge_to_pow(x, p, x * cbrt_positive(x * x));
+    case 7: return huge_to_pow(x, p, x * cbrt_of_square(x));
     case 8: return x * xsimd::sqrt(x);
     case 9: {
       Vec r = x;
