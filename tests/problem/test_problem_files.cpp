@@ -52,6 +52,29 @@ TEST(ShippedProblems, EveryTomlFileInProblemsIsListed) {
   EXPECT_GE(count, 6);
 }
 
+// |u(0)| of the paper's Sec. 4.1 gains on robot_arm.toml from chain coordinates (e1, e2), as the
+// implicit engine applies it at its first step h (docs/theory.md §4, §11), from the formulas:
+// u0 = −5⌈s1⌋^{1/3} − 6⌈s2⌋^{1/2}, s_i = e_i + ⌈e_i⌋^{1/α_i} (η = 1, α = (1/3, 1/2)); σ0 = e2,
+// v0 = 0, F0 = d(0) = 2; z solves z + hλ1 φ1(z) + h²λ2 φ2(z) = σ0 + h (v0 + F0) (bisection here),
+// φ1 = 2⌈z⌋^{1/2} + 4⌈z⌋^{3/2}, φ2 = φ1′φ1 = 2 sign z + 16 z + 24 ⌈z⌋², λ = (4.4, 3);
+// v1 = v0 − hλ2 φ2(z); the chain input u0 − λ1 φ1(z) + v1 goes through eq. (28):
+// u = J (v + (gl/J) cos x1 + r''), J = 3.5, gl/J = 2.8, x1 = e1 + r(0) = e1, r''(0) = 2.
+double paper_arm_u_at_start(double e1, double e2, double h) {
+  auto sp = [](double x, double p) { return x == 0.0 ? 0.0 : std::copysign(std::pow(std::abs(x), p), x); };
+  const double u0 = -5.0 * sp(e1 + sp(e1, 3.0), 1.0 / 3.0) - 6.0 * sp(e2 + sp(e2, 2.0), 0.5);
+  auto phi1 = [&](double z) { return 2.0 * sp(z, 0.5) + 4.0 * sp(z, 1.5); };
+  auto phi2 = [&](double z) { return 2.0 * (z > 0 ? 1.0 : -1.0) + 16.0 * z + 24.0 * sp(z, 2.0); };
+  const double w = e2 + h * 2.0;
+  double lo = -2.0 * std::abs(w), hi = 0.0;  // w < 0: the root is in (2w, 0)
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (mid + h * 4.4 * phi1(mid) + h * h * 3.0 * phi2(mid) - w > 0.0 ? hi : lo) = mid;
+  }
+  const double z = 0.5 * (lo + hi);
+  const double v1 = -h * 3.0 * phi2(z);
+  return std::abs(3.5 * (u0 - 4.4 * phi1(z) + v1 + 2.8 * std::cos(e1) + 2.0));
+}
+
 TEST(ShippedProblems, RobotArmHasThePaperNumbers) {
   const Problem p = load_problem(problems_dir() / "robot_arm.toml");
   EXPECT_EQ(p.plant_spec.kind, "robot_arm");
@@ -80,7 +103,10 @@ TEST(ShippedProblems, RobotArmHasThePaperNumbers) {
   EXPECT_DOUBLE_EQ(p.simulation.step, 1e-4);
   EXPECT_TRUE(p.tuning.present);
   EXPECT_EQ(p.tuning.free, (std::vector<std::string>{"k", "eta", "alpha", "lambda", "mu"}));
-  EXPECT_DOUBLE_EQ(p.tuning.u_max, 63202.5);  // the paper gains' peak |u| at the problem's step (issue 5 §7)
+  // u_max is the paper gains' peak |u| at the problem's step (tuner/README.md), reached at t = 0
+  // from (−30, −100): recomputed here by hand, not from a simulation's output.
+  EXPECT_GE(paper_arm_u_at_start(-30.0, -100.0, p.simulation.step), p.tuning.u_max);
+  EXPECT_LT(paper_arm_u_at_start(-30.0, -100.0, p.simulation.step), p.tuning.u_max + 0.1);
   EXPECT_DOUBLE_EQ(p.tuning.hurwitz_margin, 0.1);
   ASSERT_EQ(p.tuning.bounds.count("alpha"), 1u);
   EXPECT_DOUBLE_EQ(p.tuning.bounds.at("alpha").first, 0.5);

@@ -127,18 +127,30 @@ TEST(Verifier, SettlingMapHasTheGridsShapeAndTheWorstCaseIsTheWorst) {
 }
 
 TEST(Verifier, VerdictsAndExitCodes) {
-  // All conditions hold here (λ1 = 6 > 2√0.5, λ2 = 8 > 1, η = 0.5 < 1 at Δ0 = 0.5 ...), but
-  // Lemma 1's T_max is tested, not assumed: whatever it says decides between 0 and 1.
-  const VerificationResult di = verify_problem(double_integrator(), quick());
-  ASSERT_TRUE(di.conditions.all_hold());
-  ASSERT_EQ(di.lemma1.size(), 1u);
-  if (di.lemma1[0].verdict == "violated") {
-    EXPECT_EQ(di.verdict, "violated");
-    EXPECT_EQ(di.exit_code(), 1);
-  } else {
-    EXPECT_EQ(di.verdict, "verified");
-    EXPECT_EQ(di.exit_code(), 0);
-  }
+  // All conditions hold here (λ1 = 6 > 2√0.5, λ2 = 8 > 1, η = 0.5 < 1 at Δ0 = 0.5 ...) and the
+  // scenario settles: with Lemma 1's test left out nothing else can object, so `verified`, 0.
+  VerifyOptions no_lemma = quick();
+  no_lemma.lemma1 = false;
+  no_lemma.uniformity = false;
+  const VerificationResult di = verify_problem(double_integrator(), no_lemma);
+  ASSERT_EQ(di.conditions.verdict(), ConditionsVerdict::holds);
+  ASSERT_EQ(di.worst_case.worst.result.status, SimStatus::settled);
+  EXPECT_EQ(di.verdict, "verified");
+  EXPECT_EQ(di.exit_code(), 0);
+  // Lemma 1 claims one T_max for every initial condition. With μ2 = 0 (the standard algorithm)
+  // the σ-subsystem is homogeneous, T(c² σ, c Ξ) = c T(σ, Ξ): from radius 10^4 (quick()'s largest)
+  // it takes about 100 times as long as from radius 1, so no fixed T_max holds, whatever the
+  // gains: the test must find it `violated`, and the verdict is `violated`, 1.
+  Problem standard = double_integrator();
+  standard.controllers.at(0).params["mu"] = {1.0, 0.0};
+  VerifyOptions lemma_only = quick();
+  lemma_only.uniformity = false;
+  const VerificationResult st = verify_problem(standard, lemma_only);
+  ASSERT_EQ(st.conditions.verdict(), ConditionsVerdict::holds);
+  ASSERT_EQ(st.lemma1.size(), 1u);
+  EXPECT_EQ(st.lemma1[0].verdict, "violated");
+  EXPECT_EQ(st.verdict, "violated");
+  EXPECT_EQ(st.exit_code(), 1);
   // A horizon too short to settle: inconclusive unless something is violated.
   Problem shortp = double_integrator();
   shortp.scenario.horizon = 0.5;
