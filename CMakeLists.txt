@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(uchosma VERSION 0.1.0 LANGUAGES CXX)
 
 # uchosma: tuning and verification of uniform continuous higher-order sliding-mode controllers.
-# See ../shared/DESIGN.md for the specification and README.md for the entry points.
+# See docs/theory.md for the mathematics and README.md for the entry points.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -1,4 +1,4 @@
-// Worst-case settling time over an IC grid (issue 3 §6): the engine (simulate_batch, thread pool)
+// Worst-case settling time over an IC grid: the engine (simulate_batch, thread pool)
 // against a plain scalar loop written here (same equations, std::pow, one thread, one trajectory
 // at a time). Whole-program timing, not a test.
 //

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The warm-started tune of problems/helicopter_pitch.toml (tuner/README.md, issue 5 section 7):
+# The warm-started tune of problems/helicopter_pitch.toml (tuner/README.md):
 # start from the disturbance-free loop's best gains (bench/helicopter_pitch_ideal.toml, found by
 # bench/pitch_law_limit), then alternate COBYLA and SBPLX, each run starting where the last ended
 # (uchosma-tune --start), until a run no longer improves. Deterministic (seeded; the result does

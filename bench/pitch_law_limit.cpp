@@ -1,9 +1,9 @@
 // pitch_law_limit: the best worst-case settling time the UCHOSMA law family can reach on the
 // helicopter's pitch loop with no disturbance to reject, under helicopter_pitch.toml's actuator
-// bound (issue 5 section 7; bench/README.md says how it was used).
+// bound (bench/README.md says how it was used).
 //
 // With integral_start = 1 and no disturbance, sigma(0) = 0 and v(0) = 0 stay zero, so UCHOSMA's
-// input is its nominal part alone (DESIGN.md section 2, eq. 9):
+// input is its nominal part alone (docs/theory.md section 3, eq. 9):
 //   u0 = -k1 sig(s1)^a1 - k2 sig(s2)^a2,  s_i = x_i + eta_i sig(x_i)^(1/a_i),  a1 = a/(2-a), a2 = a,
 // on the ideal pitch loop x1' = x2, x2' = u0 (eq. 29 without gravity and without the yaw motor's
 // cross torque), whose actuator is V_p = (Jp/Kpp)(u0 + (Bp/Jp) x2) (the plant's actuator map).

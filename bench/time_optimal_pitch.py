@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-# Physical limit for problems/helicopter_pitch.toml (tuner/README.md, issue 5 section 7): the
+# Physical limit for problems/helicopter_pitch.toml (tuner/README.md): the
 # minimum time in which ANY controller with |V_p| <= Vmax brings the pitch axis from a start
 # (theta0, omega0) of the box to rest at 0, yaw at rest (its couplings neglected). Pitch dynamics
 # of eq. (29) with Table 1's constants:

@@ -1,4 +1,4 @@
-# uchosma-sim: simulate a problem's closed loop; CSV, gnuplot plots and JSON metrics (issue 3 §4).
+# uchosma-sim: simulate a problem's closed loop; CSV, gnuplot plots and JSON metrics.
 add_executable(uchosma-sim main.cpp)
 target_link_libraries(uchosma-sim PRIVATE uchosma::uchosma CLI11::CLI11 fmt::fmt
                       nlohmann_json::nlohmann_json uchosma_warnings)

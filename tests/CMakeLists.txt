@@ -55,7 +55,8 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()
-# Reliability (issue 7): the bad-input catalogue and the determinism / load / progress checks.
+# Reliability (README.md "Reliability"): the bad-input catalogue and the determinism / load /
+# progress checks.
 foreach(dir bad_inputs reliability)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

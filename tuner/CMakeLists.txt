@@ -1,4 +1,4 @@
-# uchosma-tune: gain search under Theorem 1 (NLopt, Ipopt, Ceres back ends). See issue 5.
+# uchosma-tune: gain search under Theorem 1 (NLopt, Ipopt, Ceres back ends). See tuner/README.md.
 file(GLOB tuner_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 if(tuner_srcs)
   add_library(uchosma_tuner_lib STATIC ${tuner_srcs})

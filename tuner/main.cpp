@@ -1,4 +1,4 @@
-// uchosma-tune: gains that minimise the worst-case settling time under Theorem 1 (issue 5).
+// uchosma-tune: gains that minimise the worst-case settling time under Theorem 1 (tuner/README.md).
 // See README.md "Tuning gains" for options, outputs and exit codes.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>

@@ -1,4 +1,4 @@
-// uchosma-verify: checks Theorem 1 / Lemma 1 conditions of a problem's gains and (issue 4) tests
+// uchosma-verify: checks Theorem 1 / Lemma 1 conditions of a problem's gains and tests
 // the bounds by simulation. See README.md for options, output formats and exit codes.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -42,7 +42,7 @@ struct Options {
   int threads = 0;
   unsigned long long seed = 1;
   bool quiet = false;
-  std::string compare;  ///< --compare: comma-separated labels or kinds (issue 6)
+  std::string compare;  ///< --compare: comma-separated labels or kinds
 };
 
 /// --compare LIST: the rows, resolved before anything runs (a bad name is bad input, exit 2).

@@ -1,5 +1,6 @@
-# The bad-input catalogue (issue 7 §3): one CTest per MANIFEST.tsv row and tool, run through the
-# real programs by run_bad_input.py (exit code, message, no crash, no hang, no partial output).
+# The bad-input catalogue (README.md "Reliability"): one CTest per MANIFEST.tsv row and tool, run
+# through the real programs by run_bad_input.py (exit code, message, no crash, no hang, no partial
+# output).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(_bad_dir ${CMAKE_CURRENT_SOURCE_DIR})
 set(_bad_work ${CMAKE_CURRENT_BINARY_DIR}/work)

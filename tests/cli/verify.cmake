@@ -6,8 +6,8 @@ set(_p ${PROJECT_SOURCE_DIR}/problems)
 set(_w ${CMAKE_CURRENT_BINARY_DIR}/verify_work)
 file(MAKE_DIRECTORY ${_w})
 
-# Verdict of --conditions-only on every shipped problem (DESIGN.md §3.5: the paper's robot-arm and
-# helicopter gains violate Theorem 1 for the declared Delta, in helicopter_pitch the pitch loop;
+# Verdict of --conditions-only on every shipped problem (docs/theory.md §9.5: the paper's robot-arm
+# and helicopter gains violate Theorem 1 for the declared Delta, in helicopter_pitch the pitch loop;
 # the others satisfy it).
 foreach(pair robot_arm:1 helicopter:1 helicopter_pitch:1 car:0 chain3:0 double_integrator:0 uniform_sta:0)
   string(REPLACE ":" ";" pv ${pair})
@@ -50,11 +50,11 @@ add_test(NAME cli.verify.not_covered
                  --json ${_w}/printed.json)
 add_test(NAME cli.verify.help COMMAND ${_expect} 0 -- ${_v} --help)
 
-# Comparison runs (issue 6) on a tiny problem (compare_tiny.toml: 2 x 2 grid, 8 s, a few seconds a
-# run). check_compare.py runs the command and checks the exit code (1: Lemma 1's T_max is beaten),
-# the summary lines, the --json file and report.json (one row per controller, in order, with its
-# source and every metric: settling time, peak |u|, TV/s, max integral of u^2, estimate error)
-# and report.md's Comparison table.
+# Comparison runs (README.md "Comparing controllers") on a tiny problem (compare_tiny.toml: 2 x 2
+# grid, 8 s, a few seconds a run). check_compare.py runs the command and checks the exit code (1:
+# Lemma 1's T_max is beaten), the summary lines, the --json file and report.json (one row per
+# controller, in order, with its source and every metric: settling time, peak |u|, TV/s, max
+# integral of u^2, estimate error) and report.md's Comparison table.
 set(_tiny ${UCHOSMA_CLI_TEST_DIR}/compare_tiny.toml)
 set(_cmp ${UCHOSMA_CLI_TEST_DIR}/check_compare.py)
 add_test(NAME cli.verify.compare.table_section

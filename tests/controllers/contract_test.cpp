@@ -1,5 +1,5 @@
-// Contract suite: every registered controller kind × every supported order 1..4 (STYLE.md:
-// a law is tested the moment it is registered).
+// Contract suite: every registered controller kind × every supported order 1..4:
+// a law is tested the moment it is registered.
 #include <gtest/gtest.h>
 
 #include <cmath>

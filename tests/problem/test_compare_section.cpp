@@ -1,6 +1,6 @@
-// The [compare] section (issue 6): [compare.LABEL] tables read exactly like [controller] (same
-// checks and positions, per-loop sub-tables), `kinds` choosing and ordering the rows, registry
-// examples for kinds without a table, and the names of uchosma-verify --compare.
+// The [compare] section (problems/README.md): [compare.LABEL] tables read exactly like [controller]
+// (same checks and positions, per-loop sub-tables), `kinds` choosing and ordering the rows,
+// registry examples for kinds without a table, and the names of uchosma-verify --compare.
 #include <gtest/gtest.h>
 
 #include <string>

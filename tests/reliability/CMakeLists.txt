@@ -1,5 +1,5 @@
-# Reliability checks of the programs (issue 7 §5, §6): determinism across thread counts, and a
-# 256 x 256 grid verification with its progress output (load_progress.sh prints its peak RSS).
+# Reliability checks of the programs (README.md "Reliability"): determinism across thread counts,
+# and a 256 x 256 grid verification with its progress output (load_progress.sh prints its peak RSS).
 set(_rel ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME reliability.determinism
          COMMAND python3 ${_rel}/determinism.py $<TARGET_FILE:uchosma-verify>

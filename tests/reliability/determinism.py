@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
-"""Determinism (issue 7 §5): the same problem and seed give byte-identical results for any thread
-count. uchosma-verify (full verification) --json with --threads 1 and 2 must agree everywhere but
-the "timing" key; uchosma-sim's --json and --csv over the problem's ics must be byte-identical.
+"""Determinism (README.md "Reliability"): the same problem and seed give byte-identical results for
+any thread count. uchosma-verify (full verification) --json with --threads 1 and 2 must agree
+everywhere but the "timing" key; uchosma-sim's --json and --csv over the problem's ics must be
+byte-identical.
 
 usage: determinism.py VERIFY SIM PROBLEM WORKDIR"""
 import json

@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
-"""Interruption (issue 7 §7): SIGINT, SIGTERM and SIGKILL sent to uchosma-tune at random (seeded)
-moments. After every interruption the checkpoint and gains files that exist are complete JSON and
-the gains are loadable (uchosma-verify --gains --conditions-only does not answer "bad input"),
-SIGINT/SIGTERM end with exit 130 (or a normal exit if the run finished first), and `--resume`
-(or a fresh run, when SIGKILL came before the first checkpoint) finishes with the same gains.json
-and exit code as an uninterrupted run.
+"""Interruption (README.md "Reliability"): SIGINT, SIGTERM and SIGKILL sent to uchosma-tune at
+random (seeded) moments. After every interruption the checkpoint and gains files that exist are
+complete JSON and the gains are loadable (uchosma-verify --gains --conditions-only does not answer
+"bad input"), SIGINT/SIGTERM end with exit 130 (or a normal exit if the run finished first), and
+`--resume` (or a fresh run, when SIGKILL came before the first checkpoint) finishes with the same
+gains.json and exit code as an uninterrupted run.
 
 usage: interrupt_tune.py TUNE VERIFY PROBLEM WORKDIR [TRIALS_PER_SIGNAL]"""
 import json

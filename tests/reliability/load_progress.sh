@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Load and progress (issue 7 §6): a 256 x 256 grid verification (grid256.toml, 65536 runs) runs
-# to completion; its progress line appears on stderr only when stderr is a terminal (run under
-# `script`, a pty), the percentages of each stage never go down and end at 100 %, and "done" ends
-# the line; with stderr not a terminal nothing but messages is printed. Peak RSS is printed
+# Load and progress (README.md "Reliability"): a 256 x 256 grid verification (grid256.toml, 65536
+# runs) runs to completion; its progress line appears on stderr only when stderr is a terminal (run
+# under `script`, a pty), the percentages of each stage never go down and end at 100 %, and "done"
+# ends the line; with stderr not a terminal nothing but messages is printed. Peak RSS is printed
 # (/usr/bin/time -v, when installed) for the record, not asserted.
 # usage: load_progress.sh VERIFY PROBLEM WORKDIR
 set -u

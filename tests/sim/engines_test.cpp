@@ -1,4 +1,4 @@
-// Engines against closed forms, symmetries and each other (issue 3 §5), on test doubles.
+// Engines against closed forms, symmetries and each other, on test doubles.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -144,7 +144,7 @@ TEST(ImplicitSolve, FastPhisMatchTheLibraryTemplates) {
   const StaCoefficients c(g);
   double p1, p2;
   c.phis(0.25, &p1, &p2);
-  EXPECT_DOUBLE_EQ(p1, 0.625);  // DESIGN.md §2 check values
+  EXPECT_DOUBLE_EQ(p1, 0.625);  // docs/theory.md §4 check values
   EXPECT_DOUBLE_EQ(p2, 1.09375);
   c.phis(-0.25, &p1, &p2);
   EXPECT_DOUBLE_EQ(p2, -1.09375);

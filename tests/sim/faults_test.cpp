@@ -1,9 +1,9 @@
-// Numerical faults (issue 7 §4): a NaN or inf anywhere in a simulation — plant right-hand side,
-// disturbance, actuator map, controller — ends the run as `diverged` on every engine (euler,
-// implicit, sampled with exact chain propagation and with CVODE); the work limit bounds every run;
-// a CVODE failure is a status whose message names the SUNDIALS function, never an abort or an
-// exception. Faults are injected through problem-file expressions, so the real plant, controller
-// and engine code paths run.
+// Numerical faults (README.md "Reliability"): a NaN or inf anywhere in a simulation — plant
+// right-hand side, disturbance, actuator map, controller — ends the run as `diverged` on every
+// engine (euler, implicit, sampled with exact chain propagation and with CVODE); the work limit
+// bounds every run; a CVODE failure is a status whose message names the SUNDIALS function, never an
+// abort or an exception. Faults are injected through problem-file expressions, so the real plant,
+// controller and engine code paths run.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Metrics and statuses against closed forms of explicit Euler on x' = −k x (issue 3 §2).
+// Metrics and statuses against closed forms of explicit Euler on x' = −k x (docs/theory.md §10).
 #include <gtest/gtest.h>
 
 #include <cmath>

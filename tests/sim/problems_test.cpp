@@ -45,7 +45,7 @@ TEST_P(PaperPlants, ConvergeFromThePapersInitialConditionsUnderThePapersGains) {
     EXPECT_LT(r.settling_time.value_or(1e9), o.horizon);
     // After settling −v tracks the lumped disturbance (paper Fig. 6), here within 10 % of its
     // size (measured 8 % on robot_arm, 7 % on helicopter). Not exactly: robot_arm's gains give
-    // λ2 μ1²/2 = 6 < Δ = 8 (DESIGN.md §3.5), so σ is not held at 0 everywhere.
+    // λ2 μ1²/2 = 6 < Δ = 8 (docs/theory.md §9.5), so σ is not held at 0 everywhere.
     double sup_F = 0.0;
     const Trajectory& tr = *r.trajectory;
     for (std::size_t j = 0; j < tr.t.size(); ++j)

@@ -1,7 +1,7 @@
-# Headless Chromium check of the HTML report (issue 4 §4), included from tests/CMakeLists.txt.
-# The fixture test ReportTest.WritesThreeFilesThatParse writes the report into the folder given by
-# UCHOSMA_REPORT_OUT; html_check_run.cmake then opens report.html in Debian's chromium (installed
-# by scripts/setup). A missing chromium fails the test: it is not skipped.
+# Headless Chromium check of the HTML report (README.md "Reports"), included from
+# tests/CMakeLists.txt. The fixture test ReportTest.WritesThreeFilesThatParse writes the report into
+# the folder given by UCHOSMA_REPORT_OUT; html_check_run.cmake then opens report.html in Debian's
+# chromium (installed by scripts/setup). A missing chromium fails the test: it is not skipped.
 if(TARGET test_verify)
   add_test(NAME verify_report_html
     COMMAND ${CMAKE_COMMAND}

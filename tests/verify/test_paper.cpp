@@ -1,4 +1,4 @@
-// The paper's examples (problems/paper/, issue 6) at reduced size: each file is loaded and its
+// The paper's examples (problems/paper/) at reduced size: each file is loaded and its
 // settings overridden (fewer initial conditions, shorter horizon, larger step), and the paper's
 // qualitative claims are asserted where they hold. Where they do not, a test named
 // ..._NotReproduced_... asserts the observed contrary fact (docs/paper-reproduction.md explains
@@ -94,8 +94,8 @@ TEST(Paper41, UchosmaDisturbanceEstimateTracksTheAppliedDisturbance) {
 }
 
 TEST(Paper41, Phi2AsPrintedSettlesButItsEstimateDoesNotTrackTheDisturbance) {
-  // DESIGN.md §3.1: with the printed φ2 (2μ1μ2|σ| instead of 2μ1μ2σ) the v-equation has an
-  // equilibrium at σ* < 0 (½μ1² + 2μ1μ2|σ| = (3/2)μ2²σ²), so from a start with σ(0) = x2(0) > 0
+  // docs/theory.md §9.1: with the printed φ2 (2μ1μ2|σ| instead of 2μ1μ2σ) the v-equation has an
+  // equilibrium at σ* < 0 (2μ1μ2|σ| = ½μ1² + (3/2)μ2²σ², stable at σ* = −μ1/μ2), so from a start with σ(0) = x2(0) > 0
   // σ stays away from 0 and −v is off d by about 14.7 after the states have settled; the
   // corrected φ2 keeps it within 0.23.
   const Problem p = reduced("arm_tracking.toml", 12.0, 1e-4, {});
@@ -117,7 +117,7 @@ TEST(Paper41, Phi2AsPrintedSettlesButItsEstimateDoesNotTrackTheDisturbance) {
 
 TEST(Paper41, NotReproduced_SettlingTimeGrowsWithTheInitialCondition) {
   // "states are converging to zero uniformly irrespective of different initial conditions":
-  // the settling time from (−100, −30) is more than twice that from (1, 1) (DESIGN.md §3.4).
+  // the settling time from (−100, −30) is more than twice that from (1, 1) (docs/theory.md §8).
   const Problem p = reduced("arm_stabilisation.toml", 12.0, 1e-4, {});
   const SimResult small = run(p, {1.0, 1.0});
   const SimResult large = run(p, {-100.0, -30.0});

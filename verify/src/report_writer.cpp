@@ -267,7 +267,7 @@ void uniformity_section(Document& doc, const VerificationResult& r, report::Plot
   fits.push_back(fmt::format("T ≈ {} + {}·R^{} (rms residual {} s)", num(u.pow_a, 4), num(u.pow_c, 4), num(u.pow_p, 4),
                              num(u.pow_rms, 3)));
   if (u.lambda_min > 0)
-    fits.push_back(fmt::format("DESIGN.md §3.4 prediction: slowest rate λ_min = {}, growth ln(10)/λ_min = {} s per "
+    fits.push_back(fmt::format("docs/theory.md §8 prediction: slowest rate λ_min = {}, growth ln(10)/λ_min = {} s per "
                                "decade of R (fitted: {} s per decade)",
                                num(u.lambda_min, 4), num(u.predicted_slope, 4), num(u.log_b, 4)));
   if (!u.stopped.empty()) fits.push_back("radii stop at " + num(u.radii.empty() ? 0.0 : u.radii.back(), 3) + ": " + u.stopped);

@@ -181,7 +181,7 @@ WorstCase closed_loop_worst_case(const Problem& problem, const ClosedLoop& loop,
 // ---- uniformity study ----------------------------------------------------------------------------
 
 /// The slowest rate of s^n + Σ k_i η_i^{α_i} s^{i−1}: the linear law u0 tends to at infinity
-/// for the theorem variant (DESIGN.md §3.4); 0 when it does not apply.
+/// for the theorem variant (docs/theory.md §8); 0 when it does not apply.
 double linear_growth_rate(const ControllerSpec& spec, int n) {
   if (spec.kind != "uchosma") return 0.0;
   const auto controller = make_controller(spec, n);
@@ -327,7 +327,7 @@ UniformityStudy uniformity_study(const Problem& problem, const ClosedLoop& loop,
     u.law = fmt::format("T(R) ≈ {:.4g} + {:.4g}·log10 R (rms {:.3g} s); T(R) ≈ {:.4g} + {:.4g}·R^{:.2f} (rms {:.3g} s)",
                         u.log_a, u.log_b, u.log_rms, u.pow_a, u.pow_c, u.pow_p, u.pow_rms);
     if (u.predicted_slope > 0)
-      u.law += fmt::format("; DESIGN.md §3.4 predicts {:.4g} s per decade (ln 10 / λ_min, λ_min = {:.4g})",
+      u.law += fmt::format("; docs/theory.md §8 predicts {:.4g} s per decade (ln 10 / λ_min, λ_min = {:.4g})",
                            u.predicted_slope, u.lambda_min);
   }
   return u;
@@ -421,7 +421,7 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
     res.uniformity = uniformity_study(problem, loop, sim, o);
   }
   end_stage("uniformity");
-  // Comparison rows (issue 6): reported beside the verdict, never in it.
+  // Comparison rows (README.md "Comparing controllers"): reported beside the verdict, never in it.
   if (!stop_requested(o) && (o.comparison || problem.compare.present)) {
     report_progress(o, "comparison", 0.0);
     res.comparison = run_comparison(problem, o.comparison ? *o.comparison : problem.compare.entries, sim,
@@ -432,7 +432,7 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
 
   // Verdict: analytic conditions and Lemma 1's bound decide "violated"; a scenario case that
   // does not settle (or diverges) makes an otherwise clean run "inconclusive". The uniformity
-  // finding is reported beside the verdict, not in it (DESIGN.md §3.4: the theorem variant is
+  // finding is reported beside the verdict, not in it (docs/theory.md §8: the theorem variant is
   // finite-time but not fixed-time, so "grows" is the expected, documented behaviour).
   // The conditions of a law no result covers are shown for reference and decide nothing; such
   // a law is at best "inconclusive" (README.md, "What Theorem 1 covers").

@@ -1,4 +1,4 @@
-// UCHOSMA: gains from/to specs and the controller (paper Sec. 3, DESIGN.md §2).
+// UCHOSMA: gains from/to specs and the controller (paper Sec. 3, docs/theory.md §3–§4).
 #include "uchosma/controllers/uchosma.hpp"
 
 #include <cmath>

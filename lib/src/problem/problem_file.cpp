@@ -438,7 +438,7 @@ class ProblemReader {
     return out;
   }
 
-  // ---- [compare] (issue 6): [compare.LABEL] tables read like [controller], and `kinds` ---------
+  // ---- [compare]: [compare.LABEL] tables read like [controller], and `kinds` ----------------
   void read_compare() {
     const std::optional<TomlTable> ct = root_.subtable("compare");
     if (!ct) return;

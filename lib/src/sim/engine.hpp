@@ -112,7 +112,8 @@ struct MetricSums {
 /// settled only when inside the ball since candidate_ts with t_end − candidate_ts ≥ dwell.
 void finish_metrics(const MetricSums& m, SimResult* r, bool reached_end, double dwell);
 
-/// Metrics of DESIGN.md §4 / issue 3 §2, accumulated point by point on the step grid.
+/// Metrics of SimResult (settling: docs/theory.md §10), accumulated point by point on the
+/// step grid.
 class MetricsAccumulator {
  public:
   /// dwell: SimOptions::effective_dwell(); u_measured: 1/0 per input (Layout::loop_measured);

@@ -1,4 +1,4 @@
-// Fixed-step engines on the whole closed loop (DESIGN.md §5):
+// Fixed-step engines on the whole closed loop (docs/theory.md §11):
 //   euler     explicit Euler on (x, z): x += h F(t, x, u(e, z)), z += h z'(e, z);
 //   implicit  the super-twisting part of every loop that has one updated implicitly, the rest
 //             explicit. With σ_k = e_n − I (or e_1 when there is no I), the lumped disturbance

@@ -1,7 +1,7 @@
-// `sampled` engine (DESIGN.md §5): the controller runs every Ts = sample_period on the measured
-// chain coordinates (e_1 of each loop optionally quantised to 2π / encoder_counts), its output is
-// held (zero-order hold, after saturation to ±u_limit), its internal state advances by one
-// explicit step of Ts, as on a real-time target. Between samples the plant is smooth:
+// `sampled` engine (docs/theory.md §11): the controller runs every Ts = sample_period on the
+// measured chain coordinates (e_1 of each loop optionally quantised to 2π / encoder_counts), its
+// output is held (zero-order hold, after saturation to ±u_limit), its internal state advances by
+// one explicit step of Ts, as on a real-time target. Between samples the plant is smooth:
 //   - chain plants whose x_n' depends on (t, u) only (constant f, g; d = d(t)) are propagated
 //     exactly: x_i(t+τ) = Σ_{m=0}^{n−i} x_{i+m} τ^m/m! + ∫_0^τ (τ−s)^{n−i}/(n−i)! x_n'(t+s) ds,
 //     the integral by 5-point Gauss–Legendre quadrature (exact for polynomial d up to degree 9);

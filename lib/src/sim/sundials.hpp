@@ -1,6 +1,6 @@
 #pragma once
-// RAII owners of the SUNDIALS handles the `sampled` engine uses (STYLE.md: own every handle, check
-// every return code at the call site with the function's name in the message).
+// RAII owners of the SUNDIALS handles the `sampled` engine uses: own every handle, check
+// every return code at the call site with the function's name in the message.
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>

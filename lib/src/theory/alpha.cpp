@@ -1,4 +1,4 @@
-// α recursion of eq. (13) and its closed form (DESIGN.md §2).
+// α recursion of eq. (13) and its closed form (docs/theory.md §2).
 #include "uchosma/theory/alpha.hpp"
 
 #include <cmath>

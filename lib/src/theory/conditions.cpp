@@ -1,4 +1,4 @@
-// Theorem 1 and Lemma 1 checks (DESIGN.md §2): one Condition per id, in the order of
+// Theorem 1 and Lemma 1 checks (docs/theory.md §5, §7): one Condition per id, in the order of
 // conditions.hpp, each with the numbers a user needs to see why it holds or fails.
 #include "uchosma/theory/conditions.hpp"
 

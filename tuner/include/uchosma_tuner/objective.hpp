@@ -1,5 +1,5 @@
 #pragma once
-// The ONE objective interface every back end uses (STYLE.md, ensmallen's habit): a function of
+// The ONE objective interface every back end uses (as ensmallen's optimisers do): a function of
 // u ∈ [0, 1]^d (search_space.hpp maps u to gains) that returns, in one evaluation,
 //   value        what is minimised: the worst-case settling time over the active scenario jobs
 //   constraints  g_c(u) ≤ 0 is feasible

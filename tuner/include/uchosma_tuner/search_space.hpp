@@ -1,5 +1,5 @@
 #pragma once
-// The tuner's search space (issue 5 §1): which UCHOSMA gains of which loops are free, within
+// The tuner's search space: which UCHOSMA gains of which loops are free, within
 // which bounds, and the map between a parameter vector θ and the loops' ControllerSpecs.
 //
 // Free names (problem file `[tuning] free`), each applied to every tuned loop:

@@ -1,7 +1,7 @@
 #pragma once
-// The tuning pipeline of uchosma-tune (issue 5): search space → objective over a reduced scenario
-// → back ends (global NLopt, then local refinement) → exchange method for the min–max over the
-// full initial-condition grid → best gains, history, checkpoint.
+// The tuning pipeline of uchosma-tune (tuner/README.md): search space → objective over a reduced
+// scenario → back ends (global NLopt, then local refinement) → exchange method for the min–max over
+// the full initial-condition grid → best gains, history, checkpoint.
 //
 // Reduced scenario (for speed, said in the summary): the active set starts as the corners and the
 // centre of the problem's ic_box plus its explicit `ics` (all ICs when there is no box), and the

@@ -1,7 +1,8 @@
 #pragma once
-// Comparison runs (issue 6): several controllers on the same plant, scenario grid + ics and
-// disturbance, one row each — the problem's own [controller] first ("uchosma (problem)"), the
-// tuned controller when a gains file replaced it, then the [compare] entries or --compare names.
+// Comparison runs (README.md "Comparing controllers"): several controllers on the same plant,
+// scenario grid + ics and disturbance, one row each — the problem's own [controller] first
+// ("uchosma (problem)"), the tuned controller when a gains file replaced it, then the [compare]
+// entries or --compare names.
 #include <atomic>
 #include <map>
 #include <optional>

@@ -1,5 +1,6 @@
 #pragma once
-// Testing Lemma 1's claimed bound on the (σ, Ξ) subsystem (paper eqs. 5, 16d–16e; DESIGN.md §3.3):
+// Testing Lemma 1's claimed bound on the (σ, Ξ) subsystem (paper eqs. 5, 16d–16e;
+// docs/theory.md §7, §9.3):
 //   σ' = −λ1 φ1(σ) + Ξ,    Ξ' = −λ2 φ2(σ) + δ(t),    |δ| ≤ Δ,
 // whose convergence time the paper bounds by T_max = (6/λ2)(λ2/λ1)^4 + (2/λ1)(λ1/λ2)^{3/4}.
 // That bound ignores μ1, μ2 and does not scale like a time under the exact symmetry

@@ -1,7 +1,8 @@
 #pragma once
-// The full verifier (issue 4, DESIGN.md §3): conditions, Lemma 1 test, closed-loop worst case
-// over the scenario (grid, then adversarial NLopt refinement), uniformity study T(R), verdict.
-// report_writer.hpp turns a VerificationResult into report.json / report.md / report.html.
+// The full verifier (README.md "Verifying by simulation", docs/theory.md §9): conditions, Lemma 1
+// test, closed-loop worst case over the scenario (grid, then adversarial NLopt refinement),
+// uniformity study T(R), verdict. report_writer.hpp turns a VerificationResult into report.json /
+// report.md / report.html.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -30,8 +31,9 @@ struct VerifyOptions {
   bool uniformity = true;           ///< run the T(R) study
   int uniformity_max_exponent = 6;  ///< R = 10^k for k = −2 … this (stops earlier if needed)
   Lemma1Options lemma1_options;     ///< Δ is taken from the problem
-  /// Comparison rows beside the problem's controller (issue 6): set (e.g. from --compare) to run
-  /// these; unset to run the problem's [compare] entries when it has a [compare] section.
+  /// Comparison rows beside the problem's controller (README.md "Comparing controllers"): set (e.g.
+  /// from --compare) to run these; unset to run the problem's [compare] entries when it has a
+  /// [compare] section.
   std::optional<std::vector<ComparisonEntry>> comparison;
   /// Progress callback (stage name, fraction done in [0, 1]); may be empty.
   std::function<void(const std::string&, double)> progress;
@@ -73,7 +75,7 @@ struct UniformityStudy {
   double log_a = 0.0, log_b = 0.0, log_rms = 0.0;           ///< T ≈ a + b log10 R
   double pow_a = 0.0, pow_c = 0.0, pow_p = 0.0, pow_rms = 0.0;  ///< T ≈ a + c R^p
   double lambda_min = 0.0;            ///< slowest rate of s^n + Σ k_i η_i^{α_i} s^{i−1} (0: n/a)
-  double predicted_slope = 0.0;       ///< ln(10)/λ_min: DESIGN.md §3.4's growth per decade
+  double predicted_slope = 0.0;       ///< ln(10)/λ_min: docs/theory.md §8's growth per decade
   std::string verdict;                ///< "uniform" (bounded) or "grows"
   std::string law;                    ///< the fitted law in words
 };

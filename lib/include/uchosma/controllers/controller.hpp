@@ -1,9 +1,10 @@
 #pragma once
-// The controller interface every law implements (STYLE.md: a model is a const description,
-// per-trajectory state lives in the simulation, so one controller serves many threads).
+// The controller interface every law implements: a model is a const description (its
+// per-trajectory state lives in the simulation), so one controller serves many threads.
 //
-// A controller reads the chain coordinates e_1..e_n of one loop (tracking errors, DESIGN.md §4)
-// and its own internal state z (e.g. UCHOSMA's (I, v)), and returns the chain input
+// A controller reads the chain coordinates e_1..e_n of one loop (tracking errors,
+// docs/theory.md §1) and its own internal state z (e.g. UCHOSMA's (I, v)), and returns the
+// chain input
 //   v_chain = law(e, z),    z' = internal_rate(e, z).
 // The plant maps the chain input to its actuator (for chain plants u = g⁻¹ v_chain).
 #include <optional>
@@ -17,7 +18,7 @@ namespace uchosma {
 
 /// Controllers built as u = u0(e) + u_D(σ, v) with σ = e_n − I (UCHOSMA) or σ = e_1 with no I
 /// (the super-twisting laws on a first-order loop) expose this split, so the `implicit` engine can
-/// update the super-twisting part implicitly (DESIGN.md §5).
+/// update the super-twisting part implicitly (docs/theory.md §11).
 struct SuperTwistingSplit {
   SuperTwistingGains gains;
   int sigma_state = 0;  ///< index into e of the state σ is built from (n − 1)

@@ -1,5 +1,5 @@
 #pragma once
-// The implicit (backward Euler) update of the super-twisting part (DESIGN.md §5, issue 3 §1).
+// The implicit (backward Euler) update of the super-twisting part (docs/theory.md §11).
 //
 // One step of length h of  σ' = −λ1 φ1(σ) + Ξ,  Ξ' = −λ2 φ2(σ) + δ  taken implicitly in σ gives
 //     z + a φ1(z) + b φ2(z) = w,    a = h λ1 G,  b = h² λ2 G,

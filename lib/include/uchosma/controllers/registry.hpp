@@ -1,6 +1,6 @@
 #pragma once
 // Registry of controller laws by name, used by problem files, gains files and the contract tests
-// (STYLE.md: a law is tested the moment it is registered).
+// (a law is tested the moment it is registered: tests/controllers/contract_test.cpp).
 //
 // A law is configured from a ControllerSpec: a kind, an optional variant and named numeric
 // parameters (scalars are vectors of length 1). Each registered kind lists the keys it accepts;

@@ -2,7 +2,7 @@
 // The super-twisting laws on a first-order loop (relative degree 1, n = 1), e1' = u + F(t):
 //
 //   uniform_sta  u = −λ1 φ1(e1) + v,   v' = −λ2 φ2(e1),
-//                φ1(z) = μ1 ⌈z⌋^{1/2} + μ2 ⌈z⌋^{3/2},  φ2 = φ1' φ1 (corrected, DESIGN.md §3.1),
+//                φ1(z) = μ1 ⌈z⌋^{1/2} + μ2 ⌈z⌋^{3/2},  φ2 = φ1' φ1 (corrected, docs/theory.md §9.1),
 //                the uniform super-twisting algorithm of the paper's eqs. (2)–(3) and Lemma 1
 //                (after Cruz-Zavala, Moreno, Fridman, "Uniform robust exact differentiator",
 //                IEEE TAC 56(11), 2011);

@@ -1,5 +1,5 @@
 #pragma once
-// The (uniform) super-twisting law, paper eqs. (2)–(3) and (10)–(12), with DESIGN.md §3.1's
+// The (uniform) super-twisting law, paper eqs. (2)–(3) and (10)–(12), with docs/theory.md §9.1's
 // correction of φ2:
 //   u_D = −λ1 φ1(σ) + v,   v' = −λ2 φ2(σ),
 //   φ1(z) = μ1 ⌈z⌋^{1/2} + μ2 ⌈z⌋^{3/2},

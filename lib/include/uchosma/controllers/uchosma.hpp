@@ -1,5 +1,5 @@
 #pragma once
-// UCHOSMA (paper Sec. 3, DESIGN.md §2): u = g⁻¹(u0 + u_D) with
+// UCHOSMA (paper Sec. 3, docs/theory.md §3–§4): u = g⁻¹(u0 + u_D) with
 //   u0 from uchosma_law.hpp,
 //   σ = x_n − I,  I' = u0,  I(0) = ι x_n(0)   (eq. 11 has ι = 0, so σ(0) = x_n(0))
 //   u_D = −λ1 φ1(σ) + v,  v' = −λ2 φ2(σ),  v(0) = 0   (eqs. 10, 12; φ2 corrected)

@@ -1,5 +1,5 @@
 #pragma once
-// UCHOSMA's nominal finite-time law u0 (paper eq. 9, DESIGN.md §2 and §3.2):
+// UCHOSMA's nominal finite-time law u0 (paper eq. 9, docs/theory.md §3 and §9.2):
 //   u0 = −Σ_{i=1..n} k_i ⌈s_i⌋^{p_i},   s_i = x_i + η_i ⌈x_i⌋^{q_i},   η_i = χ_i / k_i,
 // with the exponents (p_i, q_i) of the chosen variant:
 //   theorem      p_i = α_i,                       q_i = 1/α_i          (eq. 9, the default)

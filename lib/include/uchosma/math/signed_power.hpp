@@ -1,5 +1,5 @@
 #pragma once
-// Signed power ⌈x⌋^p := |x|^p sign(x) (DESIGN.md §2), written once for any scalar type
+// Signed power ⌈x⌋^p := |x|^p sign(x) (docs/theory.md §1), written once for any scalar type
 // (double, SIMD lanes, ceres::Jet) through argument-dependent lookup of abs/pow.
 #include <cmath>
 

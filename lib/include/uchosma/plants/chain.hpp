@@ -11,7 +11,7 @@
 //   u = g(t,x)⁻¹ (v + r^(n)(t)),  so  e_n' = v + F  with
 // Lumped disturbance: F = f(t,x) + g(t,x) d(t,x).
 // f is deliberately NOT compensated: it is part of the lumped disturbance (paper Assumption 2,
-// DESIGN.md §2), so the declared Δ must bound |d/dt (f + g d)|.
+// docs/theory.md §1), so the declared Δ must bound |d/dt (f + g d)|.
 // Where g(t,x) is 0 or not finite the actuator map returns NaN instead of throwing: this runs in
 // the simulation hot path, and the simulation reports a non-finite value as `diverged`.
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// The plant interface (DESIGN.md §2, §6). A plant is an immutable model of physical dynamics
+// The plant interface (docs/theory.md §1). A plant is an immutable model of physical dynamics
 //   x' = F(t, x, u)          (x: physical state, u: actuator inputs, disturbance included)
 // together with the change of coordinates to one or more chains of integrators ("loops"), each of
 // order n_l, in which the controller works:

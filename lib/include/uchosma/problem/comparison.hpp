@@ -1,7 +1,8 @@
 #pragma once
-// Comparison rows (issue 6): which controllers a comparison run puts beside the problem's own.
-// A name is the LABEL of a [compare.LABEL] table of the problem, or a controller kind, which then
-// runs with the registry's example gains for each loop's order (the report says so).
+// Comparison rows (README.md "Comparing controllers"): which controllers a comparison run puts
+// beside the problem's own. A name is the LABEL of a [compare.LABEL] table of the problem, or a
+// controller kind, which then runs with the registry's example gains for each loop's order (the
+// report says so).
 #include <optional>
 #include <string>
 #include <vector>

@@ -58,7 +58,7 @@ struct TuningSettings {
   std::optional<double> max_total_variation;
 };
 
-/// One controller of a comparison run (issue 6): a `[compare.LABEL]` table of the problem file,
+/// One controller of a comparison run: a `[compare.LABEL]` table of the problem file,
 /// read exactly like `[controller]`, or a registry example named by kind.
 struct ComparisonEntry {
   std::string label;                        ///< the table's LABEL (or the kind, for an example)

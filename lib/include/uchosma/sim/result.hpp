@@ -1,5 +1,5 @@
 #pragma once
-// Outcome and metrics of one simulated trajectory (DESIGN.md §4, issue 3 §2).
+// Outcome and metrics of one simulated trajectory (docs/theory.md §10).
 #include <optional>
 #include <string>
 #include <string_view>

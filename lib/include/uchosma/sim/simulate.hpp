@@ -1,6 +1,6 @@
 #pragma once
 // One closed-loop simulation and batch evaluation over (initial condition, disturbance) jobs.
-// Engines (DESIGN.md §5): `euler` (explicit, whole loop), `implicit` (super-twisting part
+// Engines (docs/theory.md §11): `euler` (explicit, whole loop), `implicit` (super-twisting part
 // implicit, rest explicit), `sampled` (controller every Ts with zero-order hold, plant integrated
 // exactly for chains and with SUNDIALS for nonlinear plants). No adaptive solver runs on the raw
 // discontinuous loop: it stalls (ARKODE hits 10^7 steps before t = 8 on the Sec. 4.1 loop).

@@ -1,5 +1,5 @@
 #pragma once
-// The homogeneity exponents of UCHOSMA's nominal law (paper eq. 13, DESIGN.md §2):
+// The homogeneity exponents of UCHOSMA's nominal law (paper eq. 13, docs/theory.md §2):
 //   α_{n+1} = 1, α_n = α ∈ (0,1), α_{i−1} = α_i α_{i+1} / (2 α_{i+1} − α_i),
 // with the closed form α_i = α / (1 + (n − i)(1 − α)).
 // Examples: n = 2, α = 1/2 → (1/3, 1/2); n = 3, α = 3/4 → (1/2, 3/5, 3/4).

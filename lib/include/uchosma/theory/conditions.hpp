@@ -1,5 +1,6 @@
 #pragma once
-// Theorem 1 and Lemma 1 of the paper, as checks with value, bound and margin (DESIGN.md §2).
+// Theorem 1 and Lemma 1 of the paper, as checks with value, bound and margin
+// (docs/theory.md §5, §7).
 //
 // Condition ids (exactly these, in this order):
 //   sta_gain_1       λ1 > 2√Δ
@@ -54,7 +55,7 @@ struct TheoremReport {
 };
 
 /// Lemma 1's claimed bound T_max = (6/λ2)(λ2/λ1)^4 + (2/λ1)(λ1/λ2)^{3/4} (eq. 6), as printed.
-/// It is a claim of the paper, not a proven bound (DESIGN.md §3.3): the verifier tests it.
+/// It is a claim of the paper, not a proven bound (docs/theory.md §9.3): the verifier tests it.
 double lemma1_tmax(double lambda1, double lambda2);
 
 /// The super-twisting conditions (sta_gain_1, sta_gain_2) for gains g and disturbance bound Δ.

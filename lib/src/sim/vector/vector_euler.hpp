@@ -1,5 +1,5 @@
 #pragma once
-// The vector Euler engine: explicit Euler (DESIGN.md §5, as run_fixed_step) on a block of
+// The vector Euler engine: explicit Euler (docs/theory.md §11, as run_fixed_step) on a block of
 // trajectories with W of them per SIMD instruction (lane_kernels.hpp), for the closed loops the
 // tuner and the verifier spend their time on: one UCHOSMA loop (the engine's fast split) on the
 // robot arm or the car. Everything else runs on the scalar engine (fixed_step.cpp).
