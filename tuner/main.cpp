@@ -132,6 +132,9 @@ int run(const Options& opt) {
   summary["termination"] = std::string(to_string(r.termination));
   summary["feasible"] = r.feasible;
   summary["theta"] = r.theta;
+  summary["binding"] = nlohmann::json::array();
+  for (const auto& b : r.binding) summary["binding"].push_back(to_json(b));
+  summary["worst_ic"] = r.worst_ic;
   summary["stages"] = r.stages;
   summary["evaluations"] = r.evaluations;
   summary["simulations"] = r.simulations;
@@ -146,6 +149,12 @@ int run(const Options& opt) {
   if (!opt.quiet) std::cout << "uchosma-tune: " << r.BriefReport() << "\n";
   for (const auto& s : r.stages)
     if (!opt.quiet) std::cout << "  " << s << "\n";
+  // What binds at the result, so that a user knows whether more search or a wider box can help.
+  if (!opt.quiet) {
+    for (const auto& b : r.binding) std::cerr << "uchosma-tune: binds: " << b.text << "\n";
+    if (!r.worst_ic.empty())
+      std::cerr << "uchosma-tune: worst case over the full grid from " << nlohmann::json(r.worst_ic).dump() << "\n";
+  }
 
   if (r.termination == Termination::interrupted) {
     write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
@@ -186,7 +195,15 @@ int run(const Options& opt) {
     };
     const verify::VerificationResult vr = verify::verify_problem(tuned, vo);
     if (progress) std::fputs("\n", stderr);
-    verify::write_report(tuned, vr, out / "report");
+    verify::ReportSection binds{"Tuning: what binds",
+                                "Free parameters within 1 % of a bound of tuning.bounds and constraints within 1 % "
+                                "of their limit at the tuned gains (tuner/README.md, \"What binds\").",
+                                {}};
+    for (const auto& b : r.binding) binds.items.push_back(b.text);
+    if (r.binding.empty()) binds.items.push_back("nothing: every free parameter and constraint has room");
+    if (!r.worst_ic.empty())
+      binds.items.push_back("worst initial condition of the tuning scan: " + nlohmann::json(r.worst_ic).dump());
+    verify::write_report(tuned, vr, out / "report", {binds});
     summary["verification"] = {{"verdict", vr.verdict}, {"reasons", vr.reasons}};
     if (vr.verdict != "verified") {
       ok = false;

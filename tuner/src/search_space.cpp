@@ -174,6 +174,7 @@ SearchSpace SearchSpace::from_problem(const Problem& problem, const std::vector<
                 "{}: upper bound {} is below {:.6g} for Delta = {} and mu1 = {}: no lambda in the box satisfies {}",
                 key, hi, need / (1.0 + kStrictMargin), s.Delta_, mu1, cond));
           c.lo = std::max(lo, need);
+          c.lo_from_theorem = need > lo;
         }
         s.coords_.push_back(c);
       }

@@ -519,7 +519,12 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   for (const auto& e : ev.log()) result.simulations += e.eval.simulations;
   result.log = ev.log();
   result.feasible = have_best && best_feasible;
-  if (have_best) result.specs = space.specs(result.theta);
+  if (have_best) {
+    result.specs = space.specs(result.theta);
+    result.binding = what_binds(problem, space, start_obj, result.theta, result.best_full);
+    const int w = result.best_full.worst_index;
+    if (w >= 0 && static_cast<std::size_t>(w) < full.size()) result.worst_ic = full[static_cast<std::size_t>(w)];
+  }
   result.termination = interrupted ? Termination::interrupted
                        : !result.feasible ? Termination::infeasible
                        : converged ? Termination::converged

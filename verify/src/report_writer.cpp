@@ -317,7 +317,7 @@ void comparison_section(Document& doc, const VerificationResult& r, const report
 }  // namespace
 
 ReportFiles write_report(const Problem& problem, const VerificationResult& result,
-                         const std::filesystem::path& dir) {
+                         const std::filesystem::path& dir, const std::vector<ReportSection>& extra) {
   const WorstCase& wc = result.worst_case;
   std::size_t n = wc.grid_shape.size();
   if (n == 0) n = !wc.worst.ic.empty() ? wc.worst.ic.size() : problem.plant ? static_cast<std::size_t>(problem.plant->chain_dim()) : 0;
@@ -365,6 +365,11 @@ ReportFiles write_report(const Problem& problem, const VerificationResult& resul
   if (traj.name.empty()) doc.paragraph("No trajectory of the worst case was recorded.", "note");
   else doc.figure({traj.name + ".svg", traj.svg, traj.caption});
   comparison_section(doc, result, comp);
+  for (const ReportSection& s : extra) {
+    doc.heading(2, s.heading);
+    if (!s.intro.empty()) doc.paragraph(s.intro);
+    doc.list(s.items);
+  }
 
   ReportFiles files{dir / "report.json", dir / "report.md", dir / "report.html"};
   for (const report::Plot* p : all) {

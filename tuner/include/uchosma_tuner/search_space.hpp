@@ -59,6 +59,7 @@ struct Coordinate {
   int index = 0;       ///< entry within the parameter (0-based)
   double lo = 0.0, hi = 0.0;
   bool log_scale = true;
+  bool lo_from_theorem = false;  ///< lo was raised to a super-twisting condition (λ's bounds)
 };
 
 class SearchSpace {

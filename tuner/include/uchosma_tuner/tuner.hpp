@@ -42,6 +42,7 @@
 #include <nlohmann/json.hpp>
 
 #include "uchosma/problem/problem.hpp"
+#include "uchosma_tuner/binding.hpp"
 #include "uchosma_tuner/objective.hpp"
 #include "uchosma_tuner/search_space.hpp"
 
@@ -119,6 +120,8 @@ struct TuneResult {
   std::vector<double> peak_corrections;      ///< ρ of each round (1 when the steps agree)
   std::vector<std::string> stages;           ///< what each back end run reported
   std::vector<std::string> constraint_names;
+  std::vector<Binding> binding;              ///< what binds at the best gains (binding.hpp)
+  std::vector<double> worst_ic;              ///< the best gains' worst initial condition (full grid)
   std::vector<LogEntry> log;
   nlohmann::json checkpoint;                 ///< the last checkpoint (also written on interrupt)
   std::string BriefReport() const;

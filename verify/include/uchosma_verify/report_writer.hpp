@@ -6,6 +6,7 @@
 // trajectories and their control, and the chattering figures. Every file is written atomically.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "uchosma/problem/problem.hpp"
 #include "uchosma_verify/verifier.hpp"
@@ -16,9 +17,16 @@ struct ReportFiles {
   std::filesystem::path json, markdown, html;
 };
 
+/// A section a caller adds after the verifier's own (uchosma-tune: what binds at the tuned gains).
+struct ReportSection {
+  std::string heading;
+  std::string intro;
+  std::vector<std::string> items;
+};
+
 /// Writes the three report files into `dir` (created if missing). Throws std::runtime_error
 /// naming the file when something cannot be written or gnuplot fails.
 ReportFiles write_report(const Problem& problem, const VerificationResult& result,
-                         const std::filesystem::path& dir);
+                         const std::filesystem::path& dir, const std::vector<ReportSection>& extra = {});
 
 }  // namespace uchosma::verify
