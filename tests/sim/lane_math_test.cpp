@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "sim/lane_math_probe.hpp"
+#include "sim/simd_cpu.hpp"
 #include "uchosma/controllers/uchosma_law.hpp"
 
 namespace uchosma {
@@ -28,17 +29,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kMedium = 823549.6653758251;  // 2^19 π/2: beyond it sin_cos takes libm
 constexpr int kMaxW = 8;
 
-/// The check of lib/src/sim/vector/vector_euler.cpp (cpu_runs_simd_kernels) for the ISA the
-/// kernels were built for.
-bool cpu_runs_simd() {
-#if UCHOSMA_SIMD_LEVEL >= 4
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
-         __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-#else
-  return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-#endif
-}
+using testing::cpu_runs_simd;
 
 class LaneMath : public ::testing::Test {
  protected:

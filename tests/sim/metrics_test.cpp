@@ -145,6 +145,7 @@ TEST(Dwell, EveryMethodReportsALateEntryAsNotSettled) {
   for (SimulationMethod m : {SimulationMethod::euler, SimulationMethod::implicit, SimulationMethod::sampled}) {
     SimOptions o = options(m, 1e-3, 8.0);
     const SimResult full = simulate(loop, {3.0}, o);
+    EXPECT_EQ(full.engine, m == SimulationMethod::sampled ? SimEngine::sampled : SimEngine::scalar_fixed_step);
     ASSERT_EQ(full.status, SimStatus::settled);
     const double entry = *full.settling_time;
     o.horizon = entry + 0.05;  // dwell: 100 steps = 0.1 s > 0.05 s

@@ -27,8 +27,10 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "sim/simd_cpu.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/sim/simulate.hpp"
 
@@ -62,6 +64,25 @@ SimOptions scalar(SimOptions o) {
   return o;
 }
 
+// A machine whose CPU cannot run the kernels this build has skips (visibly); on one that can, every
+// run below must come from the engine it is compared as (SimResult::engine), so a fallback to
+// the scalar engine fails instead of comparing scalar with scalar.
+class VectorEuler : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!testing::cpu_runs_simd()) GTEST_SKIP() << "this build or CPU has no vector engine";
+  }
+};
+
+// The vector engine's run and the scalar engine's from the same options, each checked to come from
+// its engine.
+std::pair<SimResult, SimResult> both(const ClosedLoop& loop, const std::vector<double>& ic, const SimOptions& o) {
+  SimResult a = simulate(loop, ic, o), b = simulate(loop, ic, scalar(o));
+  EXPECT_EQ(a.engine, SimEngine::vector_lanes);
+  EXPECT_EQ(b.engine, SimEngine::scalar_fixed_step);
+  return {std::move(a), std::move(b)};
+}
+
 std::vector<std::vector<double>> ics_of(const Problem& p, int n) {
   std::vector<std::vector<double>> out = p.scenario.ics;
   const auto& box = p.scenario.ic_box;
@@ -84,12 +105,12 @@ void expect_rel(double a, double b, double tol, const std::string& what) {
                                                                         << " vs " << b;
 }
 
-TEST(VectorEuler, RunsTheShippedArmAndCarButNotImplicitOrOtherPlants) {
+TEST_F(VectorEuler, RunsTheShippedArmAndCarButNotImplicitOrOtherPlants) {
   for (const std::string name : {"robot_arm", "car"}) {
     const Problem p = shipped(name);
     const ClosedLoop loop = make_closed_loop(p);
     SimOptions o = euler_options(p, 1e-3, 1.0);
-    if (!runs_on_vector_engine(loop, o)) GTEST_SKIP() << "no vector engine in this build/CPU";
+    ASSERT_TRUE(runs_on_vector_engine(loop, o)) << name;
     EXPECT_FALSE(runs_on_vector_engine(loop, scalar(o))) << name;
     o.settings.method = SimulationMethod::implicit;
     EXPECT_FALSE(runs_on_vector_engine(loop, o)) << name;
@@ -100,7 +121,7 @@ TEST(VectorEuler, RunsTheShippedArmAndCarButNotImplicitOrOtherPlants) {
   EXPECT_FALSE(runs_on_vector_engine(make_closed_loop(helicopter), euler_options(helicopter, 1e-3, 1.0)));
 }
 
-TEST(VectorEuler, AgreesWithTheScalarEngineWithinTheStatedTolerances) {
+TEST_F(VectorEuler, AgreesWithTheScalarEngineWithinTheStatedTolerances) {
   for (const std::string name : {"robot_arm", "car"}) {
     const Problem p = shipped(name);
     const ClosedLoop loop = make_closed_loop(p);
@@ -110,7 +131,7 @@ TEST(VectorEuler, AgreesWithTheScalarEngineWithinTheStatedTolerances) {
     o.output_rate = 50.0;
     for (const auto& ic : ics_of(p, 6)) {
       const std::string what = name + " ic " + ::testing::PrintToString(ic);
-      const SimResult a = simulate(loop, ic, o), b = simulate(loop, ic, scalar(o));
+      const auto [a, b] = both(loop, ic, o);
       ASSERT_EQ(a.status, b.status) << what;
       EXPECT_EQ(a.steps, b.steps) << what;
       ASSERT_EQ(a.settling_time.has_value(), b.settling_time.has_value()) << what;
@@ -148,18 +169,19 @@ TEST(VectorEuler, AgreesWithTheScalarEngineWithinTheStatedTolerances) {
 
 // The dwell rule on the vector engine: a horizon that ends shortly after the entry into the ball
 // gives not_settled with the entry time, as on the scalar engine; a dwell it meets confirms it.
-TEST(VectorEuler, AnEntryTooLateToConfirmIsNotSettledAsOnTheScalarEngine) {
+TEST_F(VectorEuler, AnEntryTooLateToConfirmIsNotSettledAsOnTheScalarEngine) {
   const Problem p = shipped("robot_arm");
   const ClosedLoop loop = make_closed_loop(p);
   SimOptions o = euler_options(p, 1e-4, 20.0);
-  if (!runs_on_vector_engine(loop, o)) GTEST_SKIP() << "no vector engine in this build/CPU";
+  ASSERT_TRUE(runs_on_vector_engine(loop, o));
   const std::vector<double> ic = ics_of(p, 1).back();
   const SimResult full = simulate(loop, ic, o);
+  ASSERT_EQ(full.engine, SimEngine::vector_lanes);
   ASSERT_EQ(full.status, SimStatus::settled);
   const double entry = *full.settling_time;
   o.dwell = 0.5;
   o.horizon = entry + 0.25;
-  const SimResult late = simulate(loop, ic, o), late_scalar = simulate(loop, ic, scalar(o));
+  const auto [late, late_scalar] = both(loop, ic, o);
   EXPECT_EQ(late.status, SimStatus::not_settled);
   ASSERT_TRUE(late.entered_at.has_value());
   EXPECT_EQ(*late.entered_at, entry);
@@ -172,7 +194,7 @@ TEST(VectorEuler, AnEntryTooLateToConfirmIsNotSettledAsOnTheScalarEngine) {
   EXPECT_EQ(*confirmed.settling_time, entry);
 }
 
-TEST(VectorEuler, HugeAnglesTakeTheLibmCosineLaneByLane) {
+TEST_F(VectorEuler, HugeAnglesTakeTheLibmCosineLaneByLane) {
   // |x1| > 2^19 π/2 is beyond the vector range reduction (lane_math.hpp): those lanes take
   // std::cos, so a block mixing them with ordinary lanes agrees with the scalar engine as well.
   const Problem p = shipped("robot_arm");
@@ -185,6 +207,8 @@ TEST(VectorEuler, HugeAnglesTakeTheLibmCosineLaneByLane) {
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const SimResult b = simulate(loop, jobs[i].e0, scalar(o));
     const std::string what = "ic " + ::testing::PrintToString(jobs[i].e0);
+    EXPECT_EQ(s.results[i].engine, SimEngine::vector_lanes) << what;
+    EXPECT_EQ(b.engine, SimEngine::scalar_fixed_step) << what;
     EXPECT_EQ(s.results[i].status, b.status) << what;
     EXPECT_EQ(s.results[i].steps, b.steps) << what;
     expect_rel(s.results[i].peak_u, b.peak_u, 1e-8, what + " peak_u");
@@ -192,7 +216,7 @@ TEST(VectorEuler, HugeAnglesTakeTheLibmCosineLaneByLane) {
   }
 }
 
-TEST(VectorEuler, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
+TEST_F(VectorEuler, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
   // Blocks of up to 64 lanes, a partial last vector, lanes that end early (beyond the divergence
   // limit at the start; NaN in d(t, x) from t = 0.3 where x1 > 0) and are replaced by the last
   // running lane: every job equals its lone run to the bit.
@@ -208,6 +232,8 @@ TEST(VectorEuler, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
     for (std::size_t i = 0; i < jobs.size(); ++i) {
       const SimResult lone = simulate(loop, jobs[i].e0, o);
       const SimResult& r = s.results[i];
+      EXPECT_EQ(r.engine, SimEngine::vector_lanes) << i;
+      EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
       diverged += r.status == SimStatus::diverged;
       late += r.status == SimStatus::diverged && r.steps > 0;
       EXPECT_EQ(r.status, lone.status) << i;
@@ -232,7 +258,7 @@ struct Fault {
   SimStatus status;
 };
 
-TEST(VectorEuler, FaultsDivergenceAndWorkLimitEndRunsAsOnTheScalarEngine) {
+TEST_F(VectorEuler, FaultsDivergenceAndWorkLimitEndRunsAsOnTheScalarEngine) {
   const Fault faults[] = {
       {"robot_arm", "t > 0.5 ? sqrt(-1) : 2", SimStatus::diverged},       // NaN in d(t)
       {"robot_arm", "x1 > 0 ? 1/0 : 2", SimStatus::diverged},             // inf in d(t, x)
@@ -247,7 +273,7 @@ TEST(VectorEuler, FaultsDivergenceAndWorkLimitEndRunsAsOnTheScalarEngine) {
     const SimOptions o = euler_options(p, 1e-3, 1.0);
     for (const auto& ic : ics_of(p, 3)) {
       const std::string what = std::string(f.problem) + " d = " + f.d;
-      const SimResult a = simulate(loop, ic, o), b = simulate(loop, ic, scalar(o));
+      const auto [a, b] = both(loop, ic, o);
       EXPECT_EQ(a.status, b.status) << what;
       EXPECT_EQ(a.steps, b.steps) << what;
       EXPECT_EQ(a.t_end, b.t_end) << what;
@@ -265,25 +291,25 @@ TEST(VectorEuler, FaultsDivergenceAndWorkLimitEndRunsAsOnTheScalarEngine) {
   const ClosedLoop loop = make_closed_loop(arm);
   SimOptions o = euler_options(arm, 1e-3, 2.0);
   o.divergence_limit = 99.0;
-  const SimResult a = simulate(loop, {-100.0, -30.0}, o), b = simulate(loop, {-100.0, -30.0}, scalar(o));
+  const auto [a, b] = both(loop, {-100.0, -30.0}, o);
   EXPECT_EQ(a.status, SimStatus::diverged);
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_EQ(a.message, b.message);
   o = euler_options(arm, 1e-3, 2.0);
   o.settings.max_steps = 700;
-  const SimResult c = simulate(loop, {-100.0, -30.0}, o), d = simulate(loop, {-100.0, -30.0}, scalar(o));
+  const auto [c, d] = both(loop, {-100.0, -30.0}, o);
   EXPECT_EQ(c.status, SimStatus::work_limit);
   EXPECT_EQ(c.steps, 700);
   EXPECT_EQ(c.message, d.message);
   expect_rel(c.itae, d.itae, 1e-8, "work_limit itae");
 }
 
-TEST(VectorEuler, SaturationAndTheCarsSingularActuatorMap) {
+TEST_F(VectorEuler, SaturationAndTheCarsSingularActuatorMap) {
   const Problem arm = shipped("robot_arm");
   SimOptions o = euler_options(arm, 1e-4, 10.0);
   o.settings.u_limit = {2000.0};
   const ClosedLoop loop = make_closed_loop(arm);
-  const SimResult a = simulate(loop, {-100.0, -30.0}, o), b = simulate(loop, {-100.0, -30.0}, scalar(o));
+  const auto [a, b] = both(loop, {-100.0, -30.0}, o);
   EXPECT_EQ(a.status, b.status);
   EXPECT_EQ(a.peak_u, 2000.0);
   EXPECT_EQ(b.peak_u, 2000.0);
@@ -296,7 +322,7 @@ TEST(VectorEuler, SaturationAndTheCarsSingularActuatorMap) {
   for (const std::vector<double>& ic : {std::vector<double>{0.0, 11.0, 0.0},
                                        std::vector<double>{0.0, -11.0, 400.0},
                                        std::vector<double>{10.0, 8.0, -300.0}}) {
-    const SimResult x = simulate(cl, ic, oc), y = simulate(cl, ic, scalar(oc));
+    const auto [x, y] = both(cl, ic, oc);
     EXPECT_EQ(x.status, y.status) << ::testing::PrintToString(ic);
     EXPECT_EQ(x.steps, y.steps) << ::testing::PrintToString(ic);
   }

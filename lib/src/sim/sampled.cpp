@@ -254,6 +254,7 @@ SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimO
     }
     if ((k + 1) % sub == 0 || k + 1 == grid.K) z.swap(znext);
   }
+  r.engine = SimEngine::sampled;
   r.steps = k;
   r.t_end = grid.t(k);
   metrics.finish(&r, reached_end);

@@ -28,6 +28,15 @@ std::string_view to_string(SimStatus s) {
   return "unknown";
 }
 
+std::string_view to_string(SimEngine e) {
+  switch (e) {
+    case SimEngine::scalar_fixed_step: return "scalar_fixed_step";
+    case SimEngine::vector_lanes: return "vector_lanes";
+    case SimEngine::sampled: return "sampled";
+  }
+  return "unknown";
+}
+
 bool parse_sim_status(std::string_view text, SimStatus* out) {
   for (SimStatus s : {SimStatus::settled, SimStatus::not_settled, SimStatus::diverged,
                       SimStatus::work_limit})

@@ -19,6 +19,12 @@ enum class SimStatus {
 std::string_view to_string(SimStatus s);
 bool parse_sim_status(std::string_view text, SimStatus* out);
 
+/// Which engine ran a trajectory: the scalar fixed-step engine (euler, implicit), the vector
+/// Euler engine (SIMD lanes), or the sampled-data engine. Tests assert on it, so that a comparison
+/// of the vector engine with the scalar one cannot silently compare scalar with scalar.
+enum class SimEngine { scalar_fixed_step, vector_lanes, sampled };
+std::string_view to_string(SimEngine e);
+
 /// Decimated trajectory for output only (metrics are computed on the full step grid).
 struct Trajectory {
   std::vector<double> t;
@@ -32,6 +38,7 @@ struct Trajectory {
 
 struct SimResult {
   SimStatus status = SimStatus::not_settled;
+  SimEngine engine = SimEngine::scalar_fixed_step;  ///< the engine that ran it
   std::optional<double> settling_time;  ///< t_s(ε); empty unless status == settled
   /// not_settled runs inside the ε-ball at T_end: the time they entered it for the last time,
   /// too late to confirm (T_end − entered_at < dwell). Empty otherwise.

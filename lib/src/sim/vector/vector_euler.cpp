@@ -184,6 +184,7 @@ void run_vector_euler_block(const Layout& L, const std::vector<const double*>& i
   };
   auto finish = [&](int col, long long k, bool reached_end) {
     Job& job = jobs[static_cast<std::size_t>(col_job[col])];
+    job.r.engine = SimEngine::vector_lanes;
     job.r.steps = k;
     job.r.t_end = grid.t(k);
     MetricSums m;
