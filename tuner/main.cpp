@@ -24,6 +24,7 @@
 #include "uchosma/report/atomic_file.hpp"
 #include "uchosma/sim/simulate.hpp"
 #include "uchosma_tuner/backends.hpp"
+#include "uchosma_tuner/gap.hpp"
 #include "uchosma_tuner/tuner.hpp"
 #include "uchosma_verify/conditions_check.hpp"
 #include "uchosma_verify/report_writer.hpp"
@@ -135,6 +136,23 @@ int run(const Options& opt) {
   summary["binding"] = nlohmann::json::array();
   for (const auto& b : r.binding) summary["binding"].push_back(to_json(b));
   summary["worst_ic"] = r.worst_ic;
+  // The gap to any controller with the same actuator bound (gap.hpp), beside the tuned worst case.
+  const MinimumTimeGap gap = r.worst_ic.empty()
+                                 ? MinimumTimeGap{}
+                                 : minimum_time_gap(problem, problem.tuning.u_max, full_initial_conditions(problem),
+                                                    r.worst_ic);
+  if (!r.worst_ic.empty()) summary["minimum_time"] = to_json(gap);
+  std::string gap_text;
+  if (gap.computed) {
+    gap_text = fmt::format(
+        "worst case {} from {}; any controller with |u| <= {:.6g} needs >= {:.4g} s from there, and >= {:.4g} s "
+        "from the scenario's hardest start {} (rate bound{} {}: actuator authority plus sup |d|)",
+        fmt_time(r.best_full.worst_settling), nlohmann::json(r.worst_ic).dump(), gap.u_max, gap.at_worst_ic,
+        gap.over_scenario, nlohmann::json(gap.hardest_ic).dump(), gap.rate_bounds.size() > 1 ? "s" : "",
+        nlohmann::json(gap.rate_bounds).dump());
+  } else if (!r.worst_ic.empty()) {
+    gap_text = "minimum-time bound not computed: " + gap.why;
+  }
   summary["stages"] = r.stages;
   summary["evaluations"] = r.evaluations;
   summary["simulations"] = r.simulations;
@@ -154,6 +172,7 @@ int run(const Options& opt) {
     for (const auto& b : r.binding) std::cerr << "uchosma-tune: binds: " << b.text << "\n";
     if (!r.worst_ic.empty())
       std::cerr << "uchosma-tune: worst case over the full grid from " << nlohmann::json(r.worst_ic).dump() << "\n";
+    if (!gap_text.empty()) std::cerr << "uchosma-tune: " << gap_text << "\n";
   }
 
   if (r.termination == Termination::interrupted) {
@@ -203,7 +222,11 @@ int run(const Options& opt) {
     if (r.binding.empty()) binds.items.push_back("nothing: every free parameter and constraint has room");
     if (!r.worst_ic.empty())
       binds.items.push_back("worst initial condition of the tuning scan: " + nlohmann::json(r.worst_ic).dump());
-    verify::write_report(tuned, vr, out / "report", {binds});
+    verify::ReportSection any{"Tuning: the gap to any controller",
+                              "A lower bound on the settling time of every controller whose inputs obey the same bound "
+                              "(README.md, \"The gap to any controller\").",
+                              {gap_text}};
+    verify::write_report(tuned, vr, out / "report", {binds, any});
     summary["verification"] = {{"verdict", vr.verdict}, {"reasons", vr.reasons}};
     if (vr.verdict != "verified") {
       ok = false;

@@ -59,6 +59,17 @@ void ChainPlant::lumped_disturbance(double t, const double* x, const double* /*v
   F[0] = f_(t, x) + g_(t, x) * d_(t, x);
 }
 
+std::optional<double> ChainPlant::chain_rate_bound(int /*loop*/, double u_max, double horizon) const {
+  if (!rate_independent_of_state()) return std::nullopt;
+  const double f = sampled_sup_abs([&](double t) { return f_.at_time(t); }, horizon);
+  const double g = sampled_sup_abs([&](double t) { return g_.at_time(t); }, horizon);
+  const double d = sampled_sup_abs([&](double t) { return d_.at_time(t); }, horizon);
+  const double r = sampled_sup_abs([&](double t) { return ref(n_, t); }, horizon);
+  const double A = f + g * (u_max + d) + r;
+  if (!std::isfinite(A)) return std::nullopt;
+  return A;
+}
+
 std::string ChainPlant::describe() const {
   std::string s = "chain of order " + std::to_string(n_) + ": x" + std::to_string(n_) +
                   "' = f + g (u + d), f = " + f_.text() + ", g = " + g_.text() +

@@ -1,6 +1,8 @@
 // Non-virtual and default parts of the Plant interface (lib/include/uchosma/plants/plant.hpp).
 #include "uchosma/plants/plant.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace uchosma {
@@ -26,6 +28,21 @@ void Plant::lumped_disturbance(double t, const double* x, const double* v, doubl
     F[l] = de[static_cast<std::size_t>(offset - 1)] - v[l];
     ++l;
   }
+}
+
+std::optional<double> Plant::chain_rate_bound(int /*loop*/, double /*u_max*/, double /*horizon*/) const {
+  return std::nullopt;
+}
+
+double sampled_sup_abs(const std::function<double(double)>& f, double horizon) {
+  constexpr int kSamples = 20001;
+  double sup = 0.0;
+  for (int i = 0; i < kSamples; ++i) {
+    const double v = std::abs(f(horizon * i / (kSamples - 1)));
+    if (!std::isfinite(v)) return v;
+    sup = std::max(sup, v);
+  }
+  return sup * (1.0 + 1e-3);
 }
 
 }  // namespace uchosma

@@ -67,6 +67,16 @@ void RobotArmPlant::chain_rate(double t, const double* /*x*/, const double* dx, 
   de[1] = dx[1] - ref(2, t);
 }
 
+std::optional<double> RobotArmPlant::chain_rate_bound(int /*loop*/, double u_max, double horizon) const {
+  if (d_.depends_on_state()) return std::nullopt;
+  const double J = p_.true_J();
+  const double d = sampled_sup_abs([&](double t) { return d_.at_time(t); }, horizon);
+  const double r = sampled_sup_abs([&](double t) { return ref(2, t); }, horizon);
+  const double A = p_.gravity * p_.true_l / J + u_max / J + d + r;
+  if (!std::isfinite(A)) return std::nullopt;
+  return A;
+}
+
 std::string RobotArmPlant::describe() const {
   std::ostringstream s;
   s << "robot_arm (paper eq. 27), order 2: x2' = -(g l/J) cos x1 + u/J + d, J = m l^2 + I; nominal m="

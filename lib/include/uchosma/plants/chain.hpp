@@ -41,6 +41,9 @@ class ChainPlant final : public Plant {
   /// F = f + g d (closed form, independent of v).
   void lumped_disturbance(double t, const double* x, const double* v, double* F) const override;
   std::string describe() const override;
+  /// When f, g, d depend on t alone: sup |f| + sup |g| (u_max + sup |d|) + sup |r^(n)| over
+  /// [0, horizon] (sampled); nullopt when any of them depends on the state.
+  std::optional<double> chain_rate_bound(int loop, double u_max, double horizon) const override;
 
   bool has_reference() const { return !reference_.empty(); }
   /// True when f, g and d are functions of t alone, so x_n' = f + g (u + d) does not depend on

@@ -8,7 +8,9 @@
 // The plant owns the map from chain inputs v to actuator inputs u (e.g. u = g⁻¹ v for chains,
 // the linearising input of the robot arm). Every plant states its order(s), that map and its
 // lumped disturbance in its header, so a declared Δ can be checked.
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -57,8 +59,19 @@ class Plant {
   /// inputs v through actuator_from_chain (true dynamics). Default: through rhs and chain_rate.
   virtual void lumped_disturbance(double t, const double* x, const double* v, double* F) const;
 
+  /// A bound A ≥ |e_n'| on the rate of loop `loop`'s last chain coordinate over every state and
+  /// every t in [0, horizon] when every actuator input obeys |u_j| ≤ u_max, the disturbance
+  /// included: what the minimum-time bound needs (theory/minimum_time.hpp, docs/theory.md §12).
+  /// Time-only terms are sampled (sampled_sup_abs). nullopt where the plant states none (the
+  /// default; state-dependent f, g or d, coupled loops).
+  virtual std::optional<double> chain_rate_bound(int loop, double u_max, double horizon) const;
+
   /// Human-readable summary: orders, actuator map, lumped disturbance.
   virtual std::string describe() const = 0;
 };
+
+/// max |f(t)| over [0, horizon] sampled at 20001 points, times 1 + 10⁻³ (a sampled sup, not a
+/// proven one: the margin covers smooth functions between samples, not spikes narrower than them).
+double sampled_sup_abs(const std::function<double(double)>& f, double horizon);
 
 }  // namespace uchosma

@@ -1,0 +1,36 @@
+#pragma once
+// The gap to any controller (docs/theory.md §12): beside a tuned worst case, the time no
+// controller whose inputs obey |u_j| ≤ u_max can beat from the same initial condition, and the
+// largest such time over the scenario's initial conditions. Per loop, the plant's
+// Plant::chain_rate_bound A_l (actuator authority plus sup |d|: the disturbance can at most add its
+// own size) and theory/minimum_time.hpp's bound for its chain; the loop that needs longest decides.
+// Computed for loops of order 1 and 2 whose plant states a rate bound (chain plants with f, g, d
+// in t alone, the robot arm); otherwise `why` says what is missing.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "uchosma/problem/problem.hpp"
+
+namespace uchosma::tune {
+
+struct MinimumTimeGap {
+  bool computed = false;
+  std::string why;                 ///< when not computed
+  double u_max = 0.0;
+  std::vector<double> rate_bounds; ///< A_l per measured loop
+  std::vector<double> worst_ic;    ///< the tuned gains' worst initial condition
+  double at_worst_ic = 0.0;        ///< no controller settles faster from worst_ic
+  std::vector<double> hardest_ic;  ///< the scenario's initial condition that needs longest
+  double over_scenario = 0.0;      ///< the bound from hardest_ic
+};
+
+/// The bound for `ics` (the scenario's full set) and the tuned worst initial condition.
+MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std::vector<std::vector<double>>& ics,
+                                const std::vector<double>& worst_ic);
+
+nlohmann::json to_json(const MinimumTimeGap& g);
+
+}  // namespace uchosma::tune

@@ -1,0 +1,83 @@
+// The minimum-time gap (gap.hpp).
+#include "uchosma_tuner/gap.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "uchosma/theory/minimum_time.hpp"
+
+namespace uchosma::tune {
+
+MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std::vector<std::vector<double>>& ics,
+                                const std::vector<double>& worst_ic) {
+  MinimumTimeGap gap;
+  gap.u_max = u_max;
+  gap.worst_ic = worst_ic;
+  if (!(u_max > 0.0)) {
+    gap.why = "no actuator bound (tuning.u_max): any controller could settle arbitrarily fast";
+    return gap;
+  }
+  const Plant& plant = *problem.plant;
+  const auto loops = plant.loops();
+  if (ics.empty() || ics.front().size() != static_cast<std::size_t>(plant.chain_dim())) {
+    gap.why = "the initial conditions carry augmented (super-twisting) coordinates; the bound is stated for chains";
+    return gap;
+  }
+  std::vector<int> measured;
+  for (std::size_t l = 0; l < loops.size(); ++l) {
+    const auto& names = problem.scenario.measured_loops;
+    if (names.empty() || std::find(names.begin(), names.end(), loops[l].name) != names.end())
+      measured.push_back(static_cast<int>(l));
+  }
+  std::vector<int> offsets(loops.size(), 0);
+  for (std::size_t l = 1; l < loops.size(); ++l) offsets[l] = offsets[l - 1] + loops[l - 1].order;
+  for (int l : measured) {
+    if (loops[static_cast<std::size_t>(l)].order > 2) {
+      gap.why = fmt::format("loop {} has order {}: the bound is computed for orders 1 and 2 only",
+                            loops[static_cast<std::size_t>(l)].name, loops[static_cast<std::size_t>(l)].order);
+      return gap;
+    }
+    const std::optional<double> A = plant.chain_rate_bound(l, u_max, problem.scenario.horizon);
+    if (!A || !(*A > 0.0)) {
+      gap.why = fmt::format("plant '{}' states no bound on loop {}'s rate (state-dependent terms or coupled loops)",
+                            plant.kind(), loops[static_cast<std::size_t>(l)].name);
+      return gap;
+    }
+    gap.rate_bounds.push_back(*A);
+  }
+  auto bound = [&](const std::vector<double>& ic) {
+    double t = 0.0;
+    for (std::size_t m = 0; m < measured.size(); ++m) {
+      const int l = measured[m];
+      const auto begin = ic.begin() + offsets[static_cast<std::size_t>(l)];
+      const std::vector<double> e(begin, begin + loops[static_cast<std::size_t>(l)].order);
+      t = std::max(t, min_time_to_box(e, gap.rate_bounds[m], problem.scenario.eps).value_or(0.0));
+    }
+    return t;
+  };
+  if (worst_ic.size() == ics.front().size()) gap.at_worst_ic = bound(worst_ic);
+  for (const auto& ic : ics) {
+    const double t = bound(ic);
+    if (gap.hardest_ic.empty() || t > gap.over_scenario) {
+      gap.over_scenario = t;
+      gap.hardest_ic = ic;
+    }
+  }
+  gap.computed = true;
+  return gap;
+}
+
+nlohmann::json to_json(const MinimumTimeGap& g) {
+  if (!g.computed) return {{"computed", false}, {"why", g.why}};
+  return {{"computed", true},
+          {"u_max", g.u_max},
+          {"rate_bounds", g.rate_bounds},
+          {"disturbance", "sup |d| over the horizon added to the actuator authority (sampled)"},
+          {"worst_ic", g.worst_ic},
+          {"at_worst_ic", g.at_worst_ic},
+          {"hardest_ic", g.hardest_ic},
+          {"over_scenario", g.over_scenario}};
+}
+
+}  // namespace uchosma::tune
