@@ -216,7 +216,7 @@ int run(const Options& opt) {
     if (progress) std::fputs("\n", stderr);
     verify::ReportSection binds{"Tuning: what binds",
                                 "Free parameters within 1 % of a bound of tuning.bounds and constraints within 1 % "
-                                "of their limit at the tuned gains (tuner/README.md, \"What binds\").",
+                                "of their limit at the tuned gains (README.md, \"What binds\").",
                                 {}};
     for (const auto& b : r.binding) binds.items.push_back(b.text);
     if (r.binding.empty()) binds.items.push_back("nothing: every free parameter and constraint has room");

@@ -27,3 +27,19 @@ execute_process(COMMAND ${VERIFY} ${PROBLEM} --gains ${OUT}/gains.json --conditi
 if(NOT vrc EQUAL 0)
   message(FATAL_ERROR "uchosma-verify --gains gains.json --conditions-only: exit ${vrc}, expected 0:\n${verr}")
 endif()
+# summary.json says what binds (a list, maybe empty), the worst initial condition, and the
+# minimum-time bound of the tiny double integrator (a chain with f, g, d in t alone: computed,
+# positive, below the tuned worst case).
+file(READ ${OUT}/summary.json summary)
+string(JSON binding_type TYPE "${summary}" binding)
+if(NOT binding_type STREQUAL "ARRAY")
+  message(FATAL_ERROR "summary.json: binding is ${binding_type}, expected an array")
+endif()
+string(JSON worst_len LENGTH "${summary}" worst_ic)
+string(JSON computed GET "${summary}" minimum_time computed)
+string(JSON at_worst GET "${summary}" minimum_time at_worst_ic)
+string(JSON tuned_worst GET "${summary}" tuned_full worst_settling_time)
+if(NOT worst_len EQUAL 2 OR NOT computed STREQUAL "ON" OR NOT at_worst GREATER 0 OR NOT at_worst LESS tuned_worst)
+  message(FATAL_ERROR "summary.json: worst_ic length ${worst_len}, minimum_time computed ${computed}, "
+                      "at_worst_ic ${at_worst} vs tuned worst ${tuned_worst}")
+endif()

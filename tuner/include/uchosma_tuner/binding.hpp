@@ -1,5 +1,5 @@
 #pragma once
-// What limits tuned gains (tuner/README.md, "What binds"): every free parameter that ends within
+// What limits tuned gains (README.md, "What binds"): every free parameter that ends within
 // 1 % of a bound of its box (relative to the bound on log scale, to the box's width on linear
 // scale), and every constraint active at the result, within 1 % of its limit:
 //   gain_dominance[i]   η_i Δ0^{1−α_i} ≤ 1 − 10⁻³     (k_i > χ_i Δ0^{1−α_i})
