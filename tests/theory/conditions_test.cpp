@@ -217,6 +217,7 @@ TEST(TheoryConditions, LemmaOneCoversOnlyTheCorrectedPhi2) {
   SuperTwistingGains g;
   g.lambda1 = 6.0;
   g.lambda2 = 10.0;
+  g.mu2 = 1.0;
   EXPECT_TRUE(check_lemma1(g, 4.0).applies());
   g.phi2 = Phi2Form::as_printed;
   const TheoremReport r = check_lemma1(g, 4.0);
@@ -224,6 +225,9 @@ TEST(TheoryConditions, LemmaOneCoversOnlyTheCorrectedPhi2) {
   ASSERT_TRUE(r.not_covered.has_value());
   EXPECT_TRUE(contains(*r.not_covered, "φ1′φ1")) << *r.not_covered;
   EXPECT_TRUE(r.all_hold()) << "the conditions themselves hold; they just decide nothing";
+  // With μ2 = 0 the printed φ2 is φ1′φ1 (the forms differ only in the 2μ1μ2 term): covered.
+  g.mu2 = 0.0;
+  EXPECT_TRUE(check_lemma1(g, 4.0).applies());
 }
 
 TEST(TheoryConditions, InvalidInputsThrow) {

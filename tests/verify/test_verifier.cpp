@@ -187,6 +187,24 @@ TEST(Verifier, ALawTheoremOneDoesNotCoverIsNeverVerified) {
   EXPECT_EQ(to_json(r)["verdict"], "inconclusive");
 }
 
+// Lemma 1's test on a law Lemma 1 does not cover (the printed φ2 with μ2 > 0, whose v-equation
+// has an equilibrium off σ = 0, so convergence fails from some starts): it runs and is reported,
+// but its `violated` decides nothing; the verdict is the uncovered law's `inconclusive`.
+TEST(Verifier, LemmaOnesTestOnALawItDoesNotCoverDecidesNothing) {
+  Problem printed = double_integrator();
+  printed.controllers.at(0).phi2 = "as_printed";
+  VerifyOptions o = quick();
+  o.uniformity = false;
+  o.adversarial_starts = 0;
+  const VerificationResult r = verify_problem(printed, o);
+  ASSERT_EQ(r.lemma1.size(), 1u);
+  ASSERT_EQ(r.lemma1[0].verdict, "violated") << "the premise: the printed law fails Lemma 1's test";
+  EXPECT_NE(r.lemma1_not_covered.at(0).find("as_printed"), std::string::npos);
+  for (const auto& reason : r.reasons) EXPECT_EQ(reason.find("Lemma 1's T_max"), std::string::npos) << reason;
+  EXPECT_NE(r.verdict, "violated");
+  EXPECT_EQ(to_json(r)["lemma1_tests"][0]["not_covered"].get<std::string>(), r.lemma1_not_covered[0]);
+}
+
 TEST(Verifier, SameJsonForAnyThreadCount) {
   VerifyOptions o1 = quick(), o2 = quick();
   o1.threads = 1;

@@ -131,6 +131,11 @@ void lemma1_section(Document& doc, const VerificationResult& r) {
     const Lemma1Result& l = r.lemma1[i];
     const std::string loop = i < r.lemma1_loops.size() ? r.lemma1_loops[i] : fmt::format("{}", i + 1);
     doc.heading(3, "Loop " + loop + ": " + l.verdict);
+    const std::string why = i < r.lemma1_not_covered.size() ? r.lemma1_not_covered[i] : "";
+    if (!why.empty())
+      doc.paragraph("Not covered: " + why + ". Lemma 1 does not speak about this law: the test below is for "
+                    "reference and decides nothing.",
+                    "warn");
     const bool violated = l.verdict == "violated";
     Table t;
     t.header = {"quantity", "value"};

@@ -406,6 +406,7 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
     lo.seed = o.seed;
     res.lemma1.push_back(test_lemma1(st->gains, lo));
     res.lemma1_loops.push_back(loops[l].name);
+    res.lemma1_not_covered.push_back(lemma1_not_covered(st->gains).value_or(""));
   }
   end_stage("lemma1");
 
@@ -444,7 +445,7 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
   }
   for (std::size_t i = 0; i < res.lemma1.size(); ++i) {
     const Lemma1Result& l = res.lemma1[i];
-    if (l.verdict == "violated") {
+    if (l.verdict == "violated" && res.lemma1_not_covered[i].empty()) {
       res.reasons.push_back(fmt::format(
           "Lemma 1's T_max = {:.4g} s is violated on loop {}: {} {:.4g} s from "
           "(sigma, Xi) = ({:.4g}, {:.4g}) under delta = {}",
@@ -476,9 +477,13 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
 
 nlohmann::json to_json(const VerificationResult& r) {
   nlohmann::json j = to_json(r.conditions);
-  j["lemma1_test"] = r.lemma1.empty() ? nlohmann::json(nullptr) : lemma1_json(r.lemma1[0], r.lemma1_loops[0]);
   nlohmann::json all = nlohmann::json::array();
-  for (std::size_t i = 0; i < r.lemma1.size(); ++i) all.push_back(lemma1_json(r.lemma1[i], r.lemma1_loops[i]));
+  for (std::size_t i = 0; i < r.lemma1.size(); ++i) {
+    all.push_back(lemma1_json(r.lemma1[i], r.lemma1_loops[i]));
+    const std::string why = i < r.lemma1_not_covered.size() ? r.lemma1_not_covered[i] : "";
+    all.back()["not_covered"] = why.empty() ? nlohmann::json(nullptr) : nlohmann::json(why);
+  }
+  j["lemma1_test"] = all.empty() ? nlohmann::json(nullptr) : all[0];
   j["lemma1_tests"] = all;
 
   const WorstCase& wc = r.worst_case;

@@ -105,7 +105,8 @@ std::vector<Condition> super_twisting_conditions(const SuperTwistingGains& g, do
 }
 
 std::optional<std::string> lemma1_not_covered(const SuperTwistingGains& g) {
-  if (g.phi2 == Phi2Form::corrected) return std::nullopt;
+  // The printed φ2 differs from φ1′φ1 only in the 2μ1μ2 term: with μ2 = 0 it is the same law.
+  if (g.phi2 == Phi2Form::corrected || g.mu2 == 0.0) return std::nullopt;
   return "φ2 = \"as_printed\" (eq. 12 as printed, with 2μ1μ2|z|) is not φ1′φ1, the form the "
          "proofs of Lemma 1 and Theorem 1 need";
 }

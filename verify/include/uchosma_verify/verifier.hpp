@@ -84,6 +84,9 @@ struct VerificationResult {
   ConditionsCheck conditions;
   std::vector<Lemma1Result> lemma1;   ///< per loop with a super-twisting part (same order)
   std::vector<std::string> lemma1_loops;
+  /// Per Lemma 1 test: why Lemma 1 does not cover that loop's super-twisting law (empty when it
+  /// does). The test still runs, for reference; its verdict then decides nothing.
+  std::vector<std::string> lemma1_not_covered;
   WorstCase worst_case;
   std::optional<UniformityStudy> uniformity;
   std::optional<Comparison> comparison;  ///< when a comparison was asked for (not in the verdict)

@@ -65,7 +65,8 @@ std::vector<Condition> super_twisting_conditions(const SuperTwistingGains& g, do
 /// nothing when it does.
 std::optional<std::string> theorem1_not_covered(const UchosmaGains& g);
 
-/// Why Lemma 1 does not cover the super-twisting law of these gains (the printed φ2), or nothing.
+/// Why Lemma 1 does not cover the super-twisting law of these gains (the printed φ2 with μ2 > 0;
+/// with μ2 = 0 the two forms are the same law), or nothing.
 std::optional<std::string> lemma1_not_covered(const SuperTwistingGains& g);
 
 /// Every Theorem 1 condition for UCHOSMA gains and the declared Δ (and `not_covered`).
