@@ -282,9 +282,7 @@ int run(const Options& opt) {
                                ic, to_string(r.status),
                                r.settling_time ? fmt::format("{:.6g}", *r.settling_time) : "-",
                                r.peak_u, r.total_variation, r.integral_u2, r.itae, r.steps,
-                               r.entered_at ? fmt::format("  (entered the ball at {:.6g} s, too late to confirm)",
-                                                          *r.entered_at)
-                                            : "",
+                               r.entered_at ? "  (" + entry_note(r) + ")" : "",
                                r.message.empty() ? "" : "  (" + r.message + ")");
     }
   }

@@ -66,7 +66,7 @@ std::vector<Binding> what_binds(const Problem& problem, const SearchSpace& space
   // The analytic constraints, in the objective's order (its names say which is which).
   const std::vector<std::string> names = objective.constraint_names();
   const std::vector<double> g = objective.analytic_constraints(theta);
-  const double m_req = std::max(problem.tuning.hurwitz_margin, 1e-6);
+  const double m_req = objective.required_hurwitz_margin();
   for (std::size_t j = 0; j < g.size() && j < names.size(); ++j) {
     const std::string& name = names[j];
     const std::string base = name.substr(name.find('.') == std::string::npos ? 0 : name.find('.') + 1);

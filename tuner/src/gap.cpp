@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "uchosma/sim/simulate.hpp"
 #include "uchosma/theory/minimum_time.hpp"
 
 namespace uchosma::tune {
@@ -24,12 +25,10 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
     gap.why = "the initial conditions carry augmented (super-twisting) coordinates; the bound is stated for chains";
     return gap;
   }
-  std::vector<int> measured;
-  for (std::size_t l = 0; l < loops.size(); ++l) {
-    const auto& names = problem.scenario.measured_loops;
-    if (names.empty() || std::find(names.begin(), names.end(), loops[l].name) != names.end())
-      measured.push_back(static_cast<int>(l));
-  }
+  // The loops the metrics measure, as the simulation resolves them (empty: every loop).
+  std::vector<int> measured = sim_options_from_problem(problem).measured_loops;
+  if (measured.empty())
+    for (std::size_t l = 0; l < loops.size(); ++l) measured.push_back(static_cast<int>(l));
   std::vector<int> offsets(loops.size(), 0);
   for (std::size_t l = 1; l < loops.size(); ++l) offsets[l] = offsets[l - 1] + loops[l - 1].order;
   for (int l : measured) {

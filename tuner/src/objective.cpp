@@ -76,7 +76,7 @@ SettlingObjective::SettlingObjective(const Problem& problem, const SearchSpace& 
 
 std::vector<double> SettlingObjective::analytic_constraints(const std::vector<double>& theta) const {
   std::vector<double> g;
-  const double m_req = std::max(problem_->tuning.hurwitz_margin, 1e-6);
+  const double m_req = required_hurwitz_margin();
   for (const UchosmaGains& gains : space_->gains(theta)) {
     const auto& nom = gains.nominal;
     std::vector<double> a;
@@ -95,6 +95,10 @@ std::vector<double> SettlingObjective::analytic_constraints(const std::vector<do
     }
   }
   return g;
+}
+
+double SettlingObjective::required_hurwitz_margin() const {
+  return std::max(problem_->tuning.hurwitz_margin, 1e-6);
 }
 
 void SettlingObjective::set_peak_correction(double rho) {

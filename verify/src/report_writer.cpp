@@ -34,7 +34,7 @@ std::string vec(const std::vector<double>& v) {
 
 std::string settling_text(const SimResult& r) {
   if (r.status == SimStatus::settled && r.settling_time) return num(*r.settling_time, 6) + " s";
-  if (r.entered_at) return "not settled (entered the ball at " + num(*r.entered_at, 6) + " s, too late to confirm)";
+  if (r.entered_at) return "not settled (" + entry_note(r) + ")";
   return "not settled (" + std::string(to_string(r.status)) + ")";
 }
 

@@ -47,16 +47,20 @@ bool parse_sim_status(std::string_view text, SimStatus* out) {
   return false;
 }
 
+std::string entry_note(const SimResult& r) {
+  if (!r.entered_at) return "";
+  char buf[80];
+  std::snprintf(buf, sizeof buf, "entered the ball at %.6g s, too late to confirm", *r.entered_at);
+  return buf;
+}
+
 std::string describe_settling(const SimResult& r) {
-  char buf[96];
   if (r.status == SimStatus::settled && r.settling_time) {
+    char buf[48];
     std::snprintf(buf, sizeof buf, "settled at %.6g s", *r.settling_time);
     return buf;
   }
-  if (r.status == SimStatus::not_settled && r.entered_at) {
-    std::snprintf(buf, sizeof buf, "not settled (entered the ball at %.6g s, too late to confirm)", *r.entered_at);
-    return buf;
-  }
+  if (r.status == SimStatus::not_settled && r.entered_at) return "not settled (" + entry_note(r) + ")";
   return std::string(to_string(r.status));
 }
 

@@ -86,6 +86,8 @@ class SettlingObjective final : public Objective {
   std::vector<std::string> constraint_names() const override { return names_; }
   Evaluation evaluate(const std::vector<double>& u, bool want_residuals) override;
 
+  /// The Hurwitz margin the `hurwitz` constraint requires: tuning.hurwitz_margin, at least 10⁻⁶.
+  double required_hurwitz_margin() const;
   /// Theorem 1's analytic constraints only (no simulation), in constraint order.
   std::vector<double> analytic_constraints(const std::vector<double>& theta) const;
   /// The batch over `ics` for gains θ (used by the full-grid scans of the exchange method).

@@ -55,7 +55,10 @@ struct SimResult {
   std::optional<Trajectory> trajectory; ///< when requested
 };
 
-/// "settled at t s", "not settled (entered the ball at t s, too late to confirm)", or the status.
+/// "entered the ball at t s, too late to confirm" for a run with entered_at; empty otherwise.
+std::string entry_note(const SimResult& r);
+
+/// "settled at t s", "not settled (<entry_note>)", or the status.
 std::string describe_settling(const SimResult& r);
 
 /// Severity of an outcome: settled 0 < not_settled 1 < work_limit 2 < diverged 3.
