@@ -7,6 +7,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/saturation.hpp"
+#include "sim/vector/vector_engine.hpp"
+
 namespace uchosma::sim_detail {
 
 // ---- layout -----------------------------------------------------------------------------------
@@ -80,6 +83,7 @@ Layout make_layout(const ClosedLoop& loop, const SimOptions& opt) {
     }
   }
   L.need_disturbance = opt.disturbance_metrics || opt.record_trajectory || L.n_aug > 0;
+  L.vector = resolve_vector_models(L, opt);
   return L;
 }
 
@@ -146,7 +150,7 @@ void sliding_errors(const Layout& L, const double* sigma, const double* z, const
 void saturate(const std::vector<double>& u_limit, int nu, double* u) {
   const int m = std::min<int>(nu, static_cast<int>(u_limit.size()));
   for (int j = 0; j < m; ++j)
-    if (u_limit[j] > 0.0) u[j] = std::clamp(u[j], -u_limit[j], u_limit[j]);
+    u[j] = saturate_input(u[j], u_limit[j]);
 }
 
 bool state_ok(const Layout& L, const double* x, const double* z, const double* u, double limit,

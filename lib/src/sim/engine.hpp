@@ -5,12 +5,15 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "sim/metrics_point.hpp"
 #include "uchosma/sim/simulate.hpp"
 
 namespace uchosma::sim_detail {
+
+struct VectorModels;  // sim/vector/vector_engine.hpp
 
 /// One loop of the closed loop, with absolute offsets into e (chain coordinates) and z (all
 /// controllers' internal states, loop after loop).
@@ -38,11 +41,16 @@ struct Layout {
   /// belongs to loop l, checked in make_layout) and per settling coordinate.
   bool measure_all = true;
   std::vector<char> loop_measured, err_measured;
+  /// The plant's and the laws' lane models when the vector engine runs this closed loop under
+  /// the options make_layout was given (resolve_vector_models), else null: resolved once per
+  /// layout, not per run or block.
+  std::shared_ptr<const VectorModels> vector;
 
   int n_err() const { return ne + n_aug; }
 };
 
-/// Builds and checks the layout; throws std::invalid_argument for a malformed closed loop.
+/// Builds and checks the layout for these options (measured loops, and whether the vector engine
+/// runs it); throws std::invalid_argument for a malformed closed loop.
 Layout make_layout(const ClosedLoop& loop, const SimOptions& opt);
 
 /// Physical state x, internal state z from the initial condition ic (ne + n_aug entries).

@@ -186,7 +186,7 @@ class FixedStepLane {
 
 SimResult run_fixed_step(const Layout& L, const std::vector<double>& ic, const SimOptions& opt,
                          bool implicit) {
-  if (vector_engine_applies(L, opt, implicit)) {
+  if (vector_engine_applies(L)) {
     SimResult r;
     SimResult* slot = &r;
     std::exception_ptr error;
@@ -205,7 +205,7 @@ SimResult run_fixed_step(const Layout& L, const std::vector<double>& ic, const S
 void run_fixed_step_block(const Layout& L, const std::vector<const double*>& ics,
                           const SimOptions& opt, bool implicit, SimResult* const* results,
                           std::exception_ptr* errors) {
-  if (vector_engine_applies(L, opt, implicit)) {
+  if (vector_engine_applies(L)) {
     run_vector_block(L, ics, opt, implicit, results, errors);
     return;
   }

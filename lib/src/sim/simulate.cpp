@@ -177,8 +177,7 @@ SimResult simulate(const ClosedLoop& loop, const std::vector<double>& e0, const 
 }
 
 bool runs_on_vector_engine(const ClosedLoop& loop, const SimOptions& opt) {
-  return sim_detail::vector_engine_applies(sim_detail::make_layout(loop, opt), opt,
-                                           opt.settings.method == SimulationMethod::implicit);
+  return sim_detail::vector_engine_applies(sim_detail::make_layout(loop, opt));
 }
 
 int severity(SimStatus s) {
@@ -215,13 +214,17 @@ BatchSummary simulate_batch(const ClosedLoop& loop, const std::vector<BatchJob>&
   // the vector engine, in whole vectors (preferred_block_shape).
   const bool fixed_step = opt.settings.method != SimulationMethod::sampled;
   const std::size_t nt = static_cast<std::size_t>(resolve_thread_count(threads));
-  sim_detail::BlockShape shape;
-  if (fixed_step) {
-    try {
-      shape = sim_detail::preferred_block_shape(sim_detail::make_layout(loop, opt), opt);
-    } catch (...) {  // a malformed closed loop: every block reports it below
-    }
+  // The layout of `loop` is made once for every block that runs it (jobs with a loop of their
+  // own make theirs); a malformed closed loop is reported by each of its blocks.
+  sim_detail::Layout shared_layout;
+  std::exception_ptr shared_layout_error;
+  try {
+    shared_layout = sim_detail::make_layout(loop, opt);
+  } catch (...) {
+    shared_layout_error = std::current_exception();
   }
+  sim_detail::BlockShape shape;
+  if (fixed_step && !shared_layout_error) shape = sim_detail::preferred_block_shape(shared_layout);
   std::size_t lanes = fixed_step ? std::clamp<std::size_t>(n / (2 * nt), 1, shape.max_lanes) : 1;
   if (fixed_step && shape.multiple > 1)  // whole vectors: fewer blocks, the same results
     lanes = std::min(shape.max_lanes, (lanes + shape.multiple - 1) / shape.multiple * shape.multiple);
@@ -250,13 +253,16 @@ BatchSummary simulate_batch(const ClosedLoop& loop, const std::vector<BatchJob>&
     std::vector<const double*> ics;
     std::vector<SimResult*> slots;
     std::vector<std::size_t> index;
-    sim_detail::Layout L;
+    sim_detail::Layout own;
+    const bool shared = &loop_of(blk.begin) == &loop;
     try {
-      L = sim_detail::make_layout(loop_of(blk.begin), opt);
+      if (shared && shared_layout_error) std::rethrow_exception(shared_layout_error);
+      if (!shared) own = sim_detail::make_layout(loop_of(blk.begin), opt);
     } catch (...) {
       for (std::size_t i = blk.begin; i < blk.end; ++i) errors[i] = std::current_exception();
       return;
     }
+    const sim_detail::Layout& L = shared ? shared_layout : own;
     for (std::size_t i = blk.begin; i < blk.end; ++i) {
       try {
         check_initial_condition(L, jobs[i].e0);

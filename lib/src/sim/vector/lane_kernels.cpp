@@ -7,6 +7,7 @@
 #ifdef UCHOSMA_SIMD_KERNELS
 
 #include "sim/metrics_point.hpp"
+#include "sim/saturation.hpp"
 #include "sim/vector/lane_math.hpp"
 #include "uchosma/controllers/uchosma_loop.hpp"
 #include "uchosma/plants/car_model.hpp"
@@ -24,12 +25,6 @@ struct Rows {
   int cap;
   double* operator[](int r) const { return soa + static_cast<long>(r) * cap; }
 };
-
-Vec saturate(const StepInput& in, const Vec& u) {
-  if (!(in.u_limit > 0.0)) return u;
-  const Vec lo(-in.u_limit), hi(in.u_limit);  // std::clamp(u, lo, hi): NaN stays NaN
-  return xsimd::select(u < lo, lo, xsimd::select(hi < u, hi, u));
-}
 
 MetricLanes<Vec> load_metrics(const Rows& R, int m, int c) {
   MetricLanes<Vec> s;
@@ -99,7 +94,7 @@ UCHOSMA_LANE_FLATTEN Mask chunk(const typename P::Params& pp, const typename Law
   if (implicit) {  // F along the flow with the explicit input, then the law's implicit step
     Vec u_ex[nu], dx_ex[nx];
     P::actuator(pp, in.tt, local, x, vchain, u_ex);
-    for (int j = 0; j < nu; ++j) u_ex[j] = saturate(in, u_ex[j]);
+    for (int j = 0; j < nu; ++j) u_ex[j] = saturate_input(u_ex[j], in.u_limit[j]);
     P::rhs(pp, in.tt, local, x, u_ex, d, dx_ex);
     lumped(dx_ex);
     for (int j = 0; j < nz; ++j) zn[j] = z[j] + Vec(in.h_implicit) * dz[j];
@@ -111,7 +106,7 @@ UCHOSMA_LANE_FLATTEN Mask chunk(const typename P::Params& pp, const typename Law
   }
   Vec u[nu];
   P::actuator(pp, in.tt, local, x, vchain, u);
-  for (int j = 0; j < nu; ++j) u[j] = saturate(in, u[j]);
+  for (int j = 0; j < nu; ++j) u[j] = saturate_input(u[j], in.u_limit[j]);
   const Vec limit(in.divergence_limit);
   Mask ok = Vec(0.0) == Vec(0.0);
   for (int i = 0; i < nx; ++i) ok = ok && (xsimd::abs(x[i]) <= limit);

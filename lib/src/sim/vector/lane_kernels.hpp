@@ -28,6 +28,7 @@
 namespace uchosma::sim_detail::lanes {
 
 constexpr int kMaxLoops = 4;
+constexpr int kMaxInputs = 4;
 
 /// Row indices of the block's structure of arrays (filled by the driver).
 struct RowMap {
@@ -46,7 +47,7 @@ struct StepInput {
   double t = 0, h = 0;
   double h_implicit = 0;          ///< the implicit step's length (the last step's at the last point)
   double eps = 0, divergence_limit = 0;
-  double u_limit = 0;             ///< 0 = no saturation
+  double u_limit[kMaxInputs] = {}; ///< per input; 0 = no saturation
   double tt[8] = {};              ///< the plant's time-only terms at t
   double d = 0;                   ///< d(t) when it does not depend on x
   bool d_per_lane = false;        ///< read d from row d instead

@@ -132,39 +132,52 @@ struct Job {
 
 }  // namespace
 
-bool vector_engine_applies(const Layout& L, const SimOptions& opt, bool /*implicit*/) {
+struct VectorModels {
+  LanePlant plant;
+  LoopLaws laws;
+  PlantDims dims;  ///< dims.params points into `plant`
+  lanes::StepKernel step = nullptr;
+  lanes::RowMap rows;
+};
+
+std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const SimOptions& opt) {
   const SimulationMethod m = opt.settings.method;
   if (!(m == SimulationMethod::euler || m == SimulationMethod::implicit) || !opt.vector_lanes ||
       !cpu_runs_simd_kernels())
-    return false;
-  if (L.n_aug != 0 || L.nloops > lanes::kMaxLoops) return false;
-  const LanePlant plant = L.plant->lane_plant();
-  const LoopLaws laws = loop_laws(L);
-  const PlantDims dims = plant_dims(plant);
-  if (!lanes::step_kernel(static_cast<int>(plant.kind), static_cast<int>(laws.kind))) return false;
+    return nullptr;
+  if (L.n_aug != 0 || L.nloops > lanes::kMaxLoops || L.nu > lanes::kMaxInputs) return nullptr;
+  auto v = std::make_shared<VectorModels>();
+  v->plant = L.plant->lane_plant();
+  v->laws = loop_laws(L);
+  v->dims = plant_dims(v->plant);
+  v->step = lanes::step_kernel(static_cast<int>(v->plant.kind), static_cast<int>(v->laws.kind));
+  if (!v->step) return nullptr;
   // The models must agree with the layout (a plant class and its model written apart).
-  return dims.nx == L.nx && dims.ne == L.ne && dims.nu == L.nu && dims.nloops == L.nloops &&
-         laws.nz * L.nloops == L.nz && (L.measure_all || L.nu == L.nloops) &&
-         static_cast<int>(plant.time_terms.size()) <= 8 &&
-         (plant.time_terms.empty() || static_cast<int>(plant.time_terms.size()) == dims.n_time);
+  const PlantDims& d = v->dims;
+  const bool agree = d.nx == L.nx && d.ne == L.ne && d.nu == L.nu && d.nloops == L.nloops &&
+                     v->laws.nz * L.nloops == L.nz && (L.measure_all || L.nu == L.nloops) &&
+                     static_cast<int>(v->plant.time_terms.size()) <= 8 &&
+                     (v->plant.time_terms.empty() || static_cast<int>(v->plant.time_terms.size()) == d.n_time);
+  if (!agree) return nullptr;
+  v->rows = row_map(d, v->laws.nz * L.nloops);
+  return v;
 }
 
-BlockShape preferred_block_shape(const Layout& L, const SimOptions& opt) {
-  if (vector_engine_applies(L, opt, opt.settings.method == SimulationMethod::implicit))
-    return {kVectorBlockLanes, static_cast<std::size_t>(lanes::lane_width())};
+BlockShape preferred_block_shape(const Layout& L) {
+  if (vector_engine_applies(L)) return {kVectorBlockLanes, static_cast<std::size_t>(lanes::lane_width())};
   return {8, 1};
 }
 
 void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
                       const SimOptions& opt, bool implicit, SimResult* const* results,
                       std::exception_ptr* errors) {
-  const LanePlant plant = L.plant->lane_plant();
-  const LoopLaws laws = loop_laws(L);
-  const PlantDims dims = plant_dims(plant);
-  const lanes::StepKernel step =
-      lanes::step_kernel(static_cast<int>(plant.kind), static_cast<int>(laws.kind));
+  const VectorModels& models = *L.vector;
+  const LanePlant& plant = models.plant;
+  const LoopLaws& laws = models.laws;
+  const PlantDims& dims = models.dims;
+  const lanes::StepKernel step = models.step;
   const lanes::AdvanceKernel advance = lanes::advance_kernel();
-  const lanes::RowMap M = row_map(dims, laws.nz * L.nloops);
+  const lanes::RowMap& M = models.rows;
   const TimeGrid grid(opt.horizon, opt.settings.step);
   const int nx = L.nx, ne = L.ne, nz = L.nz, nu = L.nu, W = lanes::lane_width();
   const std::size_t n = ics.size();
@@ -194,7 +207,8 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
   lanes::StepInput in;
   in.eps = opt.eps;
   in.divergence_limit = opt.divergence_limit;
-  in.u_limit = opt.settings.u_limit.empty() ? 0.0 : opt.settings.u_limit[0];
+  for (int j = 0; j < std::min<int>(nu, static_cast<int>(opt.settings.u_limit.size())); ++j)
+    in.u_limit[j] = opt.settings.u_limit[static_cast<std::size_t>(j)];
   in.need_F = L.need_disturbance;
   in.implicit = implicit;
   in.measure_all = L.measure_all;

@@ -2,8 +2,8 @@
 // The vector engine: `euler` and `implicit` (docs/theory.md §11, as run_fixed_step) on a block of
 // trajectories with W of them per SIMD instruction (lane_kernels.hpp), for every closed loop whose
 // plant and law have lane models (Plant::lane_plant, Controller::lane_law): the same templates the
-// scalar engine runs on doubles. Today: one UCHOSMA loop on the robot arm or the car. Everything
-// else runs on the scalar engine (fixed_step.cpp).
+// scalar engine runs on doubles. Today: UCHOSMA or Bhat–Bernstein's law on every loop of the robot
+// arm, the car or the helicopter. Everything else runs on the scalar engine (fixed_step.cpp).
 //
 // It is the engine for those loops whether the block has one lane (simulate) or many
 // (simulate_batch), so a job's result does not depend on the blocking or the thread count, and
@@ -16,16 +16,25 @@
 // exception from its disturbance expression) is finished and its column is filled by the last
 // running one, so no work is done for a job after its outcome is known.
 #include <exception>
+#include <memory>
 #include <vector>
 
 #include "sim/engine.hpp"
 
 namespace uchosma::sim_detail {
 
-/// True when the vector engine runs this closed loop: method euler or implicit (`implicit`
-/// chooses), opt.vector_lanes, one measured loop without augmented coordinates whose plant and
-/// law have a lane kernel, a build with the SIMD kernels and a CPU that runs their instruction set.
-bool vector_engine_applies(const Layout& L, const SimOptions& opt, bool implicit);
+/// The lane models of a closed loop the vector engine runs (vector_engine.cpp): the plant's
+/// (Plant::lane_plant), every loop's law (Controller::lane_law) and the kernel for the pair.
+struct VectorModels;
+
+/// The lane models when the vector engine runs this closed loop under `opt`: method euler or
+/// implicit, opt.vector_lanes, no augmented coordinates, a plant and laws with a lane kernel
+/// whose dimensions agree with the layout, a build with the SIMD kernels and a CPU that runs
+/// their instruction set. Null otherwise. make_layout stores it in Layout::vector.
+std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const SimOptions& opt);
+
+/// True when the vector engine runs this layout (Layout::vector is set).
+inline bool vector_engine_applies(const Layout& L) { return L.vector != nullptr; }
 
 /// How the batch engine should block jobs for this closed loop: at most `max_lanes` per block
 /// (larger for the vector engine: the time-only terms are shared by more trajectories), in
@@ -33,7 +42,7 @@ bool vector_engine_applies(const Layout& L, const SimOptions& opt, bool implicit
 struct BlockShape {
   std::size_t max_lanes = 8, multiple = 1;
 };
-BlockShape preferred_block_shape(const Layout& L, const SimOptions& opt);
+BlockShape preferred_block_shape(const Layout& L);
 
 /// As run_fixed_step_block for a closed loop where vector_engine_applies.
 void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
