@@ -19,7 +19,8 @@
 //    1e-3 relative (observed ≤ 3e-4), the sups after settling to 1e-4 relative (observed
 //    ≤ 6e-7), the states to 1e-5 relative, a hundredth of ε = 1e-3 (observed ≤ 3e-7).
 // Statuses (diverged, work_limit, non-finite values) and steps are the same exactly; no timing
-// is asserted anywhere.
+// is asserted anywhere. Under the sanitizers the long studies run shorter horizons from fewer
+// starts (tests/sanitized_build.hpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,6 +32,7 @@
 #include <utility>
 #include <vector>
 
+#include "sanitized_build.hpp"
 #include "sim/simd_cpu.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/sim/simulate.hpp"
@@ -124,6 +126,23 @@ void expect_rel(double a, double b, double tol, const std::string& what) {
                                                                         << " vs " << b;
 }
 
+// What every engine comparison below checks, with the tolerances of the file comment: the same
+// status and steps, the settling time within one step h, peak |u| to 1e-8 relative, ∫u² and ITAE
+// to `smooth_tol`, the total variation to 1e-3. Call under ASSERT_NO_FATAL_FAILURE.
+void expect_engines_agree(const SimResult& a, const SimResult& b, double h, double smooth_tol,
+                          const std::string& what) {
+  ASSERT_EQ(a.status, b.status) << what;
+  EXPECT_EQ(a.steps, b.steps) << what;
+  ASSERT_EQ(a.settling_time.has_value(), b.settling_time.has_value()) << what;
+  if (a.settling_time) {
+    EXPECT_LE(std::abs(*a.settling_time - *b.settling_time), 1.0001 * h) << what;
+  }
+  expect_rel(a.peak_u, b.peak_u, 1e-8, what + " peak_u");
+  expect_rel(a.integral_u2, b.integral_u2, smooth_tol, what + " integral_u2");
+  expect_rel(a.itae, b.itae, smooth_tol, what + " itae");
+  expect_rel(a.total_variation, b.total_variation, 1e-3, what + " total_variation");
+}
+
 TEST_F(VectorEngine, RunsTheShippedArmCarAndHelicopterOnEulerAndImplicitButNotSampled) {
   for (const std::string name : {"robot_arm", "car", "helicopter"}) {
     const Problem p = shipped(name);
@@ -156,27 +175,18 @@ TEST_F(VectorEngine, AgreesWithTheScalarEngineWithinTheStatedTolerances) {
     const Problem p = shipped(cs.name);
     const ClosedLoop loop = make_closed_loop(p);
     const double h = 1e-4;
-    SimOptions o = options(p, m, h, 20.0);
+    SimOptions o = options(p, m, h, testing::full_or_light(20.0, 3.0));
     o.measured_loops = cs.measured;
     o.record_trajectory = true;
     o.output_rate = 50.0;
-    for (const auto& ic : ics_of(p, 6)) {
+    for (const auto& ic : ics_of(p, testing::full_or_light(6, 1))) {
       const std::string what = name + " " + method_name(m) + " ic " + ::testing::PrintToString(ic);
       const auto [a, b] = both(loop, ic, o);
-      ASSERT_EQ(a.status, b.status) << what;
-      EXPECT_EQ(a.steps, b.steps) << what;
-      ASSERT_EQ(a.settling_time.has_value(), b.settling_time.has_value()) << what;
-      if (a.settling_time) {
-        EXPECT_LE(std::abs(*a.settling_time - *b.settling_time), 1.0001 * h) << what;
-      }
-      expect_rel(a.peak_u, b.peak_u, 1e-8, what + " peak_u");
       // The helicopter's starts are small (|x| < 1): under explicit Euler both loops reach their
       // chattering sliding regime within the first second, so ∫u² and ITAE carry the chattering
       // band (observed ≤ 1.4e-8 relative): 1e-6 there, 1e-8 elsewhere.
       const double smooth_tol = cs.name == "helicopter" && m == SimulationMethod::euler ? 1e-6 : 1e-8;
-      expect_rel(a.integral_u2, b.integral_u2, smooth_tol, what + " integral_u2");
-      expect_rel(a.itae, b.itae, smooth_tol, what + " itae");
-      expect_rel(a.total_variation, b.total_variation, 1e-3, what + " total_variation");
+      ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, h, smooth_tol, what));
       expect_rel(a.sup_sigma_after_settling, b.sup_sigma_after_settling, 1e-4, what + " sup_sigma");
       expect_rel(a.disturbance_error_after_settling, b.disturbance_error_after_settling, 1e-4,
                  what + " disturbance_error");
@@ -213,11 +223,11 @@ TEST_F(VectorEngine, BhatBernsteinRunsOnLanesAsOnTheScalarEngine) {
     for (ControllerSpec& c : p.controllers) c = {"bhat_bernstein", "", "", {{"alpha", {0.5}}, {"k", {30.0, 12.0}}}};
     const ClosedLoop loop = make_closed_loop(p);
     for (SimulationMethod m : kMethods) {
-      const SimOptions o = options(p, m, 1e-4, 10.0);
+      const SimOptions o = options(p, m, 1e-4, testing::full_or_light(10.0, 2.0));
       ASSERT_TRUE(runs_on_vector_engine(loop, o)) << name;
       SimOptions oe = o;
       oe.settings.method = SimulationMethod::euler;
-      for (const auto& ic : ics_of(p, 3)) {
+      for (const auto& ic : ics_of(p, testing::full_or_light(3, 1))) {
         const std::string what = name + " " + method_name(m) + " ic " + ::testing::PrintToString(ic);
         const auto [a, b] = both(loop, ic, o);
         ASSERT_EQ(a.status, b.status) << what;
@@ -255,23 +265,14 @@ TEST_F(VectorEngine, RunsTheFixedTimeVariantAsTheScalarEngineDoes) {
   for (SimulationMethod m : kMethods) {
     ASSERT_EQ(p.controllers.at(0).variant, "fixed_time");
     const ClosedLoop loop = make_closed_loop(p);
-    const SimOptions o = options(p, m, h, 6.0);
+    const SimOptions o = options(p, m, h, testing::full_or_light(6.0, 2.0));
     ASSERT_TRUE(runs_on_vector_engine(loop, o)) << p.name << " " << method_name(m);
-    std::vector<std::vector<double>> ics = ics_of(p, 3);
+    std::vector<std::vector<double>> ics = ics_of(p, testing::full_or_light(3, 1));
     if (!far.empty()) ics.push_back(far);
     for (const auto& ic : ics) {
       const std::string what = p.name + " " + method_name(m) + " ic " + ::testing::PrintToString(ic);
       const auto [a, b] = both(loop, ic, o);
-      ASSERT_EQ(a.status, b.status) << what;
-      EXPECT_EQ(a.steps, b.steps) << what;
-      ASSERT_EQ(a.settling_time.has_value(), b.settling_time.has_value()) << what;
-      if (a.settling_time) {
-        EXPECT_LE(std::abs(*a.settling_time - *b.settling_time), 1.0001 * h) << what;
-      }
-      expect_rel(a.peak_u, b.peak_u, 1e-8, what + " peak_u");
-      expect_rel(a.integral_u2, b.integral_u2, 1e-8, what + " integral_u2");
-      expect_rel(a.itae, b.itae, 1e-8, what + " itae");
-      expect_rel(a.total_variation, b.total_variation, 1e-3, what + " total_variation");
+      ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, h, 1e-8, what));
     }
   }
 }
@@ -443,6 +444,33 @@ TEST_F(VectorEngine, FaultsDivergenceAndWorkLimitEndRunsAsOnTheScalarEngine) {
   EXPECT_EQ(c.steps, 700);
   EXPECT_EQ(c.message, d.message);
   expect_rel(c.itae, d.itae, 1e-8, "work_limit itae");
+  }
+}
+
+// Saturation is per input: the helicopter from its shipped start needs |u1| ≈ 2.5 and
+// |u2| ≈ 4.1 (volts); with u_limit = (3, 1) input 2 is clamped at 1 and input 1 is not, on both
+// engines (a lane kernel that applied one limit to every input would clamp u2 at 3 or u1 at 1).
+TEST_F(VectorEngine, SaturatesEachInputAtItsOwnLimit) {
+  const Problem heli = shipped("helicopter");
+  const ClosedLoop loop = make_closed_loop(heli);
+  for (SimulationMethod m : kMethods) {
+    SimOptions o = options(heli, m, 1e-4, 2.0);
+    o.settings.u_limit = {3.0, 1.0};
+    o.record_trajectory = true;
+    o.output_rate = 1e4;
+    const auto [a, b] = both(loop, heli.scenario.ics.at(0), o);
+    for (const SimResult* r : {&a, &b}) {
+      ASSERT_TRUE(r->trajectory.has_value()) << method_name(m);
+      double u1 = 0.0, u2 = 0.0;
+      for (const auto& u : r->trajectory->u) {
+        u1 = std::max(u1, std::abs(u.at(0)));
+        u2 = std::max(u2, std::abs(u.at(1)));
+      }
+      EXPECT_EQ(u2, 1.0) << method_name(m) << " engine " << static_cast<int>(r->engine);
+      EXPECT_GT(u1, 1.0) << method_name(m) << " engine " << static_cast<int>(r->engine);
+      EXPECT_LT(u1, 3.0) << method_name(m) << " engine " << static_cast<int>(r->engine);
+    }
+    expect_rel(a.peak_u, b.peak_u, 1e-8, method_name(m) + " peak_u");
   }
 }
 
