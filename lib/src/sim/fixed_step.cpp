@@ -11,9 +11,11 @@
 //             Euler for x). At σ_{k+1} = 0 the set-valued φ2 takes the selection that makes the
 //             equation hold, v_{k+1} = v_k − w/h, written algebraically as −σ_k/h − F_k: the
 //             rounded v_k − w/h leaves a residue of order ulp(v_k)/h that puts the state a
-//             subnormal-sized step off the sliding set instead of on it. This keeps the loop
-//             exactly on σ = 0 while |Ḟ| < λ2 μ1²/2, and the implicit positive-degree terms keep
-//             it stable for huge σ. The last grid point's control (nothing is advanced from it)
+//             subnormal-sized step off the sliding set instead of on it. This predicts
+//             σ_{k+1} = 0 exactly while |Ḟ| < λ2 μ1²/2 (what σ = e_n − I then is after the plant's
+//             Euler step: rounding, or its O(h²) consistency error with a reference,
+//             docs/theory.md §11), and the implicit positive-degree terms keep it stable for
+//             huge σ. The last grid point's control (nothing is advanced from it)
 //             is the implicit one of a step of the last step's size, as at every other point.
 //
 // One trajectory is a FixedStepLane. The batch engine runs a block of lanes in lockstep (grid

@@ -6,8 +6,8 @@
 // (G > 0 the input gain, 1 for chains), with w collecting the explicit terms. The left side is
 // strictly increasing and set-valued at z = 0, where φ2 jumps by μ1²: if |w| ≤ b μ1²/2 the solution
 // is z = 0 exactly and the sign selection s = w / (b μ1²/2) ∈ [−1, 1] makes the equation hold.
-// That is what keeps the discrete loop exactly at σ = 0 (no numerical chattering) while
-// |δ| < λ2 μ1²/2, and what keeps it stable for huge σ, where the ⌈σ⌋^{3/2} and ⌈σ⌋² terms are
+// That is what keeps the discrete loop on σ = 0 (no numerical chattering; docs/theory.md §11 says
+// to what accuracy) while |δ| < λ2 μ1²/2, and what keeps it stable for huge σ, where the ⌈σ⌋^{3/2} and ⌈σ⌋² terms are
 // stiff. With r = √|z| the equation is a quartic in r, solved by Newton's method safeguarded by
 // bisection on a bracket [0, r_hi]. Written once over the scalar type (math/scalar_ops.hpp): on
 // SIMD lanes every lane runs its own Newton iteration (a lane that has converged is frozen by a
