@@ -1,6 +1,7 @@
 // `robot_arm` plant, paper Sec. 4.1 (lib/include/uchosma/plants/robot_arm.hpp).
 #include "uchosma/plants/robot_arm.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -22,11 +23,16 @@ double cos_memo(double x) {
   return last_cos;
 }
 
+std::uint64_t next_id() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
+}
+
 }  // namespace
 
 RobotArmPlant::RobotArmPlant(const RobotArmParams& params, Expression d,
                              std::vector<Expression> reference)
-    : p_(params), d_(std::move(d)), reference_(std::move(reference)) {
+    : p_(params), d_(std::move(d)), reference_(std::move(reference)), id_(next_id()) {
   if (d_.n_states() != 2 && d_.n_states() != 0)
     throw std::invalid_argument("robot_arm: disturbance must be an expression over t, x1, x2");
   if (!reference_.empty()) {
@@ -44,8 +50,25 @@ RobotArmPlant::RobotArmPlant(const RobotArmParams& params, Expression d,
   model_.gtl_Jt = p_.gravity * p_.true_l / model_.Jt;
 }
 
+// r, r', r'' at t. The chain map, the actuator map and the chain rate read them at the same t
+// in every step, and so does every trajectory of a lockstep block: a per-thread memo keyed by
+// (plant, t) evaluates the three expressions once (the same values: they depend on t alone).
 void RobotArmPlant::time_terms(double t, double* tt) const {
-  for (int k = 0; k < 3; ++k) tt[k] = ref(k, t);
+  if (reference_.empty()) {
+    tt[0] = tt[1] = tt[2] = 0.0;
+    return;
+  }
+  struct Memo {
+    std::uint64_t id = 0;  // 0: empty (ids start at 1)
+    double t = 0.0, tt[3] = {};
+  };
+  thread_local Memo memo;
+  if (memo.id != id_ || !(memo.t == t)) {
+    for (int k = 0; k < 3; ++k) memo.tt[k] = reference_[static_cast<std::size_t>(k)].at_time(t);
+    memo.id = id_;
+    memo.t = t;
+  }
+  for (int k = 0; k < 3; ++k) tt[k] = memo.tt[k];
 }
 
 LanePlant RobotArmPlant::lane_plant() const {

@@ -19,6 +19,7 @@
 // J_t, l_t true) substituting the nominal input into the true dynamics gives
 //   F = (J / J_t − 1)(v + r'') + (g (l − l_t) / J_t) cos x1 + d,
 // which depends on the chain input v; lumped_disturbance computes it exactly through rhs.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,7 @@ class RobotArmPlant final : public Plant {
   RobotArmModel::Params model_;
   Expression d_;
   std::vector<Expression> reference_;
+  std::uint64_t id_;  ///< unique per construction: the key of time_terms' per-thread memo
 };
 
 }  // namespace uchosma
