@@ -295,8 +295,15 @@ void fit_laws(UniformityStudy& u) {
   }
 }
 
-UniformityStudy uniformity_study(const Problem& problem, const ClosedLoop& loop,
-                                 const SimOptions& sim, const VerifyOptions& o) {
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+UniformityStudy uniformity_study(const Problem& problem, const std::vector<ControllerSpec>& controllers,
+                                 const ClosedLoop& loop, const SimOptions& sim, const UniformityOptions& o) {
+  auto stop_requested = [&o] { return o.stop != nullptr && o.stop->load(); };
   UniformityStudy u;
   const int dim = problem.plant->chain_dim() + (loop.controllers.empty() ? 0 : loop.controllers[0]->augmented_dim());
   // Directions: each axis, the diagonal and the alternating diagonal (max-norm radius R).
@@ -315,7 +322,7 @@ UniformityStudy uniformity_study(const Problem& problem, const ClosedLoop& loop,
     dirs.push_back(alt);
     u.directions.push_back("diagonal (+,-,...)");
   }
-  const int k_lo = -2, k_hi = std::max(k_lo, o.uniformity_max_exponent);
+  const int k_lo = -2, k_hi = std::max(k_lo, o.max_exponent);
   u.times.assign(dirs.size(), {});
   u.stopped = fmt::format("reached R = 10^{} (the study's upper limit)", k_hi);
   u.range_limited = false;
@@ -329,9 +336,9 @@ UniformityStudy uniformity_study(const Problem& problem, const ClosedLoop& loop,
       ics.push_back(std::move(ic));
     }
   const std::vector<SimResult> all =
-      stop_requested(o) ? std::vector<SimResult>{} : simulate_cases(loop, ics, sim, o.threads);
+      stop_requested() ? std::vector<SimResult>{} : simulate_cases(loop, ics, sim, o.threads);
   for (int k = k_lo; k <= k_hi; ++k) {
-    if (all.empty() || stop_requested(o)) {
+    if (all.empty() || stop_requested()) {
       u.stopped = "interrupted";
       break;
     }
@@ -357,7 +364,7 @@ UniformityStudy uniformity_study(const Problem& problem, const ClosedLoop& loop,
       }
     }
     u.worst.push_back(std::isnan(worst) ? kNaN : worst);
-    report_progress(o, "uniformity", static_cast<double>(k - k_lo + 1) / (k_hi - k_lo + 1));
+    if (o.progress) o.progress(o.stage, static_cast<double>(k - k_lo + 1) / (k_hi - k_lo + 1));
     if (!problem_here.empty()) {
       // A run that leaves the divergence limit or the plant's domain ends the range of radii
       // the study can measure (docs/theory.md §10: |x| above divergence_limit, or an initial
@@ -376,8 +383,8 @@ UniformityStudy uniformity_study(const Problem& problem, const ClosedLoop& loop,
     }
   }
   fit_laws(u);
-  if (!problem.controllers.empty()) {
-    u.lambda_min = linear_growth_rate(problem.controllers[0], problem.plant->loops()[0].order);
+  if (!controllers.empty()) {
+    u.lambda_min = linear_growth_rate(controllers[0], problem.plant->loops()[0].order);
     if (u.lambda_min > 0) u.predicted_slope = std::log(10.0) / u.lambda_min;
   }
   // Verdict over the settled radii (a radius where a run left the divergence limit or the
@@ -430,9 +437,32 @@ UniformityStudy uniformity_study(const Problem& problem, const ClosedLoop& loop,
   return u;
 }
 
-nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+nlohmann::json to_json(const UniformityStudy& u) {
+  nlohmann::json times = nlohmann::json::array();
+  for (const auto& row : u.times) {
+    nlohmann::json jr = nlohmann::json::array();
+    for (double t : row) jr.push_back(number_or_null(t));
+    times.push_back(jr);
+  }
+  nlohmann::json worst = nlohmann::json::array();
+  for (double t : u.worst) worst.push_back(number_or_null(t));
+  return {{"radii", u.radii},
+          {"settling_time", worst},
+          {"directions", u.directions},
+          {"times", times},
+          {"verdict", u.verdict},
+          {"law", u.law},
+          {"stopped", u.stopped},
+          {"fit_log", {{"a", u.log_a}, {"b", u.log_b}, {"rms", u.log_rms}}},
+          {"fit_power", {{"a", u.pow_a}, {"c", u.pow_c}, {"p", u.pow_p}, {"rms", number_or_null(u.pow_rms)}}},
+          {"lambda_min", u.lambda_min},
+          {"predicted_slope_per_decade", u.predicted_slope},
+          {"bound", number_or_null(u.bound)},
+          {"settled_radius_max", u.settled_radius_max},
+          {"range_limited", u.range_limited}};
 }
+
+namespace {
 
 nlohmann::json settling_json(const SimResult& r) {
   return r.settling_time ? nlohmann::json(*r.settling_time) : nlohmann::json(nullptr);
@@ -514,9 +544,14 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
     res.worst_case = closed_loop_worst_case(problem, loop, sim, o);
   }
   end_stage("worst_case");
+  UniformityOptions uo;
+  uo.max_exponent = o.uniformity_max_exponent;
+  uo.threads = o.threads;
+  uo.stop = o.stop;
+  uo.progress = o.progress;
   if (o.uniformity && !stop_requested(o)) {
     report_progress(o, "uniformity", 0.0);
-    res.uniformity = uniformity_study(problem, loop, sim, o);
+    res.uniformity = uniformity_study(problem, problem.controllers, loop, sim, uo);
   }
   end_stage("uniformity");
   // Comparison rows (README.md "Comparing controllers"): reported beside the verdict, never in it.
@@ -606,33 +641,7 @@ nlohmann::json to_json(const VerificationResult& r) {
                      {"explicit_ics", explicit_ics},
                      {"grid_shape", wc.grid_shape},
                      {"settling_map", map}};
-  if (r.uniformity) {
-    const UniformityStudy& u = *r.uniformity;
-    nlohmann::json times = nlohmann::json::array();
-    for (const auto& row : u.times) {
-      nlohmann::json jr = nlohmann::json::array();
-      for (double t : row) jr.push_back(number_or_null(t));
-      times.push_back(jr);
-    }
-    nlohmann::json worst = nlohmann::json::array();
-    for (double t : u.worst) worst.push_back(number_or_null(t));
-    j["uniformity"] = {{"radii", u.radii},
-                       {"settling_time", worst},
-                       {"directions", u.directions},
-                       {"times", times},
-                       {"verdict", u.verdict},
-                       {"law", u.law},
-                       {"stopped", u.stopped},
-                       {"fit_log", {{"a", u.log_a}, {"b", u.log_b}, {"rms", u.log_rms}}},
-                       {"fit_power", {{"a", u.pow_a}, {"c", u.pow_c}, {"p", u.pow_p}, {"rms", number_or_null(u.pow_rms)}}},
-                       {"lambda_min", u.lambda_min},
-                       {"predicted_slope_per_decade", u.predicted_slope},
-                       {"bound", number_or_null(u.bound)},
-                       {"settled_radius_max", u.settled_radius_max},
-                       {"range_limited", u.range_limited}};
-  } else {
-    j["uniformity"] = nullptr;
-  }
+  j["uniformity"] = r.uniformity ? to_json(*r.uniformity) : nlohmann::json(nullptr);
   j["comparison"] = r.comparison ? to_json(*r.comparison) : nlohmann::json(nullptr);
   j["verdict"] = r.verdict;
   j["reasons"] = r.reasons;

@@ -18,6 +18,7 @@
 #include "uchosma_verify/comparison.hpp"
 #include "uchosma_verify/conditions_check.hpp"
 #include "uchosma_verify/lemma1_test.hpp"
+#include "uchosma_verify/uniformity.hpp"
 
 namespace uchosma::verify {
 
@@ -63,26 +64,6 @@ struct WorstCase {
   double max_total_variation_rate = 0.0;  ///< max over cases of total variation / horizon
   double max_integral_u2 = 0.0;
   Trajectory worst_trajectory;          ///< recorded re-run of the worst case (decimated)
-};
-
-struct UniformityStudy {
-  std::vector<double> radii;                ///< R = 10^k actually run
-  std::vector<std::string> directions;      ///< e.g. "axis 1", "axis 2", "diagonal +", ...
-  std::vector<std::vector<double>> times;   ///< times[d][r]: settling time, NaN when not settled
-  std::vector<double> worst;                ///< worst over directions per radius (NaN: unsettled)
-  std::string stopped;                      ///< why the radii stop where they do
-  // Fits over the settled worst times:
-  double log_a = 0.0, log_b = 0.0, log_rms = 0.0;           ///< T ≈ a + b log10 R
-  double pow_a = 0.0, pow_c = 0.0, pow_p = 0.0, pow_rms = 0.0;  ///< T ≈ a + c R^p
-  double lambda_min = 0.0;            ///< slowest rate of s^n + Σ k_i η_i^{α_i} s^{i−1} (0: n/a)
-  double predicted_slope = 0.0;       ///< ln(10)/λ_min: docs/theory.md §8's growth per decade
-  std::string verdict;                ///< "uniform" (bounded), "grows" or "inconclusive" (too few radii)
-  std::string law;                    ///< the fitted law in words
-  double bound = 0.0;                 ///< largest worst time over the settled radii (NaN: none)
-  double settled_radius_max = 0.0;    ///< the largest radius every direction settled from
-  /// The radii stop because a run left the divergence limit or the plant's domain (the end of
-  /// what the study can measure, not a settling time), as `stopped` says.
-  bool range_limited = false;
 };
 
 struct VerificationResult {
