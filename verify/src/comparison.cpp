@@ -54,10 +54,12 @@ nlohmann::json settling_json(const SimResult& r) {
 
 Comparison run_comparison(const Problem& problem, const std::vector<ComparisonEntry>& entries,
                           const SimOptions& sim, int threads, const WorstCase* verified,
-                          const std::atomic<bool>* stop) {
+                          const std::atomic<bool>* stop, const UniformityOptions* uniformity,
+                          const UniformityStudy* verified_uniformity) {
   struct Planned {
     ComparisonRow row;
-    bool reuse = false;
+    bool reuse = false;             // the verifier's cases
+    bool reuse_uniformity = false;  // the verifier's T(R) study
   };
   std::vector<Planned> plan;
   const std::vector<ControllerSpec>& file =
@@ -67,7 +69,10 @@ Comparison run_comparison(const Problem& problem, const std::vector<ComparisonEn
     p.row.label = std::move(label);
     p.row.source = std::move(source);
     p.row.controllers = specs;
-    p.reuse = verified != nullptr && same_controllers(specs, problem.controllers);
+    const bool verified_controllers = same_controllers(specs, problem.controllers);
+    p.reuse = verified != nullptr && verified_controllers;
+    p.reuse_uniformity = verified_uniformity != nullptr && verified_controllers;
+    p.row.reused = p.reuse;
     plan.push_back(std::move(p));
   };
   add(file.empty() ? "problem" : file[0].kind + " (problem)", "problem", file);
@@ -124,6 +129,16 @@ Comparison run_comparison(const Problem& problem, const std::vector<ComparisonEn
         SimResult r = simulate(loop, out.figure_ic, rec);
         if (r.trajectory) row.trajectory = std::move(*r.trajectory);
       }
+      if (p.reuse_uniformity && uniformity != nullptr) {
+        row.uniformity = *verified_uniformity;
+      } else if (uniformity != nullptr) {
+        UniformityOptions uo = *uniformity;
+        uo.threads = threads;
+        uo.stop = stop;
+        uo.stage = "comparison: T(R) of " + row.label;
+        if (uo.progress) uo.progress(uo.stage, 0.0);
+        row.uniformity = uniformity_study(variant, row.controllers, loop, plain, uo);
+      }
     } catch (const std::exception& e) {
       row.error = e.what();
     }
@@ -161,6 +176,7 @@ nlohmann::json to_json(const Comparison& c) {
       j["max_integral_u2"] = row.max_integral_u2;
       j["disturbance_error_after_settling"] =
           row.disturbance_error ? nlohmann::json(*row.disturbance_error) : nlohmann::json(nullptr);
+      j["uniformity"] = row.uniformity ? to_json(*row.uniformity) : nlohmann::json(nullptr);
     }
     rows.push_back(j);
   }
@@ -180,6 +196,13 @@ std::string format_comparison(const Comparison& c) {
                                                              100 * row.settled_fraction),
                        row.peak_u, row.max_total_variation_rate,
                        row.source == "registry example" ? " (registry example gains)" : "");
+  }
+  bool any_study = false;
+  for (const ComparisonRow& row : c.rows) any_study = any_study || row.uniformity.has_value();
+  if (!any_study) return out;
+  out += "  comparison T(R) (the uniformity study of each row):\n";
+  for (const ComparisonRow& row : c.rows) {
+    if (row.uniformity) out += fmt::format("    {:<24} {} — {}\n", row.label, row.uniformity->verdict, row.uniformity->law);
   }
   return out;
 }

@@ -555,10 +555,13 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
   }
   end_stage("uniformity");
   // Comparison rows (README.md "Comparing controllers"): reported beside the verdict, never in it.
+  // With the uniformity study on, every row gets its own (the same radii and directions; the
+  // verified controllers' row reuses res.uniformity).
   if (!stop_requested(o) && (o.comparison || problem.compare.present)) {
     report_progress(o, "comparison", 0.0);
     res.comparison = run_comparison(problem, o.comparison ? *o.comparison : problem.compare.entries, sim,
-                                    o.threads, &res.worst_case, o.stop);
+                                    o.threads, &res.worst_case, o.stop, o.uniformity ? &uo : nullptr,
+                                    res.uniformity ? &*res.uniformity : nullptr);
     end_stage("comparison");
   }
   res.interrupted = stop_requested(o);

@@ -2,7 +2,9 @@
 // Comparison runs (README.md "Comparing controllers"): several controllers on the same plant,
 // scenario grid + ics and disturbance, one row each — the problem's own [controller] first
 // ("uchosma (problem)"), the tuned controller when a gains file replaced it, then the [compare]
-// entries or --compare names.
+// entries or --compare names. With the uniformity study on, each row also carries its T(R) study
+// (uniformity.hpp), so that e.g. a fixed-time row's `uniform` and a theorem row's `grows` show in
+// one report.
 #include <atomic>
 #include <map>
 #include <optional>
@@ -14,6 +16,7 @@
 #include "uchosma/problem/problem.hpp"
 #include "uchosma/sim/result.hpp"
 #include "uchosma/sim/simulate.hpp"
+#include "uchosma_verify/uniformity.hpp"
 
 namespace uchosma::verify {
 
@@ -41,6 +44,12 @@ struct ComparisonRow {
   /// no case settled.
   std::optional<double> disturbance_error;
   Trajectory trajectory;                    ///< recorded from Comparison::figure_ic
+  /// The row's controllers are the verified ones: its cases and its T(R) study are the
+  /// verifier's own, not rerun.
+  bool reused = false;
+  /// The uniformity study of this row's closed loop (the verifier's radii, directions and
+  /// options); empty when no study was asked for or the row could not run.
+  std::optional<UniformityStudy> uniformity;
 };
 
 struct Comparison {
@@ -51,16 +60,22 @@ struct Comparison {
 /// The rows in order: the problem's [controller] (Problem::file_controllers), the verified
 /// controllers when they differ from it (a gains file: "tuned"), then `entries`. `verified`, when
 /// given, holds the grid + explicit-ic cases already simulated for problem.controllers (the
-/// verifier's worst case) and is reused for that row. Never throws for numerical outcomes; a row
-/// that cannot be built carries `error`.
+/// verifier's worst case) and is reused for that row. `uniformity`, when given, runs
+/// uniformity_study on every row with its max_exponent and progress (stage "comparison: T(R) of
+/// LABEL"; `threads` and `stop` are this function's); `verified_uniformity`, when given, is the
+/// study already run on problem.controllers and is reused for that row. Never throws for numerical
+/// outcomes; a row that cannot be built carries `error`; rows after a stop carry "interrupted".
 Comparison run_comparison(const Problem& problem, const std::vector<ComparisonEntry>& entries,
                           const SimOptions& sim, int threads, const WorstCase* verified = nullptr,
-                          const std::atomic<bool>* stop = nullptr);
+                          const std::atomic<bool>* stop = nullptr,
+                          const UniformityOptions* uniformity = nullptr,
+                          const UniformityStudy* verified_uniformity = nullptr);
 
 /// The report.json "comparison" object: {"figure_ic": [...], "rows": [{label, source, controllers,
 /// laws, continuous, has_estimate, settling_time (null unless settled), status, ic, cases,
 /// settled_fraction, statuses, peak_u, max_total_variation_rate, max_integral_u2,
-/// disturbance_error_after_settling (null without an estimate)} or {..., error}]}.
+/// disturbance_error_after_settling (null without an estimate), uniformity (the object of
+/// to_json(UniformityStudy), null when no study ran)} or {..., error}]}.
 nlohmann::json to_json(const Comparison& comparison);
 
 /// One line per row for the terminal.
