@@ -211,34 +211,71 @@ std::vector<Plot> heatmap_plots(const WorstCase& wc, const std::vector<std::stri
 }
 
 Plot uniformity_plot(const UniformityStudy& u, const std::vector<std::pair<std::string, double>>& tmax,
-                     double horizon) {
+                     double horizon, const Comparison* comparison) {
   Plot p;
   p.name = "uniformity";
   if (u.radii.empty()) return Plot{};
-  const std::size_t nr = u.radii.size(), nd = u.directions.size();
+  // The comparison rows drawn beside the verified study: every row with a study of its own (the
+  // row of the verified controllers is the verified study itself, drawn in black).
+  std::vector<const ComparisonRow*> rows;
+  std::string verified_label;
+  if (comparison != nullptr) {
+    for (const ComparisonRow& row : comparison->rows) {
+      if (!row.uniformity || row.uniformity->radii.empty()) continue;
+      if (row.reused) verified_label = row.label;
+      else rows.push_back(&row);
+    }
+  }
+  // Radii: the union of every study's (all are 10^k from the same k, so equal values compare equal).
+  std::vector<double> radii = u.radii;
+  for (const ComparisonRow* row : rows) radii.insert(radii.end(), row->uniformity->radii.begin(), row->uniformity->radii.end());
+  std::sort(radii.begin(), radii.end());
+  radii.erase(std::unique(radii.begin(), radii.end()), radii.end());
+  auto at = [](const std::vector<double>& rs, const std::vector<double>& values, double R) {
+    const auto it = std::find(rs.begin(), rs.end(), R);
+    const auto i = static_cast<std::size_t>(it - rs.begin());
+    return it != rs.end() && i < values.size() ? values[i] : kNaN;
+  };
+  const std::size_t nd = u.directions.size();
   std::ostringstream d;
   d << "# T(R): radius, worst over directions (NaN: not settled), marker at the horizon where the "
-       "worst is not settled, then each direction\n# R worst unsettled_marker";
+       "worst is not settled, then each direction";
+  if (!rows.empty()) d << ", then each comparison row's worst and marker";
+  d << "\n# R worst unsettled_marker";
   for (const auto& name : u.directions) d << " " << file_stem(name);
+  for (const ComparisonRow* row : rows) d << " " << file_stem(row->label) << "_worst " << file_stem(row->label) << "_unsettled";
   d << "\n";
   double ymax = 0.0;
   bool any_unsettled = false, any_worst = false;
   std::vector<bool> dir_any(nd, false);
-  for (std::size_t r = 0; r < nr; ++r) {
-    const double w = r < u.worst.size() ? u.worst[r] : kNaN;
-    const bool unsettled = !std::isfinite(w);
+  std::vector<bool> row_any(rows.size(), false), row_unsettled(rows.size(), false);
+  auto unsettled_at = [](const std::vector<double>& rs, double w, double R) {
+    return std::find(rs.begin(), rs.end(), R) != rs.end() && !std::isfinite(w);
+  };
+  for (const double R : radii) {
+    const double w = at(u.radii, u.worst, R);
+    const bool unsettled = unsettled_at(u.radii, w, R);
     any_unsettled |= unsettled;
-    any_worst |= !unsettled;
-    if (!unsettled) ymax = std::max(ymax, w);
-    d << g(u.radii[r]) << ' ' << g(w) << ' ' << g(unsettled ? horizon : kNaN);
+    any_worst |= std::isfinite(w);
+    if (std::isfinite(w)) ymax = std::max(ymax, w);
+    d << g(R) << ' ' << g(w) << ' ' << g(unsettled ? horizon : kNaN);
     for (std::size_t k = 0; k < nd; ++k) {
-      const double t = k < u.times.size() && r < u.times[k].size() ? u.times[k][r] : kNaN;
+      const double t = k < u.times.size() ? at(u.radii, u.times[k], R) : kNaN;
       if (std::isfinite(t)) dir_any[k] = true, ymax = std::max(ymax, t);
       d << ' ' << g(t);
     }
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const UniformityStudy& s = *rows[i]->uniformity;
+      const double t = at(s.radii, s.worst, R);
+      const bool off = unsettled_at(s.radii, t, R);
+      if (std::isfinite(t)) row_any[i] = true, ymax = std::max(ymax, t);
+      row_unsettled[i] = row_unsettled[i] || off;
+      d << ' ' << g(t) << ' ' << g(off ? horizon : kNaN);
+    }
     d << '\n';
   }
-  if (any_unsettled) ymax = std::max(ymax, horizon);
+  if (any_unsettled || std::find(row_unsettled.begin(), row_unsettled.end(), true) != row_unsettled.end())
+    ymax = std::max(ymax, horizon);
   for (const auto& [loop, t] : tmax)
     if (std::isfinite(t)) ymax = std::max(ymax, t);
   if (!(ymax > 0)) ymax = 1.0;
@@ -250,11 +287,12 @@ Plot uniformity_plot(const UniformityStudy& u, const std::vector<std::pair<std::
   for (double w : u.worst) lower(w);
   for (const auto& row : u.times)
     for (double t : row) lower(t);
+  for (const ComparisonRow* row : rows)
+    for (double t : row->uniformity->worst) lower(t);
   for (const auto& [loop, t] : tmax) lower(t);
   const bool log_y = ymax / ymin > 20.0;
   p.data = d.str();
-  const auto [rlo, rhi] = std::minmax_element(u.radii.begin(), u.radii.end());
-  const double xlo = *rlo / 3.0, xhi = *rhi * 3.0;
+  const double xlo = radii.front() / 3.0, xhi = radii.back() * 3.0;
   std::ostringstream s;
   s << terminal("uniformity.svg", 900, 680);
   s << "set title " << gnuplot_quote("settling time T(R) against the initial-condition radius R (verdict: " + u.verdict + ")") << "\n";
@@ -271,10 +309,27 @@ Plot uniformity_plot(const UniformityStudy& u, const std::vector<std::pair<std::
                                  4 + static_cast<int>(k % 8), gnuplot_quote(u.directions[k])));
   }
   if (any_worst)
-    series.push_back(file + " using 1:2 with linespoints lw 3 pt 7 lc rgb 'black' title 'worst over directions'");
+    series.push_back(file + " using 1:2 with linespoints lw 3 pt 7 lc rgb 'black' title " +
+                     gnuplot_quote(verified_label.empty()
+                                       ? std::string("worst over directions")
+                                       : "worst over directions: " + verified_label + " (" + u.verdict + ")"));
   if (any_unsettled)
     series.push_back(file + " using 1:3 with points pt 2 ps 2 lw 2 lc rgb '#d00000' title " +
                      gnuplot_quote(fmt::format("not settled (drawn at the horizon, {:.4g} s)", horizon)));
+  static const char* const kRowColours[] = {"#e377c2", "#bcbd22", "#7f7f7f", "#d62728", "#1f77b4", "#ff7f0e"};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const char* colour = kRowColours[i % 6];
+    const std::size_t col = 4 + nd + 2 * i;
+    const std::string& label = rows[i]->label;
+    if (row_any[i])
+      series.push_back(fmt::format("{} using 1:{} with linespoints lw 3 pt {} lc rgb '{}' title {}", file, col,
+                                   5 + static_cast<int>(2 * i % 8), colour,
+                                   gnuplot_quote("worst over directions: " + label + " (" +
+                                                 rows[i]->uniformity->verdict + ")")));
+    if (row_unsettled[i])
+      series.push_back(fmt::format("{} using 1:{} with points pt 2 ps 2 lw 2 lc rgb '{}' title {}", file, col + 1,
+                                   colour, gnuplot_quote(label + ": not settled (drawn at the horizon)")));
+  }
   static const char* const kTmaxColours[] = {"#1f77b4", "#9467bd", "#8c564b", "#17becf"};
   std::size_t loop_index = 0;
   for (const auto& [loop, t] : tmax) {
@@ -299,10 +354,17 @@ Plot uniformity_plot(const UniformityStudy& u, const std::vector<std::pair<std::
   for (std::size_t i = 0; i < series.size(); ++i) s << (i ? ", \\\n     " : "") << series[i];
   s << "\nset output\n";
   p.script = s.str();
+  std::string others;
+  for (const ComparisonRow* row : rows)
+    others += (others.empty() ? "" : ", ") + row->label + " " + row->uniformity->verdict;
+  const auto [rlo, rhi] = std::minmax_element(u.radii.begin(), u.radii.end());
   p.caption = "T(R) for R = " + fmt::format("{:.3g} … {:.3g}", *rlo, *rhi) +
-              " along each direction (dashed) and the worst over directions (black), Lemma 1's T_max "
-              "(dotted, a bound on the σ-subsystem only), the fitted laws; verdict: " + u.verdict +
-              (u.law.empty() ? "" : " (" + u.law + ")") + ".";
+              " along each direction (dashed) and the worst over directions (black" +
+              (verified_label.empty() ? "" : ", " + verified_label) +
+              "), Lemma 1's T_max (dotted, a bound on the σ-subsystem only), the fitted laws; verdict: " + u.verdict +
+              (u.law.empty() ? "" : " (" + u.law + ")") +
+              (others.empty() ? "" : ". The other comparison rows' worst T(R) in colour (the same radii and directions): " + others) +
+              ".";
   return p;
 }
 

@@ -27,9 +27,10 @@ std::vector<Plot> heatmap_plots(const WorstCase& wc, const std::vector<std::stri
                                 std::string* why_none);
 
 /// T(R) of the uniformity study: each direction, the worst over directions, unsettled radii
-/// marked at the horizon, Lemma 1's T_max of each loop as a horizontal line, the fitted laws.
+/// marked at the horizon, Lemma 1's T_max of each loop as a horizontal line, the fitted laws; with
+/// a comparison, also the worst T(R) of every row that has a study of its own (one figure, log R).
 Plot uniformity_plot(const UniformityStudy& u, const std::vector<std::pair<std::string, double>>& tmax,
-                     double horizon);
+                     double horizon, const Comparison* comparison = nullptr);
 
 /// The worst case's recorded trajectory: chain coordinates, control, and max_i |e_i| on a log
 /// axis against ε with the settling time marked. Empty name when nothing was recorded.

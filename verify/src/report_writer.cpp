@@ -286,6 +286,25 @@ void uniformity_section(Document& doc, const VerificationResult& r, report::Plot
     doc.figure({plot->name + ".svg", plot->svg, plot->caption});
 }
 
+/// A study in one table cell: its verdict and what supports it.
+Cell uniformity_cell(const UniformityStudy& u) {
+  std::string text = u.verdict;
+  if (u.verdict == "uniform") {
+    text += fmt::format(": T(R) ≤ {} s for R ≤ {}", num(u.bound, 4), num(u.settled_radius_max, 3));
+  } else if (u.verdict == "grows") {
+    const bool beyond = !u.range_limited && !u.worst.empty() && !std::isfinite(u.worst.back());
+    double least = std::numeric_limits<double>::quiet_NaN();
+    for (double t : u.worst)
+      if (std::isfinite(t)) least = std::isnan(least) ? t : std::min(least, t);
+    text += beyond ? fmt::format(": not settled within the horizon from R = {}", num(u.radii.back(), 3))
+                   : fmt::format(": T(R) from {} s to {} s for R ≤ {} (fit {} s per decade)", num(least, 4),
+                                 num(u.bound, 4), num(u.settled_radius_max, 3), num(u.log_b, 3));
+  } else if (!u.stopped.empty()) {
+    text += ": " + u.stopped;
+  }
+  return Cell{text, false, u.verdict == "uniform" ? "ok" : "warn"};
+}
+
 void comparison_section(Document& doc, const VerificationResult& r, const report::Plot& plot) {
   if (!r.comparison) return;
   const Comparison& c = *r.comparison;
@@ -294,15 +313,23 @@ void comparison_section(Document& doc, const VerificationResult& r, const report
                 "ics) and the same disturbance; the figures are maxima over those cases (no adversarial search). "
                 "Chattering is the total variation of u per second of simulated time; the disturbance-estimate "
                 "error is sup |(−v) − F| after settling, for laws that estimate the disturbance.");
+  const bool studies = std::any_of(c.rows.begin(), c.rows.end(), [](const ComparisonRow& row) {
+    return row.uniformity.has_value();
+  });
+  if (studies)
+    doc.paragraph("T(R) is each row's uniformity study (the same radii and directions as the section "
+                  "\"Uniformity study: T(R)\", whose figure shows every row's worst T(R)).");
   Table t;
   t.header = {"controller", "gains", "worst settling time", "its initial condition", "settled", "peak |u|",
               "total variation / s", "max ∫u² dt", "estimate error", "continuous"};
+  if (studies) t.header.push_back("T(R)");
   std::vector<std::string> notes;
   for (const ComparisonRow& row : c.rows) {
     std::string gains = row.source == "registry example" ? "registry example" : row.source == "table" ? "[compare." + row.label + "]" : row.source == "problem" ? "[controller]" : "gains file";
     if (!row.error.empty()) {
       t.rows.push_back({Cell{row.label}, Cell{gains}, Cell{"could not run: " + row.error, false, "bad"}, Cell{}, Cell{},
                         Cell{}, Cell{}, Cell{}, Cell{}, Cell{row.continuous ? "yes" : "no"}});
+      if (studies) t.rows.back().push_back(Cell{});
       continue;
     }
     const bool settled = row.worst.status == SimStatus::settled;
@@ -313,6 +340,7 @@ void comparison_section(Document& doc, const VerificationResult& r, const report
                       Cell{num(row.peak_u)}, Cell{num(row.max_total_variation_rate)}, Cell{num(row.max_integral_u2)},
                       Cell{row.disturbance_error ? num(*row.disturbance_error) : (row.has_estimate ? "not settled" : "no estimate")},
                       Cell{row.continuous ? "yes" : "no"}});
+    if (studies) t.rows.back().push_back(row.uniformity ? uniformity_cell(*row.uniformity) : Cell{"not run"});
     if (row.source == "registry example")
       notes.push_back(row.label + ": no [compare." + row.label + "] table, so it runs with the registry's example gains for "
                       "this order — " + fmt::format("{}", fmt::join(row.laws, "; ")));
@@ -343,7 +371,8 @@ ReportFiles write_report(const Problem& problem, const VerificationResult& resul
     for (std::size_t i = 0; i < result.lemma1.size(); ++i)
       tmax.emplace_back(i < result.lemma1_loops.size() ? result.lemma1_loops[i] : fmt::format("loop {}", i + 1),
                         result.lemma1[i].tmax);
-    unif = report::uniformity_plot(*result.uniformity, tmax, problem.scenario.horizon);
+    unif = report::uniformity_plot(*result.uniformity, tmax, problem.scenario.horizon,
+                                   result.comparison ? &*result.comparison : nullptr);
   }
   report::Plot comp;
   if (result.comparison) comp = report::comparison_plot(*result.comparison, names);
