@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include "uchosma/problem/comparison.hpp"
 #include "uchosma/problem/problem_file.hpp"
 
 namespace {
@@ -141,6 +142,14 @@ TEST(ShippedProblems, RobotArmFixedTimeIsTheArmUnderTheFixedTimeVariant) {
   EXPECT_NEAR(std::abs(u), 3.51139e8, 1e3);
   EXPECT_GT(p.tuning.u_max, std::abs(u));
   EXPECT_LT(p.tuning.u_max, 1.0001 * std::abs(u));
+  // Its one comparison row, [compare.theorem], is problems/robot_arm.toml's controller: the
+  // theorem variant with the paper's Sec. 4.1 gains, for T(R) beside the fixed-time law's.
+  ASSERT_TRUE(p.compare.present);
+  ASSERT_EQ(p.compare.entries.size(), 1u);
+  EXPECT_EQ(p.compare.entries[0].label, "theorem");
+  EXPECT_FALSE(p.compare.entries[0].example_gains);
+  ASSERT_EQ(p.compare.entries[0].controllers.size(), 1u);
+  EXPECT_TRUE(uchosma::same_controller(p.compare.entries[0].controllers[0], arm.controllers.at(0)));
 }
 
 TEST(ShippedProblems, CarHelicopterAndStaShapes) {
