@@ -20,6 +20,7 @@
 #include "uchosma_verify/report_writer.hpp"
 #include "uchosma_verify/verifier.hpp"
 #include "verify/report_fixture.hpp"
+#include "verify/comparison_rows.hpp"
 
 namespace uchosma::verify {
 namespace {
@@ -95,12 +96,7 @@ double at_radius(const UniformityStudy& u, double R) {
   return std::nan("");
 }
 
-const ComparisonRow& row_of(const Comparison& c, const std::string& label) {
-  for (const auto& r : c.rows)
-    if (r.label == label) return r;
-  ADD_FAILURE() << "no row " << label;
-  return c.rows.front();
-}
+using fixture::row_of;
 
 TEST(ComparisonUniformity, FixedTimeRowIsUniformAndTheoremRowGrowsInOneComparison) {
   const Problem p = fixed_time_vs_theorem();

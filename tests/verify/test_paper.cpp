@@ -14,6 +14,7 @@
 #include "uchosma/sim/simulate.hpp"
 #include "uchosma_verify/comparison.hpp"
 #include "uchosma_verify/conditions_check.hpp"
+#include "verify/comparison_rows.hpp"
 
 namespace uchosma::verify {
 namespace {
@@ -59,12 +60,7 @@ double tail_variation_rate(const Trajectory& tr, double t0) {
   return tv / (tr.t.back() - t_first);
 }
 
-const ComparisonRow& row_of(const Comparison& c, const std::string& label) {
-  for (const auto& r : c.rows)
-    if (r.label == label) return r;
-  ADD_FAILURE() << "no row " << label;
-  return c.rows.front();
-}
+using fixture::row_of;
 
 // ---- Sec. 4.1: robot arm --------------------------------------------------------------------------
 
