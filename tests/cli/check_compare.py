@@ -2,7 +2,8 @@
 """Runs `uchosma-verify ... --json FILE [--out DIR]` on a comparison run and checks its exit code,
 the terminal summary, report.json / the --json file and report.md: one comparison row per
 controller, in order, with its source and every metric (worst settling time, peak |u|,
-chattering = total variation per second, max integral of u^2, disturbance-estimate error).
+chattering = total variation per second, max integral of u^2, disturbance-estimate error) and
+its own uniformity study (the top-level "uniformity" object's fields; the verified row's is it).
 
 usage: check_compare.py --exit CODE --rows LABEL=SOURCE,... --json FILE [--out DIR]
                         [--tuned-k K1,K2,...] -- COMMAND...
@@ -80,6 +81,18 @@ for name, j in documents:
         kind = (r.get("controllers") or [{}])[0].get("kind")
         check(r.get("continuous") is (kind not in ("twisting", "nested_hosm", "quasi_continuous")),
               f"{name}: row {lab} ({kind}): continuous = {r.get('continuous')}")
+        # Every row's own uniformity study, the same object as the top-level one (README.md
+        # "Comparing controllers"); the verified controllers' row carries the top-level study.
+        us, top = r.get("uniformity"), j.get("uniformity")
+        check(isinstance(us, dict) and us.get("verdict") in ("uniform", "grows", "inconclusive"),
+              f"{name}: row {lab}: uniformity {us}")
+        if isinstance(us, dict) and isinstance(top, dict):
+            check(set(us) == set(top), f"{name}: row {lab}: uniformity keys {sorted(us)} != {sorted(top)}")
+            check(us.get("radii") == top.get("radii")[:len(us.get("radii") or [])] or
+                  top.get("radii") == us.get("radii")[:len(top.get("radii") or [])],
+                  f"{name}: row {lab}: radii {us.get('radii')} are not the study's {top.get('radii')}")
+            verified = r.get("source") == ("tuned" if a.tuned_k else "problem")
+            check(not verified or us == top, f"{name}: row {lab} (the verified controllers) has another study")
     # The problem's own row: UCHOSMA on this problem settles everywhere and estimates d.
     if rows:
         u = rows[0]

@@ -68,7 +68,8 @@ add_test(NAME cli.verify.help COMMAND ${_expect} 0 -- ${_v} --help)
 # grid, 8 s, a few seconds a run). check_compare.py runs the command and checks the exit code (1:
 # Lemma 1's T_max is beaten), the summary lines, the --json file and report.json (one row per
 # controller, in order, with its source and every metric: settling time, peak |u|, TV/s, max
-# integral of u^2, estimate error) and report.md's Comparison table.
+# integral of u^2, estimate error, its own uniformity study with the top-level study's fields) and
+# report.md's Comparison table.
 set(_tiny ${UCHOSMA_CLI_TEST_DIR}/compare_tiny.toml)
 set(_cmp ${UCHOSMA_CLI_TEST_DIR}/check_compare.py)
 add_test(NAME cli.verify.compare.table_section

@@ -44,8 +44,8 @@ struct ComparisonRow {
   /// no case settled.
   std::optional<double> disturbance_error;
   Trajectory trajectory;                    ///< recorded from Comparison::figure_ic
-  /// The row's controllers are the verified ones: its cases and its T(R) study are the
-  /// verifier's own, not rerun.
+  /// The row's controllers are the verified ones and run_comparison was given the verifier's
+  /// cases: they are reused (and its T(R) study, when the verifier's was given too), not rerun.
   bool reused = false;
   /// The uniformity study of this row's closed loop (the verifier's radii, directions and
   /// options); empty when no study was asked for or the row could not run.
