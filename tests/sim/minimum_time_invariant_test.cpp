@@ -30,7 +30,7 @@ void check_grid(const std::string& name, SimulationMethod method, double step) {
     ++settled;
     const std::optional<double> A = p.plant->chain_rate_bound(0, r.peak_u, o.horizon);
     ASSERT_TRUE(A.has_value()) << name;
-    const double bound = *min_time_to_box(jobs[i].e0, *A, o.eps);
+    const double bound = min_time_to_box(jobs[i].e0, *A, o.eps).time;
     largest = std::max(largest, bound);
     EXPECT_LE(bound, *r.settling_time) << name << " ic " << ::testing::PrintToString(jobs[i].e0);
   }

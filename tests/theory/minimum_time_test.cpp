@@ -78,11 +78,12 @@ TEST(MinimumTime, TheBoxBoundIsBelowTheTimeToTheOriginAndTheTimeFromTheBoxCorner
   for (double y1 = -eps; y1 <= eps; y1 += eps / 20)
     for (double y2 = -eps; y2 <= eps; y2 += eps / 20) EXPECT_LE(min_time_to_origin_order2(y1, y2, A), t_eps + 1e-15);
   const std::vector<double> e = {3.0, -1.0};
-  const double T = *min_time_to_box(e, A, eps);
-  EXPECT_NEAR(T, min_time_to_origin_order2(3.0, -1.0, A) - t_eps, 1e-12);
-  EXPECT_EQ(*min_time_to_box({0.5 * eps, 0.0}, A, eps), 0.0);  // already inside
-  EXPECT_NEAR(*min_time_to_box({2.0}, 4.0, 0.1), 1.9 / 4.0, 1e-15);   // order 1: (|e1| − ε)/A
-  EXPECT_FALSE(min_time_to_box({1.0, 0.0, 0.0}, A, eps).has_value());  // order 3: not computed
+  EXPECT_NEAR(min_time_from_box(2, A, eps), t_eps, 1e-15);  // the vertex maximum is the closed form
+  const MinimumTimeBound T = min_time_to_box(e, A, eps);
+  EXPECT_NEAR(T.time, min_time_to_origin_order2(3.0, -1.0, A) - t_eps, 1e-12);
+  EXPECT_EQ(T.method, MinimumTimeMethod::closed_form);
+  EXPECT_EQ(min_time_to_box({0.5 * eps, 0.0}, A, eps).time, 0.0);  // already inside
+  EXPECT_NEAR(min_time_to_box({2.0}, 4.0, 0.1).time, 1.9 / 4.0, 1e-15);  // order 1: (|e1| − ε)/A
   EXPECT_THROW(min_time_to_origin_order2(1.0, 0.0, 0.0), std::invalid_argument);
   EXPECT_THROW(min_time_to_box({1.0}, 1.0, -1.0), std::invalid_argument);
 }

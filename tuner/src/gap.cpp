@@ -51,7 +51,7 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
       const int l = measured[m];
       const auto begin = ic.begin() + offsets[static_cast<std::size_t>(l)];
       const std::vector<double> e(begin, begin + loops[static_cast<std::size_t>(l)].order);
-      t = std::max(t, min_time_to_box(e, gap.rate_bounds[m], problem.scenario.eps).value_or(0.0));
+      t = std::max(t, min_time_to_box(e, gap.rate_bounds[m], problem.scenario.eps).time);
     }
     return t;
   };

@@ -1,9 +1,13 @@
-// Minimum-time lower bounds for short chains of integrators (minimum_time.hpp).
+// Minimum-time lower bounds for chains of integrators (minimum_time.hpp, docs/theory.md §12).
 #include "uchosma/theory/minimum_time.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace uchosma {
 namespace {
@@ -12,6 +16,63 @@ void check(double A, const char* who) {
   if (!(A > 0.0) || !std::isfinite(A))
     throw std::invalid_argument(std::string(who) + ": the rate bound A = " + std::to_string(A) +
                                 " must be finite and > 0");
+}
+
+// Order 3 (docs/theory.md §12, "Order 3"). With A = 1 (x = e/A) and the control +1, −1, +1 on
+// arcs of lengths τ1, τ2, τ3 ≥ 0, write v = x3 + τ1 (the third coordinate after the first arc),
+// C = x2 − x3²/2 (constant along a +1 arc) and K = x1 − C x3 − x3³/6. The last two arcs bring
+// (x2, x3) to 0 iff τ3 = √(v² + C), τ2 = v + τ3, and then x1 ends at
+//   r(v) = K + v³ + 2 C v + (v² + C)^{3/2},
+// which increases on the admissible v ≥ v_lo = max(x3, √(−C) if C < 0). So the +1-first control
+// exists iff r(v_lo) ≤ 0, its v is the one root of r, and its duration
+//   T(v) = (v − x3) + (v + τ3) + τ3
+// is nondecreasing in v. The −1-first control is the same for −x. Any bang-bang control with at most
+// two switches that reaches the origin is the time-optimal one (§12), so T0 is the T of whichever
+// sign has a root. Why this and not a general optimiser (NLopt is the tuner's, not lib's): the
+// reduction leaves one monotone equation, and bisection on it with every sign decision made only
+// when it holds beyond a rounding allowance gives an interval that certainly contains T0, in about
+// a microsecond, which a local optimiser's tolerance cannot promise.
+struct Order3 {
+  double x1, x2, x3, C, K, v_lo;
+
+  explicit Order3(double y1, double y2, double y3)
+      : x1(y1), x2(y2), x3(y3), C(y2 - 0.5 * y3 * y3), K(y1 - C * y3 - y3 * y3 * y3 / 6.0),
+        v_lo(C < 0.0 ? std::max(y3, std::sqrt(-C)) : y3) {}
+
+  double r(double v) const {
+    const double q = std::max(0.0, v * v + C);
+    return K + v * v * v + 2.0 * C * v + q * std::sqrt(q);
+  }
+  // An allowance well above the rounding error of r(v) (each term is bounded, by Young's
+  // inequality, by the sum below; the evaluation errs by a few ulps of it, plus underflow): then
+  // r(v) − slack > 0 and r(v) + slack < 0 are true of the exact r.
+  double slack(double v) const {
+    const double a1 = std::abs(x1), a2 = std::abs(x2), a3 = std::abs(x3), av = std::abs(v), ac = std::abs(C);
+    return 1e-12 * (a1 + a2 * std::sqrt(a2) + a3 * a3 * a3 + av * av * av + ac * std::sqrt(ac) + ac * av + std::abs(K)) +
+           1e-300;
+  }
+  bool surely_negative(double v) const { return r(v) + slack(v) < 0.0; }
+  bool surely_positive(double v) const { return r(v) - slack(v) > 0.0; }
+  // T(v) from below and above: q = v² + C is perturbed by more than its rounding before the square
+  // root (whose slope is unbounded at q = 0), the sum by more than its own rounding.
+  double duration(double v, int side) const {
+    const double q = v * v + C, dq = 1e-14 * (v * v + std::abs(C));
+    const double tau3 = std::sqrt(std::max(0.0, q + side * dq));
+    const double t = (v - x3) + (v + tau3) + tau3;
+    return t + side * 1e-12 * (std::abs(v) + std::abs(x3) + tau3);
+  }
+};
+
+// Bisection of [lo, hi] with `holds` true at lo and false at hi, to 10⁻¹⁵ of max(|lo|, |hi|, scale):
+// the last point found where it holds and the first where it does not.
+template <class Pred>
+std::pair<double, double> bisect(double lo, double hi, double scale, Pred holds) {
+  for (int i = 0; i < 200; ++i) {
+    const double mid = lo + 0.5 * (hi - lo);
+    if (!(mid > lo && mid < hi) || hi - lo <= 1e-15 * std::max({std::abs(lo), std::abs(hi), scale})) break;
+    (holds(mid) ? lo : hi) = mid;
+  }
+  return {lo, hi};
 }
 
 }  // namespace
@@ -26,13 +87,100 @@ double min_time_to_origin_order2(double e1, double e2, double A) {
   return std::abs(e2) / A;
 }
 
-std::optional<double> min_time_to_box(const std::vector<double>& e, double A, double eps) {
+TimeInterval min_time_to_origin_order3(double e1, double e2, double e3, double A) {
+  check(A, "min_time_to_origin_order3");
+  if (!std::isfinite(e1) || !std::isfinite(e2) || !std::isfinite(e3))
+    throw std::invalid_argument("min_time_to_origin_order3: the state must be finite");
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  TimeInterval out{inf, 0.0, false};
+  bool some_sign = false;
+  for (double sign : {1.0, -1.0}) {
+    // x = ±e/A rounds by half an ulp; T0 is locally Lipschitz away from the origin, so that moves
+    // it by a few ulps, well inside duration()'s allowance.
+    const Order3 p(sign * e1 / A, sign * e2 / A, sign * e3 / A);
+    if (!std::isfinite(p.K) || !std::isfinite(p.v_lo)) return {0.0, inf, false};
+    if (p.surely_positive(p.v_lo)) continue;  // r > 0 on the whole admissible range: no such control
+    some_sign = true;
+    // A v where r is surely positive (r grows like 2v³), then the two ends of the root's bracket.
+    const double base = std::max(p.v_lo, 0.0);
+    const double scale = std::max({std::abs(p.v_lo), std::abs(p.x3), std::sqrt(std::abs(p.C)), std::cbrt(std::abs(p.K)),
+                                   std::numeric_limits<double>::min()});
+    double width = scale;
+    double hi = base + width;
+    for (int i = 0; i < 2100 && !p.surely_positive(hi); ++i) hi = base + (width *= 2.0);
+    if (!std::isfinite(hi) || !p.surely_positive(hi)) return {0.0, inf, false};
+    const double lo = p.surely_negative(p.v_lo)
+                          ? bisect(p.v_lo, hi, scale, [&](double v) { return p.surely_negative(v); }).first
+                          : p.v_lo;
+    const double hi_end = bisect(p.v_lo, hi, scale, [&](double v) { return !p.surely_positive(v); }).second;
+    out.lower = std::min(out.lower, p.duration(lo, -1));
+    out.upper = std::max(out.upper, p.duration(hi_end, +1));
+  }
+  if (!some_sign || !std::isfinite(out.lower) || !std::isfinite(out.upper)) return {0.0, inf, false};
+  out.lower = std::max(0.0, out.lower);
+  out.certified = true;
+  return out;
+}
+
+double min_time_from_box(std::size_t order, double A, double eps) {
+  check(A, "min_time_from_box");
+  if (!(eps >= 0.0) || !std::isfinite(eps))
+    throw std::invalid_argument("min_time_from_box: eps must be finite and >= 0");
+  if (order < 1 || order > 3)
+    throw std::invalid_argument("min_time_from_box: order " + std::to_string(order) + " (1, 2 or 3 expected)");
+  // Tε = max of T0 over the box's vertices (docs/theory.md §12); T0(−y) = T0(y), so the vertices
+  // with y_n = +ε suffice. Each T0 from above (order 3: the certified interval's upper end).
+  std::vector<double> y(order, eps);
+  double t = 0.0;
+  for (unsigned mask = 0; mask < (1u << (order - 1)); ++mask) {
+    for (std::size_t i = 0; i + 1 < order; ++i) y[i] = (mask >> i) & 1u ? -eps : eps;
+    double ti = eps / A;  // order 1
+    if (order == 2) ti = min_time_to_origin_order2(y[0], y[1], A);
+    if (order == 3) {
+      const TimeInterval t3 = min_time_to_origin_order3(y[0], y[1], y[2], A);
+      if (!t3.certified) return std::numeric_limits<double>::infinity();
+      ti = t3.upper;
+    }
+    t = std::max(t, ti);
+  }
+  return t;
+}
+
+const char* describe(MinimumTimeMethod method) {
+  switch (method) {
+    case MinimumTimeMethod::closed_form: return "closed form";
+    case MinimumTimeMethod::switching_times: return "order-3 switching times";
+    case MinimumTimeMethod::sub_chain: return "order-3 bound of the last three coordinates";
+    case MinimumTimeMethod::fallback_order2: return "order-2 bound of the last two coordinates (order 3 not certified)";
+  }
+  return "?";
+}
+
+MinimumTimeBound min_time_to_box(const std::vector<double>& e, double A, double eps) {
   check(A, "min_time_to_box");
-  if (!(eps >= 0.0)) throw std::invalid_argument("min_time_to_box: eps must be >= 0");
-  if (e.size() == 1) return std::max(0.0, (std::abs(e[0]) - eps) / A);
-  if (e.size() != 2) return std::nullopt;
-  const double t_eps = (eps + 2.0 * std::sqrt(A * eps + 0.5 * eps * eps)) / A;
-  return std::max(0.0, min_time_to_origin_order2(e[0], e[1], A) - t_eps);
+  if (!(eps >= 0.0) || !std::isfinite(eps)) throw std::invalid_argument("min_time_to_box: eps must be finite and >= 0");
+  if (e.empty()) throw std::invalid_argument("min_time_to_box: the state is empty (order >= 1 expected)");
+  for (double x : e)
+    if (!std::isfinite(x)) throw std::invalid_argument("min_time_to_box: the state must be finite");
+  const std::size_t n = e.size();
+  // A chain of order n holds its last m coordinates as a chain of order m with the same A, and in
+  // the ε-box so are they: each such sub-chain's bound is a bound (docs/theory.md §12). Take the
+  // largest over m = 1, 2, 3 (near the box a lower order can give more: its Tε is smaller).
+  MinimumTimeBound out;
+  out.time = std::max(0.0, std::abs(e[n - 1]) / A - min_time_from_box(1, A, eps));  // order 1: T0 = |e1|/A
+  if (n >= 2)
+    out.time = std::max(out.time, min_time_to_origin_order2(e[n - 2], e[n - 1], A) - min_time_from_box(2, A, eps));
+  if (n >= 3) {
+    const TimeInterval t0 = min_time_to_origin_order3(e[n - 3], e[n - 2], e[n - 1], A);
+    const double t_eps = min_time_from_box(3, A, eps);
+    if (t0.certified && std::isfinite(t_eps)) {
+      out.time = std::max(out.time, t0.lower - t_eps);
+      out.method = n == 3 ? MinimumTimeMethod::switching_times : MinimumTimeMethod::sub_chain;
+    } else {
+      out.method = MinimumTimeMethod::fallback_order2;
+    }
+  }
+  return out;
 }
 
 }  // namespace uchosma
