@@ -23,6 +23,7 @@
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/report/atomic_file.hpp"
 #include "uchosma/sim/simulate.hpp"
+#include "uchosma/theory/minimum_time.hpp"
 #include "uchosma_tuner/backends.hpp"
 #include "uchosma_tuner/gap.hpp"
 #include "uchosma_tuner/tuner.hpp"
@@ -151,6 +152,15 @@ int run(const Options& opt) {
         fmt_time(r.best_full.worst_settling), nlohmann::json(r.worst_ic).dump(), gap.u_max, gap.at_worst_ic,
         gap.over_scenario, nlohmann::json(gap.hardest_ic).dump(), gap.rate_bounds.size() > 1 ? "s" : "",
         nlohmann::json(gap.rate_bounds).dump());
+    // Say how the bound was obtained where it is not the closed form of orders 1 and 2.
+    std::string how;
+    for (const std::string& m : gap.methods)
+      if (m != describe(MinimumTimeMethod::closed_form) && how.find(m) == std::string::npos)
+        how += (how.empty() ? "" : "; ") + m;
+    if (gap.fallbacks > 0)
+      how += fmt::format("{}{} initial condition(s) fell back to the order-2 bound", how.empty() ? "" : "; ",
+                         gap.fallbacks);
+    if (!how.empty()) gap_text += " [" + how + "]";
   } else if (!r.worst_ic.empty()) {
     gap_text = "minimum-time bound not computed: " + gap.why;
   }

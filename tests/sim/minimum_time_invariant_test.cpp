@@ -46,5 +46,9 @@ TEST(MinimumTimeBound, NoRunOnTheDoubleIntegratorGridSettlesFaster) {
   check_grid("double_integrator", SimulationMethod::implicit, 1e-3);
 }
 
+TEST(MinimumTimeBound, NoRunOnTheChain3GridSettlesFaster) {  // order 3: the switching-time bound
+  check_grid("chain3", SimulationMethod::implicit, 1e-3);
+}
+
 }  // namespace
 }  // namespace uchosma

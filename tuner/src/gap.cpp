@@ -32,11 +32,6 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
   std::vector<int> offsets(loops.size(), 0);
   for (std::size_t l = 1; l < loops.size(); ++l) offsets[l] = offsets[l - 1] + loops[l - 1].order;
   for (int l : measured) {
-    if (loops[static_cast<std::size_t>(l)].order > 2) {
-      gap.why = fmt::format("loop {} has order {}: the bound is computed for orders 1 and 2 only",
-                            loops[static_cast<std::size_t>(l)].name, loops[static_cast<std::size_t>(l)].order);
-      return gap;
-    }
     const std::optional<double> A = plant.chain_rate_bound(l, u_max, problem.scenario.horizon);
     if (!A || !(*A > 0.0)) {
       gap.why = fmt::format("plant '{}' states no bound on loop {}'s rate (state-dependent terms or coupled loops)",
@@ -45,24 +40,32 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
     }
     gap.rate_bounds.push_back(*A);
   }
-  auto bound = [&](const std::vector<double>& ic) {
+  // methods: the method of the bound for each loop (order 3 can, in principle, fall back per
+  // initial condition to the order-2 bound; fallbacks counts those over `ics`).
+  gap.methods.assign(measured.size(), "");
+  auto bound = [&](const std::vector<double>& ic, bool tally) {
     double t = 0.0;
     for (std::size_t m = 0; m < measured.size(); ++m) {
       const int l = measured[m];
       const auto begin = ic.begin() + offsets[static_cast<std::size_t>(l)];
       const std::vector<double> e(begin, begin + loops[static_cast<std::size_t>(l)].order);
-      t = std::max(t, min_time_to_box(e, gap.rate_bounds[m], problem.scenario.eps).time);
+      const MinimumTimeBound b = min_time_to_box(e, gap.rate_bounds[m], problem.scenario.eps);
+      if (b.method != MinimumTimeMethod::fallback_order2) gap.methods[m] = describe(b.method);
+      else if (tally) ++gap.fallbacks;
+      t = std::max(t, b.time);
     }
     return t;
   };
-  if (worst_ic.size() == ics.front().size()) gap.at_worst_ic = bound(worst_ic);
+  if (worst_ic.size() == ics.front().size()) gap.at_worst_ic = bound(worst_ic, false);
   for (const auto& ic : ics) {
-    const double t = bound(ic);
+    const double t = bound(ic, true);
     if (gap.hardest_ic.empty() || t > gap.over_scenario) {
       gap.over_scenario = t;
       gap.hardest_ic = ic;
     }
   }
+  for (auto& m : gap.methods)
+    if (m.empty()) m = describe(MinimumTimeMethod::fallback_order2);
   gap.computed = true;
   return gap;
 }
@@ -72,6 +75,8 @@ nlohmann::json to_json(const MinimumTimeGap& g) {
   return {{"computed", true},
           {"u_max", g.u_max},
           {"rate_bounds", g.rate_bounds},
+          {"methods", g.methods},
+          {"fallbacks", g.fallbacks},
           {"disturbance", "sup |d| over the horizon added to the actuator authority (sampled)"},
           {"worst_ic", g.worst_ic},
           {"at_worst_ic", g.at_worst_ic},

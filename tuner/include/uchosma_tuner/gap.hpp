@@ -4,8 +4,9 @@
 // largest such time over the scenario's initial conditions. Per loop, the plant's
 // Plant::chain_rate_bound A_l (actuator authority plus sup |d|: the disturbance can at most add its
 // own size) and theory/minimum_time.hpp's bound for its chain; the loop that needs longest decides.
-// Computed for loops of order 1 and 2 whose plant states a rate bound (chain plants with f, g, d
-// in t alone, the robot arm); otherwise `why` says what is missing.
+// Computed for loops of any order whose plant states a rate bound (chain plants with f, g, d in t
+// alone, the robot arm): exact time-optimal bounds for orders 1 to 3, the last three coordinates'
+// bound for higher orders (`methods`); otherwise `why` says what is missing.
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,9 @@ struct MinimumTimeGap {
   std::string why;                 ///< when not computed
   double u_max = 0.0;
   std::vector<double> rate_bounds; ///< A_l per measured loop
+  std::vector<std::string> methods; ///< per measured loop, how its bound was obtained (describe())
+  int fallbacks = 0;               ///< (initial condition, loop) pairs where order 3 was not certified
+                                   ///< and the weaker order-2 bound was used
   std::vector<double> worst_ic;    ///< the tuned gains' worst initial condition
   double at_worst_ic = 0.0;        ///< no controller settles faster from worst_ic
   std::vector<double> hardest_ic;  ///< the scenario's initial condition that needs longest
