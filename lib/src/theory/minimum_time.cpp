@@ -2,7 +2,6 @@
 #include "uchosma/theory/minimum_time.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -30,8 +29,8 @@ void check(double A, const char* who) {
 // two switches that reaches the origin is the time-optimal one (§12), so T0 is the T of whichever
 // sign has a root. Why this and not a general optimiser (NLopt is the tuner's, not lib's): the
 // reduction leaves one monotone equation, and bisection on it with every sign decision made only
-// when it holds beyond a rounding allowance gives an interval that certainly contains T0, in about
-// a microsecond, which a local optimiser's tolerance cannot promise.
+// when it holds beyond a rounding allowance gives an interval that contains T0, in a few
+// microseconds, which a local optimiser's tolerance cannot promise.
 struct Order3 {
   double x1, x2, x3, C, K, v_lo;
 
@@ -95,8 +94,9 @@ TimeInterval min_time_to_origin_order3(double e1, double e2, double e3, double A
   TimeInterval out{inf, 0.0, false};
   bool some_sign = false;
   for (double sign : {1.0, -1.0}) {
-    // x = ±e/A rounds by half an ulp; T0 is locally Lipschitz away from the origin, so that moves
-    // it by a few ulps, well inside duration()'s allowance.
+    // What is certified is T0 of x as stored: ±e/A, C and K are rounded (a relative 10⁻¹⁶
+    // perturbation of the state, the size of e's own rounding), the rest is covered by slack()
+    // and duration().
     const Order3 p(sign * e1 / A, sign * e2 / A, sign * e3 / A);
     if (!std::isfinite(p.K) || !std::isfinite(p.v_lo)) return {0.0, inf, false};
     if (p.surely_positive(p.v_lo)) continue;  // r > 0 on the whole admissible range: no such control
