@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <string>
 
+#include "sanitized_build.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/sim/simulate.hpp"
 #include "uchosma/theory/minimum_time.hpp"
@@ -20,7 +21,10 @@ void check_grid(const std::string& name, SimulationMethod method, double step) {
   o.settings.step = step;
   const ClosedLoop loop = make_closed_loop(p);
   std::vector<BatchJob> jobs;
-  for (const auto& ic : p.scenario.initial_conditions()) jobs.push_back({ic, nullptr});
+  // Under the sanitizers every 7th grid point (the same code, 1/7 of the runs).
+  const std::size_t stride = testing::full_or_light<std::size_t>(1, 7);
+  const auto ics = p.scenario.initial_conditions();
+  for (std::size_t i = 0; i < ics.size(); i += stride) jobs.push_back({ics[i], nullptr});
   const BatchSummary s = simulate_batch(loop, jobs, o, 0);
   double largest = 0.0;
   int settled = 0;
