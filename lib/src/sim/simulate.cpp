@@ -1,6 +1,8 @@
 // simulate(), simulate_batch(), the closed loop of a problem and the options (simulate.hpp).
 #include "uchosma/sim/simulate.hpp"
+
 #include "uchosma/sim/parallel_for.hpp"
+#include "uchosma/sim/summary.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -180,22 +182,6 @@ bool runs_on_vector_engine(const ClosedLoop& loop, const SimOptions& opt) {
   return sim_detail::vector_engine_applies(sim_detail::make_layout(loop, opt));
 }
 
-int severity(SimStatus s) {
-  switch (s) {
-    case SimStatus::diverged: return 3;
-    case SimStatus::work_limit: return 2;
-    case SimStatus::not_settled: return 1;
-    case SimStatus::settled: return 0;
-  }
-  return 3;
-}
-
-bool worse_outcome(const SimResult& a, const SimResult& b) {
-  const int sa = severity(a.status), sb = severity(b.status);
-  if (sa != sb) return sa > sb;
-  return sa == 0 && a.settling_time.value_or(0.0) > b.settling_time.value_or(0.0);
-}
-
 BatchSummary simulate_batch(const ClosedLoop& loop, const std::vector<BatchJob>& jobs,
                             const SimOptions& opt, int threads) {
   std::string why;
@@ -284,26 +270,12 @@ BatchSummary simulate_batch(const ClosedLoop& loop, const std::vector<BatchJob>&
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
 
-  std::size_t settled = 0;
-  double worst_ts = 0.0;
-  int worst_sev = -1;
-  for (std::size_t i = 0; i < n; ++i) {
-    const SimResult& r = out.results[i];
-    const int sev = severity(r.status);
-    const double ts = r.settling_time.value_or(std::numeric_limits<double>::infinity());
-    if (r.status == SimStatus::settled) ++settled;
-    if (sev > worst_sev || (sev == worst_sev && sev == 0 && ts > worst_ts)) {
-      worst_sev = sev;
-      worst_ts = sev == 0 ? ts : std::numeric_limits<double>::infinity();
-      out.worst_job = static_cast<int>(i);
-    }
-    if (out.peak_u_job < 0 || r.peak_u > out.peak_u) {
-      out.peak_u = r.peak_u;
-      out.peak_u_job = static_cast<int>(i);
-    }
-  }
-  out.worst_settling_time = worst_sev > 0 ? std::numeric_limits<double>::infinity() : worst_ts;
-  out.settled_fraction = n ? static_cast<double>(settled) / static_cast<double>(n) : 0.0;
+  const ScenarioOutcome o = summarize_runs(out.results, opt.horizon);
+  out.worst_job = o.worst;
+  out.worst_settling_time = o.worst_settling_time;
+  out.settled_fraction = o.settled_fraction;
+  out.peak_u = o.peak_u;
+  out.peak_u_job = o.peak_u_index;
   return out;
 }
 

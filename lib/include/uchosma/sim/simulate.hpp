@@ -78,13 +78,15 @@ struct BatchJob {
   std::shared_ptr<const ClosedLoop> loop;
 };
 
+/// The jobs' results and the parts of their account (summarize_runs, summary.hpp) that callers
+/// of simulate_batch read.
 struct BatchSummary {
   std::vector<SimResult> results;   ///< per job, in job order
   double worst_settling_time = 0.0; ///< over settled jobs; +inf if any job did not settle
-  int worst_job = -1;               ///< job with the worst outcome (unsettled ranks above settled)
+  int worst_job = -1;               ///< job with the worst outcome (worse_outcome; lowest index on ties)
   double settled_fraction = 0.0;
   double peak_u = 0.0;
-  int peak_u_job = -1;
+  int peak_u_job = -1;               ///< lowest job attaining peak_u
 };
 
 /// Evaluates every job on a pool of `threads` threads (0 = hardware concurrency). Results are
