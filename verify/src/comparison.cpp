@@ -7,7 +7,9 @@
 #include <fmt/format.h>
 
 #include "uchosma/problem/comparison.hpp"
+#include "uchosma/sim/summary.hpp"
 #include "uchosma_verify/verifier.hpp"
+#include "sim_json.hpp"
 
 namespace uchosma::verify {
 namespace {
@@ -21,33 +23,19 @@ bool same_controllers(const std::vector<ControllerSpec>& a, const std::vector<Co
 
 void aggregate(ComparisonRow& row, const std::vector<std::vector<double>>& ics,
                const std::vector<SimResult>& results, double horizon) {
-  row.cases = static_cast<int>(results.size());
-  int settled = 0;
-  bool have_worst = false;
-  for (std::size_t i = 0; i < results.size(); ++i) {
-    const SimResult& r = results[i];
-    row.statuses[std::string(to_string(r.status))]++;
-    if (r.status == SimStatus::settled) {
-      ++settled;
-      if (row.has_estimate)
-        row.disturbance_error = std::max(row.disturbance_error.value_or(0.0), r.disturbance_error_after_settling);
-    }
-    if (!have_worst || worse_outcome(r, row.worst)) {
-      row.worst = r;
-      row.worst_ic = ics[i];
-      have_worst = true;
-    }
-    row.peak_u = std::max(row.peak_u, r.peak_u);
-    const double span = r.t_end > 0 ? r.t_end : horizon;
-    row.max_total_variation_rate = std::max(row.max_total_variation_rate, r.total_variation / span);
-    row.max_integral_u2 = std::max(row.max_integral_u2, r.integral_u2);
+  const ScenarioOutcome o = summarize_runs(results, horizon);
+  row.cases = o.cases;
+  row.statuses = o.statuses;
+  row.settled_fraction = o.settled_fraction;
+  if (o.worst >= 0) {
+    row.worst = results[static_cast<std::size_t>(o.worst)];
+    row.worst_ic = ics[static_cast<std::size_t>(o.worst)];
   }
-  row.settled_fraction = results.empty() ? 0.0 : static_cast<double>(settled) / static_cast<double>(results.size());
   row.worst.trajectory.reset();
-}
-
-nlohmann::json settling_json(const SimResult& r) {
-  return r.settling_time ? nlohmann::json(*r.settling_time) : nlohmann::json(nullptr);
+  row.peak_u = o.peak_u;
+  row.max_total_variation_rate = o.max_total_variation_rate;
+  row.max_integral_u2 = o.max_integral_u2;
+  if (row.has_estimate) row.disturbance_error = o.disturbance_error;
 }
 
 }  // namespace
@@ -165,7 +153,7 @@ nlohmann::json to_json(const Comparison& c) {
       j["error"] = row.error;
     } else {
       j["settling_time"] = settling_json(row.worst);
-      j["entered_at"] = row.worst.entered_at ? nlohmann::json(*row.worst.entered_at) : nlohmann::json(nullptr);
+      j["entered_at"] = entered_json(row.worst);
       j["status"] = std::string(to_string(row.worst.status));
       j["ic"] = row.worst_ic;
       j["cases"] = row.cases;
@@ -174,8 +162,7 @@ nlohmann::json to_json(const Comparison& c) {
       j["peak_u"] = row.peak_u;
       j["max_total_variation_rate"] = row.max_total_variation_rate;
       j["max_integral_u2"] = row.max_integral_u2;
-      j["disturbance_error_after_settling"] =
-          row.disturbance_error ? nlohmann::json(*row.disturbance_error) : nlohmann::json(nullptr);
+      j["disturbance_error_after_settling"] = value_or_null(row.disturbance_error);
       j["uniformity"] = row.uniformity ? to_json(*row.uniformity) : nlohmann::json(nullptr);
     }
     rows.push_back(j);

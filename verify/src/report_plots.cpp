@@ -38,11 +38,6 @@ std::string vec_text(const std::vector<double>& v) {
 
 }  // namespace
 
-double severity(const SimResult& r) {
-  if (r.status == SimStatus::settled && r.settling_time) return *r.settling_time;
-  return std::numeric_limits<double>::infinity();
-}
-
 std::vector<std::string> coordinate_names(const Problem& problem, std::size_t n) {
   std::vector<std::string> names;
   if (problem.plant) {
@@ -114,7 +109,7 @@ std::vector<Plot> heatmap_plots(const WorstCase& wc, const std::vector<std::stri
   } else {
     std::size_t w = 0;
     for (std::size_t k = 1; k < wc.grid.size(); ++k)
-      if (severity(wc.grid[k].result) > severity(wc.grid[w].result)) w = k;
+      if (worse_outcome(wc.grid[k].result, wc.grid[w].result)) w = k;
     for (std::size_t i = 0; i < n; ++i) ref[i] = static_cast<int>((w / stride[i]) % static_cast<std::size_t>(shape[i]));
   }
 

@@ -44,7 +44,4 @@ Plot comparison_plot(const Comparison& c, const std::vector<std::string>& names)
 /// Runs gnuplot on the plot and stores the SVG in plot.svg.
 void render(Plot& plot);
 
-/// Settled cases rank by settling time; any unsettled case ranks above every settled one.
-double severity(const SimResult& r);
-
 }  // namespace uchosma::verify::report

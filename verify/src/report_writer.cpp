@@ -235,7 +235,7 @@ void worst_case_section(Document& doc, const WorstCase& wc) {
   std::vector<const CaseResult*> grid_sorted;
   for (const auto& x : wc.grid) grid_sorted.push_back(&x);
   std::stable_sort(grid_sorted.begin(), grid_sorted.end(), [](const CaseResult* a, const CaseResult* b) {
-    return report::severity(a->result) > report::severity(b->result);
+    return worse_outcome(a->result, b->result);
   });
   for (std::size_t i = 0; i < std::min<std::size_t>(5, grid_sorted.size()); ++i)
     c.rows.push_back(case_row(fmt::format("grid (#{} slowest)", i + 1), *grid_sorted[i]));

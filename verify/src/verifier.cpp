@@ -13,7 +13,9 @@
 #include "uchosma/controllers/uchosma.hpp"
 #include "uchosma/sim/parallel_for.hpp"
 #include "uchosma/sim/simulate.hpp"
+#include "uchosma/sim/summary.hpp"
 #include "uchosma/theory/hurwitz.hpp"
+#include "sim_json.hpp"
 
 namespace uchosma::verify {
 
@@ -201,31 +203,22 @@ WorstCase closed_loop_worst_case(const Problem& problem, const ClosedLoop& loop,
     wc.adversarial_evaluations = evaluations;
   }
 
-  // Aggregates over grid + explicit ICs (the adversarial cases only compete for the worst).
-  std::size_t settled = 0, counted = 0;
-  bool have_worst = false;
-  auto account = [&](const CaseResult& c, bool count_it) {
-    if (count_it) {
-      ++counted;
-      if (c.result.status == SimStatus::settled) ++settled;
-      wc.statuses[std::string(to_string(c.result.status))]++;
-    }
-    if (!have_worst || worse_outcome(c.result, wc.worst.result)) {
-      wc.worst = c;
-      have_worst = true;
-    }
-    if (c.result.peak_u > wc.peak_u || wc.peak_u_ic.empty()) {
-      wc.peak_u = c.result.peak_u;
-      wc.peak_u_ic = c.ic;
-    }
-    const double span = c.result.t_end > 0 ? c.result.t_end : sim.horizon;
-    wc.max_total_variation_rate = std::max(wc.max_total_variation_rate, c.result.total_variation / span);
-    wc.max_integral_u2 = std::max(wc.max_integral_u2, c.result.integral_u2);
-  };
-  for (const auto& c : wc.grid) account(c, true);
-  for (const auto& c : wc.explicit_ics) account(c, true);
-  for (const auto& c : wc.adversarial) account(c, false);
-  wc.settled_fraction = counted ? static_cast<double>(settled) / static_cast<double>(counted) : 0.0;
+  // The account (summarize_runs): statuses, settled fraction over grid + explicit ICs; the
+  // adversarial cases compete for the worst, the peak |u|, the total variation rate and ∫u².
+  std::vector<const CaseResult*> all;
+  for (const auto* part : {&wc.grid, &wc.explicit_ics, &wc.adversarial})
+    for (const CaseResult& c : *part) all.push_back(&c);
+  std::vector<const SimResult*> runs;
+  for (const CaseResult* c : all) runs.push_back(&c->result);
+  const ScenarioOutcome account = summarize_runs(runs, sim.horizon, wc.grid.size() + wc.explicit_ics.size());
+  wc.statuses = account.statuses;
+  wc.settled_fraction = account.settled_fraction;
+  wc.peak_u = account.peak_u;
+  if (account.peak_u_index >= 0) wc.peak_u_ic = all[static_cast<std::size_t>(account.peak_u_index)]->ic;
+  wc.max_total_variation_rate = account.max_total_variation_rate;
+  wc.max_integral_u2 = account.max_integral_u2;
+  const bool have_worst = account.worst >= 0;
+  if (have_worst) wc.worst = *all[static_cast<std::size_t>(account.worst)];
 
   if (have_worst) {
     SimOptions rec = sim;
@@ -463,14 +456,6 @@ nlohmann::json to_json(const UniformityStudy& u) {
 }
 
 namespace {
-
-nlohmann::json settling_json(const SimResult& r) {
-  return r.settling_time ? nlohmann::json(*r.settling_time) : nlohmann::json(nullptr);
-}
-
-nlohmann::json entered_json(const SimResult& r) {
-  return r.entered_at ? nlohmann::json(*r.entered_at) : nlohmann::json(nullptr);
-}
 
 nlohmann::json lemma1_json(const Lemma1Result& l, const std::string& loop) {
   return {{"loop", loop},

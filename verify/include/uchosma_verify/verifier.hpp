@@ -55,13 +55,15 @@ struct WorstCase {
   std::vector<CaseResult> adversarial;  ///< best case of each adversarial start
   int adversarial_evaluations = 0;      ///< simulations spent by the adversarial refinement
   std::string disturbance;              ///< the disturbance of the scenario (expression)
-  // The worst case over everything above (unsettled ranks above settled):
+  // The account of the cases (summarize_runs, uchosma/sim/summary.hpp). The worst case, peak |u|,
+  // the total variation rate and ∫u² are over everything above; statuses and the settled fraction
+  // over grid + explicit ICs.
   CaseResult worst;
   double settled_fraction = 0.0;        ///< over grid + explicit ICs
   std::map<std::string, int> statuses;  ///< count per status name
   double peak_u = 0.0;
   std::vector<double> peak_u_ic;
-  double max_total_variation_rate = 0.0;  ///< max over cases of total variation / horizon
+  double max_total_variation_rate = 0.0;  ///< max over cases of total variation / time run
   double max_integral_u2 = 0.0;
   Trajectory worst_trajectory;          ///< recorded re-run of the worst case (decimated)
 };
