@@ -114,5 +114,23 @@ TEST(WhatBinds, ConstraintsWithinOnePercentOfTheirLimit) {
   EXPECT_NE(find(b, "eta[1]"), nullptr);
 }
 
+TEST(WhatBinds, TotalVariationPerSecondWithinOnePercentOfTheBound) {
+  Tiny t;
+  t.problem.tuning.max_total_variation = 10.0;  // per second of simulated time
+  t.refresh();
+  const std::vector<double> theta = t.space.start_theta();
+  ScanResult full;
+  full.max_total_variation_rate = 9.95;  // 0.5 % below
+  std::vector<Binding> b = what_binds(t.problem, t.space, t.objective, theta, full);
+  const Binding* tv = find(b, "total_variation");
+  ASSERT_NE(tv, nullptr);
+  EXPECT_EQ(tv->value, 9.95);
+  EXPECT_EQ(tv->limit, 10.0);
+  EXPECT_THAT(tv->text, HasSubstr("per s"));
+  full.max_total_variation_rate = 9.8;  // 2 % below: room left
+  b = what_binds(t.problem, t.space, t.objective, theta, full);
+  EXPECT_EQ(find(b, "total_variation"), nullptr);
+}
+
 }  // namespace
 }  // namespace uchosma::tune

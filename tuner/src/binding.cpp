@@ -107,13 +107,13 @@ std::vector<Binding> what_binds(const Problem& problem, const SearchSpace& space
     out.push_back(std::move(b));
   }
   if (const auto& tv = problem.tuning.max_total_variation;
-      tv && full.max_total_variation >= *tv * (1.0 - kBindingTolerance)) {
+      tv && full.max_total_variation_rate >= *tv * (1.0 - kBindingTolerance)) {
     Binding b;
     b.name = "total_variation";
-    b.value = full.max_total_variation;
+    b.value = full.max_total_variation_rate;
     b.limit = *tv;
-    b.text = fmt::format("total_variation: {:.6g} is within 1 % of tuning.max_total_variation = {:.6g}", b.value,
-                         b.limit);
+    b.text = fmt::format("total_variation: {:.6g} per s of simulated time is within 1 % of "
+                         "tuning.max_total_variation = {:.6g} per s", b.value, b.limit);
     out.push_back(std::move(b));
   }
   return out;

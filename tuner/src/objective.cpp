@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "uchosma/sim/summary.hpp"
 #include "uchosma/theory/hurwitz.hpp"
 
 namespace uchosma::tune {
@@ -46,6 +47,10 @@ double job_cost(const SimResult& r, double horizon) {
   const double itae = std::isfinite(r.itae) ? std::max(0.0, r.itae) : kCap;
   const double ref = 0.5 * horizon * horizon;
   return horizon * (1.0 + 0.5 * itae / (itae + ref));
+}
+
+double settling_value(double max_cost, int unsettled, std::size_t jobs, double horizon) {
+  return max_cost + horizon * unsettled / static_cast<double>(std::max<std::size_t>(1, jobs));
 }
 
 SettlingObjective::SettlingObjective(const Problem& problem, const SearchSpace& space,
@@ -150,13 +155,12 @@ Evaluation SettlingObjective::evaluate(const std::vector<double>& u, bool want_r
   ev.simulations = static_cast<long long>(jobs.size());
 
   const double T = opt.horizon;
-  double worst = 0.0, tv = 0.0;
+  double worst = 0.0;
   int unsettled = 0;
   for (std::size_t j = 0; j < b.results.size(); ++j) {
     const SimResult& r = b.results[j];
     worst = std::max(worst, job_cost(r, T));
     if (r.status != SimStatus::settled) ++unsettled;
-    tv = std::max(tv, finite(r.total_variation));
     const double scale = scale_of(active_[j], opt.eps);
     ev.cases.push_back(finite(std::isfinite(r.itae) ? r.itae / scale : kCap));
     if (want_residuals) {
@@ -174,13 +178,15 @@ Evaluation SettlingObjective::evaluate(const std::vector<double>& u, bool want_r
         for (std::size_t i = 0; i < width; ++i) ev.residuals.push_back(1e3);
     }
   }
-  ev.value = finite(worst + T * static_cast<double>(unsettled) / static_cast<double>(jobs.size()));
+  ev.value = finite(settling_value(worst, unsettled, jobs.size(), T));
   ev.peak_u = finite(b.peak_u);
   ev.settled_fraction = b.settled_fraction;
   if (problem_->tuning.u_max > 0)
     ev.constraints.push_back(finite(peak_correction_ * b.peak_u / problem_->tuning.u_max - 1.0));
-  if (problem_->tuning.max_total_variation)
+  if (problem_->tuning.max_total_variation) {  // per second of simulated time, as the verifier reports it
+    const double tv = summarize_runs(b.results, T).max_total_variation_rate;
     ev.constraints.push_back(finite(tv / *problem_->tuning.max_total_variation - 1.0));
+  }
   if (want_residuals)
     for (double g : ev.constraints) ev.residuals.push_back(10.0 * std::max(0.0, g));
   return ev;

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "uchosma/problem/gains_json.hpp"
+#include "uchosma/sim/summary.hpp"
 #include "uchosma_tuner/backends.hpp"
 
 namespace uchosma::tune {
@@ -146,23 +147,22 @@ ScanResult scan(const SettlingObjective& objective, const std::vector<double>& t
                 const std::vector<std::vector<double>>& ics) {
   const BatchSummary b = objective.simulate_at(theta, ics);
   const double T = objective.sim_options().horizon;
+  const ScenarioOutcome o = summarize_runs(b.results, T);
   ScanResult s;
   s.simulations = static_cast<long long>(ics.size());
-  int unsettled = 0;
   double worst = 0.0;
-  for (std::size_t j = 0; j < b.results.size(); ++j) {
-    const SimResult& r = b.results[j];
-    const double c = job_cost(r, T);
-    s.costs.push_back(c);
+  for (const SimResult& r : b.results) {
+    s.costs.push_back(job_cost(r, T));
     s.peaks.push_back(r.peak_u);
-    if (c > worst || s.worst_index < 0) worst = std::max(worst, c), s.worst_index = static_cast<int>(j);
-    if (r.status != SimStatus::settled) ++unsettled;
-    s.max_total_variation = std::max(s.max_total_variation, r.total_variation);
+    worst = std::max(worst, s.costs.back());
   }
-  s.value = worst + T * unsettled / static_cast<double>(std::max<std::size_t>(1, ics.size()));
-  s.worst_settling = unsettled > 0 ? std::numeric_limits<double>::infinity() : worst;
-  s.settled_fraction = b.settled_fraction;
-  s.peak_u = b.peak_u;
+  const int unsettled = o.cases - o.settled;
+  s.value = settling_value(worst, unsettled, ics.size(), T);
+  s.worst_index = o.worst;
+  s.worst_settling = o.worst_settling_time;
+  s.settled_fraction = o.settled_fraction;
+  s.peak_u = o.peak_u;
+  s.max_total_variation_rate = o.max_total_variation_rate;
   return s;
 }
 
@@ -182,7 +182,7 @@ double subset_value(const ScanResult& s, const std::vector<std::vector<double>>&
     worst = std::max(worst, s.costs[i]);
     if (s.costs[i] >= T) ++unsettled;
   }
-  return worst + T * unsettled / static_cast<double>(std::max(1, counted));
+  return settling_value(worst, unsettled, static_cast<std::size_t>(counted), T);
 }
 
 }  // namespace
@@ -326,7 +326,7 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
     checked.push_back(theta);
     const double u_max = problem.tuning.u_max;
     a.peak_ok = u_max <= 0 || a.scan.peak_u <= u_max;
-    const bool tv_ok = !tv_max || a.scan.max_total_variation <= *tv_max;
+    const bool tv_ok = !tv_max || a.scan.max_total_variation_rate <= *tv_max;
     a.ok = analytic_ok(theta) && a.peak_ok && tv_ok;
     double active_value = 0.0;
     for (const auto& c : pending)
@@ -501,7 +501,7 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
   // feasible; accept() keeps it.
   if (!interrupted && have_best && !best_feasible && problem.tuning.u_max > 0 &&
       result.best_full.peak_u > problem.tuning.u_max &&
-      (!tv_max || result.best_full.max_total_variation <= *tv_max) && analytic_ok(result.theta)) {
+      (!tv_max || result.best_full.max_total_variation_rate <= *tv_max) && analytic_ok(result.theta)) {
     const std::vector<double> base = result.theta;
     for (double factor : kRestoreScales) {
       const auto theta = space.scale_nominal_part(base, factor);

@@ -8,7 +8,7 @@
 //                       (k and k∞, docs/theory.md §13)
 //   sta_gain_1_mu/_2_mu λ1 μ1 > 2√Δ, λ2 μ1²/2 > Δ     (μ free; with μ fixed they are λ's bounds)
 //   u_max               peak |u| ≤ tuning.u_max        (full grid, problem's step)
-//   total_variation     total variation ≤ tuning.max_total_variation
+//   total_variation     total variation per second ≤ tuning.max_total_variation
 // Each comes with the numbers and, for a bound, what to change to search further.
 #include <string>
 #include <vector>

@@ -28,7 +28,8 @@
 //                     ρ = peak_correction(): 1 unless the tuner sets the measured ratio of the
 //                     peak at the problem's step to the peak at the (coarser) tuning step
 //                     (tuner.hpp, "multi-fidelity u_max")
-//     total_variation max_j TV_j / max_total_variation − 1 ≤ 0             (when given)
+//     total_variation max_j (TV_j / t_end_j) / max_total_variation − 1 ≤ 0  (when given; TV per
+//                     second of simulated time, as the verifier reports it: total_variation_rate)
 //   PARAMETRISATION (search_space.hpp): sta_gain_1 and sta_gain_2 (lower bounds of λ1, λ2),
 //   chi_positive (log scale), alpha_range (α bounds in (0,1)), the α_i recursion (α_i are always
 //   computed from α_n).
@@ -75,6 +76,9 @@ class Objective {
 
 /// The per-job cost c_j above (exposed for the exchange method's ranking and for tests).
 double job_cost(const SimResult& r, double horizon);
+
+/// The value above from its parts: max_j c_j + T · unsettled / jobs (jobs counted as at least 1).
+double settling_value(double max_cost, int unsettled, std::size_t jobs, double horizon);
 
 class SettlingObjective final : public Objective {
  public:

@@ -94,10 +94,10 @@ std::string_view to_string(Termination t);
 struct ScanResult {
   double value = 0.0;           ///< aggregate as the objective: max c_j + T · unsettled fraction
   double worst_settling = 0.0;  ///< max t_s over settled ICs (+inf when one did not settle)
-  int worst_index = -1;
+  int worst_index = -1;         ///< the worst IC by the one outcome order (worse_outcome)
   double settled_fraction = 0.0;
   double peak_u = 0.0;
-  double max_total_variation = 0.0;
+  double max_total_variation_rate = 0.0;  ///< max over ICs of TV(u) per second (total_variation_rate)
   std::vector<double> costs;    ///< c_j per IC
   std::vector<double> peaks;    ///< peak |u| per IC
   long long simulations = 0;
