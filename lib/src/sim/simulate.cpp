@@ -1,6 +1,5 @@
 // simulate(), simulate_batch(), the closed loop of a problem and the options (simulate.hpp).
 #include "uchosma/sim/simulate.hpp"
-
 #include "uchosma/sim/parallel_for.hpp"
 #include "uchosma/sim/summary.hpp"
 
@@ -9,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <limits>
 #include <stdexcept>
 #include <string>
 #include <thread>
