@@ -240,3 +240,29 @@ TEST(Tune, ReducedScenarioIsCornersCentreAndIcs) {
 
 }  // namespace
 }  // namespace uchosma::tune
+
+namespace uchosma::tune {
+namespace {
+
+// Each NLopt stage says why it stopped (tuner/README.md "Why a stage stopped"): COBYLA given
+// fewer evaluations than its first simplex needs (d + 1 = 8 for the tiny problem's seven free
+// gains: k, η, α, λ) stops on its evaluation limit, which the stage line must say, never
+// "converged".
+TEST(Tune, AStageThatRanOutOfEvaluationsSaysSo) {
+  const Problem p = testing::tiny_problem();
+  TuneOptions o = small_options();
+  o.optimizer = "nlopt:LN_COBYLA";
+  o.budget = 5;  // the smallest budget the tuner takes
+  const TuneResult r = tune(p, o);
+  bool seen = false;
+  for (const std::string& s : r.stages) {
+    if (s.find("LN_COBYLA") == std::string::npos) continue;
+    seen = true;
+    EXPECT_NE(s.find("nlopt result 5 (evaluation limit, not converged)"), std::string::npos) << s;
+    EXPECT_EQ(s.find("converged:"), std::string::npos) << s;
+  }
+  EXPECT_TRUE(seen) << "no COBYLA stage ran";
+}
+
+}  // namespace
+}  // namespace uchosma::tune

@@ -56,6 +56,20 @@ bool is_local(nlopt::algorithm a) {
   return a == nlopt::LN_COBYLA || a == nlopt::LN_BOBYQA || a == nlopt::LN_SBPLX;
 }
 
+// Why NLopt stopped, in words: a stage that ends on its evaluation limit has not converged, and
+// a larger --budget may find better gains; one that ends on a tolerance has.
+const char* stop_reason(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS: return "stopped";
+    case nlopt::STOPVAL_REACHED: return "objective target reached";
+    case nlopt::FTOL_REACHED: return "converged: objective tolerance";
+    case nlopt::XTOL_REACHED: return "converged: step tolerance";
+    case nlopt::MAXEVAL_REACHED: return "evaluation limit, not converged";
+    case nlopt::MAXTIME_REACHED: return "time limit, not converged";
+    default: return "failed";
+  }
+}
+
 nlopt::opt make(nlopt::algorithm a, unsigned d, long long budget) {
   nlopt::opt o(a, d);
   o.set_lower_bounds(std::vector<double>(d, 0.0));
@@ -115,7 +129,7 @@ std::string run_nlopt(const std::string& algorithm, Evaluator& ev, const std::ve
   std::string outcome;
   try {
     const nlopt::result r = opt.optimize(x, f);
-    outcome = fmt::format("nlopt result {}", static_cast<int>(r));
+    outcome = fmt::format("nlopt result {} ({})", static_cast<int>(r), stop_reason(r));
   } catch (const std::exception& e) {
     outcome = e.what();
   }
