@@ -1,6 +1,7 @@
 // Continuous terminal sliding-mode controller (see ctsmc.hpp for the exact law).
 #include "uchosma/controllers/ctsmc.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -20,6 +21,16 @@ bool CtsmcGains::IsValid(std::string* why) const {
   return true;
 }
 
+CtsmcLaw CtsmcGains::law() const {
+  CtsmcLaw l;
+  l.surface_gain = alpha / std::sqrt(L);
+  l.control_gain = -k1 * std::cbrt(L * L);
+  l.rate_gain = -k2 * L;
+  l.three_halves = pow_form(1.5);
+  l.third = pow_form(1.0 / 3.0);
+  return l;
+}
+
 CtsmcGains ctsmc_gains_from_spec(const ControllerSpec& spec, int n) {
   detail::SpecReader r(spec, n);
   r.require_order(2, 2);
@@ -36,6 +47,7 @@ CtsmcGains ctsmc_gains_from_spec(const ControllerSpec& spec, int n) {
 CtsmcController::CtsmcController(CtsmcGains gains) : gains_(gains) {
   std::string why;
   if (!gains_.IsValid(&why)) throw std::invalid_argument("CtsmcController: " + why);
+  law_ = gains_.law();
 }
 
 std::string CtsmcController::describe() const {

@@ -1,6 +1,7 @@
 // Higher-order super-twisting controller (see hostc.hpp for the exact law).
 #include "uchosma/controllers/hostc.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -14,6 +15,11 @@ bool HostcGains::IsValid(std::string* why) const {
     if (why) *why = "k: needs n + 1 >= 3 gains (n >= 2), got " + std::to_string(k.size());
     return false;
   }
+  if (k.size() > static_cast<std::size_t>(kMaxLawOrder) + 1) {
+    if (why) *why = "k: order n = " + std::to_string(k.size() - 1) + " is above the largest supported, " +
+                    std::to_string(kMaxLawOrder);
+    return false;
+  }
   for (std::size_t i = 0; i < k.size(); ++i) {
     if (!std::isfinite(k[i]) || !(k[i] > 0.0)) {
       if (why) *why = "k[" + std::to_string(i + 1) + "] = " + detail::format_number(k[i]) + " must be finite and > 0";
@@ -21,6 +27,17 @@ bool HostcGains::IsValid(std::string* why) const {
     }
   }
   return true;
+}
+
+HostcLaw HostcGains::law() const {
+  HostcLaw l;
+  l.n = std::min(n(), kMaxLawOrder);
+  for (int i = 0; i < l.n; ++i) {
+    l.k[i] = k[static_cast<std::size_t>(i)];
+    l.p[i] = pow_form(hostc_exponent(n(), i));
+  }
+  l.k_integral = k[static_cast<std::size_t>(n())];
+  return l;
 }
 
 HostcGains hostc_gains_from_spec(const ControllerSpec& spec, int n) {
@@ -35,6 +52,7 @@ HostcGains hostc_gains_from_spec(const ControllerSpec& spec, int n) {
 HostcController::HostcController(HostcGains gains) : gains_(std::move(gains)) {
   std::string why;
   if (!gains_.IsValid(&why)) throw std::invalid_argument("HostcController: " + why);
+  law_ = gains_.law();
 }
 
 std::string HostcController::describe() const {

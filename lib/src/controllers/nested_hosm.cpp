@@ -33,6 +33,25 @@ int nested_hosm_p(int r) {
   return p;
 }
 
+NestedHosmLaw nested_hosm_law(int r, double alpha, const std::vector<double>& beta) {
+  NestedHosmLaw l;
+  l.r = r;
+  l.alpha = alpha;
+  if (r < 1 || r > kNestedHosmMaxOrder) return l;
+  for (int i = 0; i + 1 < r && i < static_cast<int>(beta.size()); ++i) l.beta[i] = beta[static_cast<std::size_t>(i)];
+  const double p = nested_hosm_p(r);
+  l.first = pow_form(double(r - 1) / r);
+  for (int j = 0; j < r; ++j) {
+    l.term_exp[j] = p / (r - j);
+    l.term[j] = pow_form(l.term_exp[j]);
+  }
+  for (int i = 1; i < r; ++i) {
+    l.outer_exp[i] = double(r - i) / p;
+    l.outer[i] = pow_form(l.outer_exp[i]);
+  }
+  return l;
+}
+
 bool NestedHosmGains::IsValid(std::string* why) const {
   std::ostringstream os;
   if (r < 1 || r > kNestedHosmMaxOrder) {
@@ -68,6 +87,7 @@ NestedHosmGains nested_hosm_gains_from_spec(const ControllerSpec& spec, int n) {
 NestedHosmController::NestedHosmController(NestedHosmGains gains) : gains_(std::move(gains)) {
   std::string why;
   if (!gains_.IsValid(&why)) throw std::invalid_argument("NestedHosmController: " + why);
+  law_ = nested_hosm_law(gains_.r, gains_.alpha, gains_.beta);
 }
 
 std::string NestedHosmController::describe() const {

@@ -26,6 +26,7 @@ QuasiContinuousGains quasi_continuous_gains_from_spec(const ControllerSpec& spec
 QuasiContinuousController::QuasiContinuousController(QuasiContinuousGains gains) : gains_(gains) {
   std::string why;
   if (!gains_.IsValid(&why)) throw std::invalid_argument("QuasiContinuousController: " + why);
+  law_ = gains_.law();
 }
 
 std::string QuasiContinuousController::describe() const {

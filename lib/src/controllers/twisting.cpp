@@ -31,6 +31,7 @@ TwistingGains twisting_gains_from_spec(const ControllerSpec& spec, int n) {
 TwistingController::TwistingController(TwistingGains gains) : gains_(gains) {
   std::string why;
   if (!gains_.IsValid(&why)) throw std::invalid_argument("TwistingController: " + why);
+  law_ = gains_.law();
 }
 
 std::string TwistingController::describe() const {

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "uchosma/controllers/comparison_laws.hpp"
 #include "uchosma/controllers/super_twisting_law.hpp"
 #include "uchosma/controllers/uchosma_loop.hpp"
 
@@ -31,10 +32,17 @@ struct SuperTwistingSplit {
 /// instantiated for SIMD lanes in lib/src/sim/vector/) and its gains as plain data. `none`: the
 /// law has no lane model yet and runs on the scalar engines.
 struct LaneLaw {
-  enum class Kind { none, uchosma, nominal };
+  enum class Kind { none, uchosma, nominal, linear, twisting, ctsmc, hostc, nested_hosm, quasi_continuous };
   Kind kind = Kind::none;
   UchosmaLaw uchosma;   ///< kind uchosma (UchosmaLoopModel)
   NominalLaw nominal;   ///< kind nominal (NominalLoopModel: Bhat–Bernstein)
+  /// The comparison laws (controllers/comparison_laws.hpp), one each.
+  LinearLaw linear;
+  TwistingLaw twisting;
+  CtsmcLaw ctsmc;
+  HostcLaw hostc;
+  NestedHosmLaw nested_hosm;
+  QuasiContinuousLaw quasi_continuous;
 };
 
 class Controller {

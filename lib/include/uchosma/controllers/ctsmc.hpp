@@ -21,6 +21,7 @@
 #include <string>
 
 #include "uchosma/controllers/controller.hpp"
+#include "uchosma/controllers/lane_model_controller.hpp"
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/math/signed_power.hpp"
 
@@ -32,38 +33,31 @@ struct CtsmcGains {
   double L = 1.0;      ///< Lipschitz constant of the disturbance, > 0
   double alpha = 1.0;  ///< surface coefficient, > 0
   bool IsValid(std::string* why) const;
+  /// The law as plain data (the gains α/√L, −k1 ∛(L²), −k2 L): comparison_laws.hpp's
+  /// ctsmc_surface, ctsmc_control and ctsmc_integrator_rate.
+  CtsmcLaw law() const;
 };
 
-/// φ_L = x1 + α L^{−1/2} ⌈x2⌋^{3/2}.
-template <class T>
-T ctsmc_surface(const CtsmcGains& g, const T* x) {
-  return x[0] + (g.alpha / std::sqrt(g.L)) * signed_power(x[1], 1.5);
-}
-
-/// u = −k1 L^{2/3} ⌈φ_L⌋^{1/3} + w.
-template <class T>
-T ctsmc_control(const CtsmcGains& g, const T* x, const T& w) {
-  return -g.k1 * std::cbrt(g.L * g.L) * signed_power(ctsmc_surface(g, x), 1.0 / 3.0) + w;
-}
-
-/// w' = −k2 L sign φ_L.
-template <class T>
-T ctsmc_integrator_rate(const CtsmcGains& g, const T* x) {
-  return -g.k2 * g.L * sign(ctsmc_surface(g, x));
+/// φ_L, u and w' of gains g (comparison_laws.hpp's templates on doubles).
+inline double ctsmc_surface(const CtsmcGains& g, const double* x) { return ctsmc_surface(g.law(), x); }
+inline double ctsmc_control(const CtsmcGains& g, const double* x, double w) { return ctsmc_control(g.law(), x, w); }
+inline double ctsmc_integrator_rate(const CtsmcGains& g, const double* x) {
+  return ctsmc_integrator_rate(g.law(), x);
 }
 
 /// Keys: k [k1, k2], L, alpha (all > 0). Only n = 2.
 CtsmcGains ctsmc_gains_from_spec(const ControllerSpec& spec, int n);
 
-class CtsmcController final : public Controller {
+class CtsmcController final
+    : public LaneModelController<CtsmcLoopModel, LaneLaw::Kind::ctsmc, &LaneLaw::ctsmc> {
  public:
   explicit CtsmcController(CtsmcGains gains);
   std::string_view kind() const override { return "ctsmc"; }
   int order() const override { return 2; }
   int internal_dim() const override { return 1; }
-  double control(const double* e, const double* z) const override { return ctsmc_control(gains_, e, z[0]); }
+  double control(const double* e, const double* z) const override { return ctsmc_control(law_, e, z[0]); }
   void internal_rate(const double* e, const double* /*z*/, double* dz) const override {
-    dz[0] = ctsmc_integrator_rate(gains_, e);
+    dz[0] = ctsmc_integrator_rate(law_, e);
   }
   std::optional<double> disturbance_estimate(const double* z) const override { return -z[0]; }
   std::string describe() const override;

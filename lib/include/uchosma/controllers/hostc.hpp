@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "uchosma/controllers/controller.hpp"
+#include "uchosma/controllers/lane_model_controller.hpp"
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/math/signed_power.hpp"
 
@@ -35,39 +36,36 @@ struct HostcGains {
   std::vector<double> k;  ///< k_1..k_{n+1}, all > 0 (k_{n+1} is the integral gain)
 
   int n() const { return static_cast<int>(k.size()) - 1; }
+  /// 2 ≤ n ≤ kMaxLawOrder, every k_i finite and > 0.
   bool IsValid(std::string* why) const;
+  /// The law as plain data (valid gains only): comparison_laws.hpp's hostc_control and
+  /// hostc_integrator_rate.
+  HostcLaw law() const;
 };
 
 /// Exponent of x_i (i = 0..n−1, zero-based) in the continuous part: 1/(n+1−i).
 inline double hostc_exponent(int n, int i) { return 1.0 / static_cast<double>(n + 1 - i); }
 
-/// u = −Σ k_i ⌈x_i⌋^{1/(n+2−i)} + w.
-template <class T>
-T hostc_control(const HostcGains& g, const T* x, const T& w) {
-  const int n = g.n();
-  T u = w;
-  for (int i = 0; i < n; ++i) u -= g.k[i] * signed_power(x[i], hostc_exponent(n, i));
-  return u;
-}
-
-/// w' = −k_{n+1} sign x1.
-template <class T>
-T hostc_integrator_rate(const HostcGains& g, const T* x) {
-  return -g.k[static_cast<std::size_t>(g.n())] * sign(x[0]);
+/// u = −Σ k_i ⌈x_i⌋^{1/(n+2−i)} + w and w' = −k_{n+1} sign x1 of gains g (comparison_laws.hpp's
+/// templates on doubles).
+inline double hostc_control(const HostcGains& g, const double* x, double w) { return hostc_control(g.law(), x, w); }
+inline double hostc_integrator_rate(const HostcGains& g, const double* x) {
+  return hostc_integrator_rate(g.law(), x);
 }
 
 /// Keys: k (n + 1 values: k_1..k_n, then the integral gain k_{n+1}). n = 2 or 3.
 HostcGains hostc_gains_from_spec(const ControllerSpec& spec, int n);
 
-class HostcController final : public Controller {
+class HostcController final
+    : public LaneModelController<HostcLoopModel, LaneLaw::Kind::hostc, &LaneLaw::hostc> {
  public:
   explicit HostcController(HostcGains gains);
   std::string_view kind() const override { return "hostc"; }
   int order() const override { return gains_.n(); }
   int internal_dim() const override { return 1; }
-  double control(const double* e, const double* z) const override { return hostc_control(gains_, e, z[0]); }
+  double control(const double* e, const double* z) const override { return hostc_control(law_, e, z[0]); }
   void internal_rate(const double* e, const double* /*z*/, double* dz) const override {
-    dz[0] = hostc_integrator_rate(gains_, e);
+    dz[0] = hostc_integrator_rate(law_, e);
   }
   std::optional<double> disturbance_estimate(const double* z) const override { return -z[0]; }
   std::string describe() const override;

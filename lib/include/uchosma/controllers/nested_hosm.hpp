@@ -31,13 +31,14 @@
 #include <vector>
 
 #include "uchosma/controllers/controller.hpp"
+#include "uchosma/controllers/lane_model_controller.hpp"
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/math/signed_power.hpp"
 
 namespace uchosma {
 
 /// Highest order with Levant's default β (and the highest this law is registered for).
-inline constexpr int kNestedHosmMaxOrder = 4;
+inline constexpr int kNestedHosmMaxOrder = kNestedHosmLawOrder;
 
 struct NestedHosmGains {
   int r = 0;                 ///< the sliding order = loop order, 1..kNestedHosmMaxOrder
@@ -53,56 +54,35 @@ std::vector<double> nested_hosm_default_beta(int r);
 /// p = lcm(1, …, r): 1, 2, 6, 12 for r = 1..4.
 int nested_hosm_p(int r);
 
-/// N_{i,r}(x) for 1 ≤ i ≤ r − 1, x = (σ, σ̇, …). Overflow-safe: when the sum overflows it is
-/// evaluated in logarithms.
-template <class T>
-T nested_hosm_norm(int i, int r, const T* x) {
-  using std::abs;
-  using std::exp;
-  using std::isfinite;
-  using std::log;
-  using std::pow;
-  if (i == 1) return pow(abs(x[0]), double(r - 1) / r);  // N_{1,r} = |σ|^{(r−1)/r}, exactly
-  const double p = nested_hosm_p(r);
-  T sum = T(0);
-  for (int j = 0; j < i; ++j) sum += pow(abs(x[j]), p / (r - j));
-  const double outer = double(r - i) / p;
-  if (isfinite(sum)) return pow(sum, outer);
-  // log-sum-exp: N = exp(outer · (m + log Σ exp(a_j − m))), a_j = (p/(r−j)) log|x_j|.
-  T m = T(-INFINITY);
-  for (int j = 0; j < i; ++j) {
-    const T a = (p / (r - j)) * log(abs(x[j]));
-    if (a > m) m = a;
-  }
-  T s = T(0);
-  for (int j = 0; j < i; ++j) s += exp((p / (r - j)) * log(abs(x[j])) - m);
-  return exp(outer * (m + log(s)));
+/// The law as plain data for order r, magnitude α and β_1..β_{r−1} (1 ≤ r ≤ kNestedHosmMaxOrder,
+/// r − 1 values of β): comparison_laws.hpp's nested_hosm_norm, nested_hosm_psi and
+/// nested_hosm_control read it.
+NestedHosmLaw nested_hosm_law(int r, double alpha, const std::vector<double>& beta);
+
+/// N_{i,r}(x) for 1 ≤ i ≤ r − 1, x = (σ, σ̇, …) (comparison_laws.hpp's template on doubles).
+/// Overflow-safe: when the sum overflows it is evaluated in logarithms.
+inline double nested_hosm_norm(int i, int r, const double* x) {
+  return nested_hosm_norm(nested_hosm_law(r, 1.0, nested_hosm_default_beta(r)), i, x);
 }
 
-/// Ψ_{i,r}(x) ∈ {−1, 0, 1} for 0 ≤ i ≤ r − 1 (g.r = r).
-template <class T>
-T nested_hosm_psi(const NestedHosmGains& g, int i, const T* x) {
-  T psi = sign(x[0]);
-  for (int k = 1; k <= i; ++k)
-    psi = sign(x[k] + g.beta[static_cast<std::size_t>(k - 1)] * nested_hosm_norm(k, g.r, x) * psi);
-  return psi;
+/// Ψ_{i,r}(x) ∈ {−1, 0, 1} for 0 ≤ i ≤ r − 1 (g.r = r) and u = −α Ψ_{r−1,r}(x) of valid gains.
+inline double nested_hosm_psi(const NestedHosmGains& g, int i, const double* x) {
+  return nested_hosm_psi(nested_hosm_law(g.r, g.alpha, g.beta), i, x);
 }
-
-/// u = −α Ψ_{r−1,r}(x).
-template <class T>
-T nested_hosm_control(const NestedHosmGains& g, const T* x) {
-  return -g.alpha * nested_hosm_psi(g, g.r - 1, x);
+inline double nested_hosm_control(const NestedHosmGains& g, const double* x) {
+  return nested_hosm_control(nested_hosm_law(g.r, g.alpha, g.beta), x);
 }
 
 /// Keys: alpha (> 0, required), beta (n − 1 values > 0; default Levant's). Orders 1..4.
 NestedHosmGains nested_hosm_gains_from_spec(const ControllerSpec& spec, int n);
 
-class NestedHosmController final : public Controller {
+class NestedHosmController final
+    : public LaneModelController<NestedHosmLoopModel, LaneLaw::Kind::nested_hosm, &LaneLaw::nested_hosm> {
  public:
   explicit NestedHosmController(NestedHosmGains gains);
   std::string_view kind() const override { return "nested_hosm"; }
   int order() const override { return gains_.r; }
-  double control(const double* e, const double* /*z*/) const override { return nested_hosm_control(gains_, e); }
+  double control(const double* e, const double* /*z*/) const override { return nested_hosm_control(law_, e); }
   bool is_continuous() const override { return false; }
   std::string describe() const override;
   const NestedHosmGains& gains() const { return gains_; }

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "uchosma/controllers/controller.hpp"
+#include "uchosma/controllers/lane_model_controller.hpp"
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/math/signed_power.hpp"
 
@@ -16,27 +17,26 @@ namespace uchosma {
 struct QuasiContinuousGains {
   double a = 0.0;  ///< a > 0
   bool IsValid(std::string* why) const;
+  /// The law as plain data: u = quasi_continuous_control(law(), x), comparison_laws.hpp.
+  QuasiContinuousLaw law() const { return QuasiContinuousLaw{a, pow_form(0.5)}; }
 };
 
-template <class T>
-T quasi_continuous_control(const QuasiContinuousGains& g, const T* x) {
-  using std::abs;
-  using std::sqrt;
-  const T den = abs(x[1]) + sqrt(abs(x[0]));
-  if (!(den > T(0))) return T(0);
-  return -g.a * (x[1] + signed_power(x[0], 0.5)) / den;
+/// u of gains g (comparison_laws.hpp's template on doubles).
+inline double quasi_continuous_control(const QuasiContinuousGains& g, const double* x) {
+  return quasi_continuous_control(g.law(), x);
 }
 
 /// Keys: a. Only n = 2.
 QuasiContinuousGains quasi_continuous_gains_from_spec(const ControllerSpec& spec, int n);
 
-class QuasiContinuousController final : public Controller {
+class QuasiContinuousController final
+    : public LaneModelController<QuasiContinuousLoopModel, LaneLaw::Kind::quasi_continuous, &LaneLaw::quasi_continuous> {
  public:
   explicit QuasiContinuousController(QuasiContinuousGains gains);
   std::string_view kind() const override { return "quasi_continuous"; }
   int order() const override { return 2; }
   double control(const double* e, const double* /*z*/) const override {
-    return quasi_continuous_control(gains_, e);
+    return quasi_continuous_control(law_, e);
   }
   bool is_continuous() const override { return false; }
   std::string describe() const override;

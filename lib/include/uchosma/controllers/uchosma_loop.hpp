@@ -57,21 +57,31 @@ struct UchosmaLoopModel {
   }
 };
 
+/// What the loop models of laws without a super-twisting part share: σ is NaN and u0 is 0 (as
+/// Controller::evaluate gives them), no σ or estimate is measured, and `implicit` is explicit
+/// Euler: the implicit step leaves the chain input and z + h z' as they are.
+struct WithoutSuperTwisting {
+  static constexpr bool has_sta = false;
+  template <class T>
+  static void no_split(T* sigma, T* u0) {
+    *sigma = T(std::numeric_limits<double>::quiet_NaN());
+    *u0 = T(0.0);
+  }
+  template <class P, class T>
+  static void implicit_step(const P&, double, const T*, const T&, const T&, const T&, T*, T*) {}
+};
+
 /// The nominal law alone, u = u0(e), no internal state (Bhat–Bernstein's law, paper eq. 23:
-/// NominalLaw with η = 0). Without a super-twisting part `implicit` is explicit Euler.
-struct NominalLoopModel {
+/// NominalLaw with η = 0).
+struct NominalLoopModel : WithoutSuperTwisting {
   using Params = NominalLaw;
   static constexpr int nz = 0;
-  static constexpr bool has_sta = false;
 
   template <class T>
   static void evaluate(const NominalLaw& g, const T* e, const T*, T* vchain, T*, T* sigma, T* u0) {
     *vchain = nominal_law(g, e);
-    *sigma = T(std::numeric_limits<double>::quiet_NaN());
-    *u0 = T(0.0);
+    no_split(sigma, u0);
   }
-  template <class T>
-  static void implicit_step(const NominalLaw&, double, const T*, const T&, const T&, const T&, T*, T*) {}
   template <class T>
   static T disturbance_estimate(const T*) {
     return T(0.0);

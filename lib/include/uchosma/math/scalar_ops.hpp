@@ -120,6 +120,12 @@ struct ScalarOps<double> {
     if (x < 0.0) return -detail::positive_power(f, -x);
     return 0.0;
   }
+  /// x^p for x ≥ 0 and p > 0, as std::pow: 0 at 0, NaN for NaN.
+  static double pow(const PowerForm& f, double x) {
+    return x > 0.0 ? detail::positive_power(f, x) : (x == 0.0 ? 0.0 : x);
+  }
+  static double log(double x) { return std::log(x); }
+  static double exp(double x) { return std::exp(x); }
 };
 
 }  // namespace uchosma

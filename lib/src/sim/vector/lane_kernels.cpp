@@ -9,6 +9,7 @@
 #include "sim/metrics_point.hpp"
 #include "sim/saturation.hpp"
 #include "sim/vector/lane_math.hpp"
+#include "uchosma/controllers/comparison_laws.hpp"
 #include "uchosma/controllers/uchosma_loop.hpp"
 #include "uchosma/plants/car_model.hpp"
 #include "uchosma/plants/helicopter_model.hpp"
@@ -53,7 +54,9 @@ void store_metrics(const Rows& R, int m, int c, const MetricLanes<Vec>& s) {
 // flatten: every call into the models is inlined into the chunk — an xsimd batch passed to a
 // function that is not inlined goes through memory (it is a class type), which cost the generic
 // kernel ~25 % against the hand-written one it replaced. Not under AddressSanitizer, where the
-// flattened, instrumented kernel takes GCC a quarter of an hour to compile.
+// flattened, instrumented kernel takes GCC a quarter of an hour to compile. In Release the file
+// compiles in ~20 s of CPU with its 21 (plant, law) pairs (11 s with the first 6; GCC 12,
+// bench/README.md "Compile time of the lane kernels"), so one translation unit still serves.
 #if defined(__SANITIZE_ADDRESS__)
 #define UCHOSMA_LANE_FLATTEN
 #elif defined(__has_feature)
@@ -194,6 +197,35 @@ StepKernel step_kernel(int plant_kind, int law_kind) {
     if (plant_kind == kRobotArm) return &step<RobotArmModel, NominalLoopModel>;
     if (plant_kind == kCar) return &step<CarModel, NominalLoopModel>;
     if (plant_kind == kHelicopter) return &step<HelicopterModel, NominalLoopModel>;
+  }
+  // The comparison laws (comparison_laws.hpp), on the plants whose loops have their order: the
+  // arm's and the helicopter's loops are of order 2, the car's of order 3.
+  if (law_kind == kLinear) {
+    if (plant_kind == kRobotArm) return &step<RobotArmModel, LinearLoopModel>;
+    if (plant_kind == kCar) return &step<CarModel, LinearLoopModel>;
+    if (plant_kind == kHelicopter) return &step<HelicopterModel, LinearLoopModel>;
+  }
+  if (law_kind == kTwisting) {  // n = 2 only
+    if (plant_kind == kRobotArm) return &step<RobotArmModel, TwistingLoopModel>;
+    if (plant_kind == kHelicopter) return &step<HelicopterModel, TwistingLoopModel>;
+  }
+  if (law_kind == kCtsmc) {  // n = 2 only
+    if (plant_kind == kRobotArm) return &step<RobotArmModel, CtsmcLoopModel>;
+    if (plant_kind == kHelicopter) return &step<HelicopterModel, CtsmcLoopModel>;
+  }
+  if (law_kind == kHostc) {  // n = 2, 3
+    if (plant_kind == kRobotArm) return &step<RobotArmModel, HostcLoopModel>;
+    if (plant_kind == kCar) return &step<CarModel, HostcLoopModel>;
+    if (plant_kind == kHelicopter) return &step<HelicopterModel, HostcLoopModel>;
+  }
+  if (law_kind == kNestedHosm) {  // n = 1..4
+    if (plant_kind == kRobotArm) return &step<RobotArmModel, NestedHosmLoopModel>;
+    if (plant_kind == kCar) return &step<CarModel, NestedHosmLoopModel>;
+    if (plant_kind == kHelicopter) return &step<HelicopterModel, NestedHosmLoopModel>;
+  }
+  if (law_kind == kQuasiContinuous) {  // n = 2 only
+    if (plant_kind == kRobotArm) return &step<RobotArmModel, QuasiContinuousLoopModel>;
+    if (plant_kind == kHelicopter) return &step<HelicopterModel, QuasiContinuousLoopModel>;
   }
   return nullptr;
 }

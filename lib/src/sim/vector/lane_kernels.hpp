@@ -2,7 +2,8 @@
 // The SIMD step of the vector engine (vector_engine.hpp): one grid point of every lane of a block,
 // W lanes per instruction (W = 8 with AVX-512, 4 with AVX2), for a plant's lane model and a law's
 // lane model (LanePlant, LaneLaw): the same templates the scalar engines run on doubles
-// (plants/robot_arm_model.hpp, plants/car_model.hpp, controllers/uchosma_loop.hpp), here
+// (plants/robot_arm_model.hpp, plants/car_model.hpp, plants/helicopter_model.hpp,
+// controllers/uchosma_loop.hpp, controllers/comparison_laws.hpp), here
 // instantiated for the lane type. Explicit Euler, or the implicit super-twisting step
 // (docs/theory.md §11), as FixedStepLane::step does, in the same order of operations.
 //
@@ -70,7 +71,10 @@ using AdvanceKernel = void (*)(const RowMap&, double* soa, int cap, int n, doubl
 /// Plant and law kinds as ints (the values of LanePlant::Kind and LaneLaw::Kind, checked by the
 /// driver), so this header needs neither the plant nor the controller classes.
 enum PlantKindId : int { kRobotArm = 1, kCar = 2, kHelicopter = 3 };
-enum LawKindId : int { kUchosma = 1, kNominal = 2 };
+enum LawKindId : int {
+  kUchosma = 1, kNominal = 2, kLinear = 3, kTwisting = 4, kCtsmc = 5, kHostc = 6, kNestedHosm = 7,
+  kQuasiContinuous = 8
+};
 
 /// The kernel for a plant and a law, or nullptr when the build has no SIMD path or the pair has
 /// no kernel. The caller checks that the CPU runs the ISA first (cpu_runs_simd_kernels).

@@ -196,6 +196,24 @@ inline Vec signed_power(int kind, int n, double p, const Vec& x) {
   return xsimd::select(x > Vec(0.0), r, xsimd::select(x < Vec(0.0), -r, Vec(0.0)));
 }
 
+/// x^p for x ≥ 0 and p > 0: 0 at 0, NaN for NaN (ScalarOps<double>::pow, lane by lane).
+inline Vec power(int kind, int n, double p, const Vec& x) {
+  const Vec r = positive_power(kind, n, p, x);
+  return xsimd::select(x > Vec(0.0), r, xsimd::select(x == Vec(0.0), Vec(0.0), x));
+}
+
+/// f(x) by the libm function on doubles, lane by lane: for the rare paths (the nested law's
+/// overflow branch) where a lane must give exactly what the scalar code gives.
+template <double (*f)(double)>
+inline Vec each_lane(const Vec& x) {
+  alignas(64) double xs[W];
+  x.store_unaligned(xs);
+  for (int i = 0; i < W; ++i) xs[i] = f(xs[i]);
+  return Vec::load_unaligned(xs);
+}
+inline double libm_log(double x) { return std::log(x); }
+inline double libm_exp(double x) { return std::exp(x); }
+
 }  // namespace uchosma::sim_detail::lanes
 
 namespace uchosma {
@@ -230,6 +248,9 @@ struct ScalarOps<sim_detail::lanes::Vec> {
   static Vec signed_power(const PowerForm& f, const Vec& x) {
     return sim_detail::lanes::signed_power(f.kind, f.n, f.p, x);
   }
+  static Vec pow(const PowerForm& f, const Vec& x) { return sim_detail::lanes::power(f.kind, f.n, f.p, x); }
+  static Vec log(const Vec& x) { return sim_detail::lanes::each_lane<sim_detail::lanes::libm_log>(x); }
+  static Vec exp(const Vec& x) { return sim_detail::lanes::each_lane<sim_detail::lanes::libm_exp>(x); }
 };
 
 }  // namespace uchosma

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "sim/vector/lane_kernels.hpp"
+#include "uchosma/controllers/comparison_laws.hpp"
 #include "uchosma/controllers/uchosma_loop.hpp"
 #include "uchosma/expr/expression.hpp"
 #include "uchosma/plants/car_model.hpp"
@@ -24,6 +25,12 @@ static_assert(static_cast<int>(LanePlant::Kind::car) == lanes::kCar);
 static_assert(static_cast<int>(LanePlant::Kind::helicopter) == lanes::kHelicopter);
 static_assert(static_cast<int>(LaneLaw::Kind::uchosma) == lanes::kUchosma);
 static_assert(static_cast<int>(LaneLaw::Kind::nominal) == lanes::kNominal);
+static_assert(static_cast<int>(LaneLaw::Kind::linear) == lanes::kLinear);
+static_assert(static_cast<int>(LaneLaw::Kind::twisting) == lanes::kTwisting);
+static_assert(static_cast<int>(LaneLaw::Kind::ctsmc) == lanes::kCtsmc);
+static_assert(static_cast<int>(LaneLaw::Kind::hostc) == lanes::kHostc);
+static_assert(static_cast<int>(LaneLaw::Kind::nested_hosm) == lanes::kNestedHosm);
+static_assert(static_cast<int>(LaneLaw::Kind::quasi_continuous) == lanes::kQuasiContinuous);
 
 /// Trajectories per block of the vector engine: eight AVX-512 vectors. The time-only terms (r,
 /// r', r'', d: muparser, ~28 % of the arm's time at 32 lanes) are evaluated once per step for
@@ -71,11 +78,24 @@ PlantDims plant_dims(const LanePlant& p) {
 struct LoopLaws {
   LaneLaw::Kind kind = LaneLaw::Kind::none;
   int nz = 0;  ///< per loop
+  bool has_sta = false;  ///< a super-twisting part: else `implicit` is explicit Euler
   std::vector<UchosmaLaw> uchosma;
   std::vector<NominalLaw> nominal;
+  std::vector<LinearLaw> linear;
+  std::vector<TwistingLaw> twisting;
+  std::vector<CtsmcLaw> ctsmc;
+  std::vector<HostcLaw> hostc;
+  std::vector<NestedHosmLaw> nested_hosm;
+  std::vector<QuasiContinuousLaw> quasi_continuous;
   const void* params() const {
     if (kind == LaneLaw::Kind::uchosma) return uchosma.data();
     if (kind == LaneLaw::Kind::nominal) return nominal.data();
+    if (kind == LaneLaw::Kind::linear) return linear.data();
+    if (kind == LaneLaw::Kind::twisting) return twisting.data();
+    if (kind == LaneLaw::Kind::ctsmc) return ctsmc.data();
+    if (kind == LaneLaw::Kind::hostc) return hostc.data();
+    if (kind == LaneLaw::Kind::nested_hosm) return nested_hosm.data();
+    if (kind == LaneLaw::Kind::quasi_continuous) return quasi_continuous.data();
     return nullptr;
   }
 };
@@ -88,9 +108,25 @@ LoopLaws loop_laws(const Layout& L) {
     out.kind = law.kind;
     if (law.kind == LaneLaw::Kind::uchosma) out.uchosma.push_back(law.uchosma);
     if (law.kind == LaneLaw::Kind::nominal) out.nominal.push_back(law.nominal);
+    if (law.kind == LaneLaw::Kind::linear) out.linear.push_back(law.linear);
+    if (law.kind == LaneLaw::Kind::twisting) out.twisting.push_back(law.twisting);
+    if (law.kind == LaneLaw::Kind::ctsmc) out.ctsmc.push_back(law.ctsmc);
+    if (law.kind == LaneLaw::Kind::hostc) out.hostc.push_back(law.hostc);
+    if (law.kind == LaneLaw::Kind::nested_hosm) out.nested_hosm.push_back(law.nested_hosm);
+    if (law.kind == LaneLaw::Kind::quasi_continuous) out.quasi_continuous.push_back(law.quasi_continuous);
   }
-  if (out.kind == LaneLaw::Kind::uchosma) out.nz = UchosmaLoopModel::nz;
-  if (out.kind == LaneLaw::Kind::nominal) out.nz = NominalLoopModel::nz;
+  auto model = [&out](auto m) {
+    out.nz = decltype(m)::nz;
+    out.has_sta = decltype(m)::has_sta;
+  };
+  if (out.kind == LaneLaw::Kind::uchosma) model(UchosmaLoopModel{});
+  if (out.kind == LaneLaw::Kind::nominal) model(NominalLoopModel{});
+  if (out.kind == LaneLaw::Kind::linear) model(LinearLoopModel{});
+  if (out.kind == LaneLaw::Kind::twisting) model(TwistingLoopModel{});
+  if (out.kind == LaneLaw::Kind::ctsmc) model(CtsmcLoopModel{});
+  if (out.kind == LaneLaw::Kind::hostc) model(HostcLoopModel{});
+  if (out.kind == LaneLaw::Kind::nested_hosm) model(NestedHosmLoopModel{});
+  if (out.kind == LaneLaw::Kind::quasi_continuous) model(QuasiContinuousLoopModel{});
   return out;
 }
 
@@ -210,6 +246,8 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
   for (int j = 0; j < std::min<int>(nu, static_cast<int>(opt.settings.u_limit.size())); ++j)
     in.u_limit[j] = opt.settings.u_limit[static_cast<std::size_t>(j)];
   in.need_F = L.need_disturbance;
+  // Without a super-twisting part `implicit` is explicit Euler (as FixedStepLane): z += h z'.
+  implicit = implicit && models.laws.has_sta;
   in.implicit = implicit;
   in.measure_all = L.measure_all;
   for (int l = 0; l < std::min(L.nloops, lanes::kMaxLoops) && !L.measure_all; ++l)

@@ -2,8 +2,12 @@
 // The vector engine: `euler` and `implicit` (docs/theory.md §11, as run_fixed_step) on a block of
 // trajectories with W of them per SIMD instruction (lane_kernels.hpp), for every closed loop whose
 // plant and law have lane models (Plant::lane_plant, Controller::lane_law): the same templates the
-// scalar engine runs on doubles. Today: UCHOSMA or Bhat–Bernstein's law on every loop of the robot
-// arm, the car or the helicopter. Everything else runs on the scalar engine (fixed_step.cpp).
+// scalar engine runs on doubles. Today, on every loop of the robot arm, the car or the helicopter
+// (one law for all loops): UCHOSMA, Bhat–Bernstein's law, and the comparison laws linear,
+// twisting, ctsmc, hostc, nested_hosm and quasi_continuous (controllers/comparison_laws.hpp) where
+// the loop's order is one they support (docs/theory.md §11). Everything else — the super-twisting
+// laws on first-order loops (augmented coordinates), `sampled`, chain plants — runs on the scalar
+// engine (fixed_step.cpp).
 //
 // It is the engine for those loops whether the block has one lane (simulate) or many
 // (simulate_batch), so a job's result does not depend on the blocking or the thread count, and
