@@ -18,6 +18,8 @@
 //    settling, the states once sliding — agree only to the size of the chattering band: TV to
 //    1e-3 relative (observed ≤ 3e-4), the sups after settling to 1e-4 relative (observed
 //    ≤ 6e-7), the states to 1e-5 relative, a hundredth of ε = 1e-3 (observed ≤ 3e-7).
+// The comparison laws (controllers/comparison_laws.hpp) have tolerances of their own, stated and
+// explained with their observed values at comparison_tolerance below.
 // Statuses (diverged, work_limit, non-finite values) and steps are the same exactly; no timing
 // is asserted anywhere. Under the sanitizers the long studies run shorter horizons from fewer
 // starts (tests/sanitized_build.hpp).
@@ -25,6 +27,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -34,6 +37,7 @@
 
 #include "sanitized_build.hpp"
 #include "sim/simd_cpu.hpp"
+#include "uchosma/controllers/registry.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/sim/simulate.hpp"
 
@@ -354,6 +358,18 @@ TEST_F(VectorEngine, HugeAnglesAgreeWithTheScalarEngine) {
   }
 }
 
+// A batch job's result against its lone run: equal to the bit.
+void expect_same_run(const SimResult& r, const SimResult& lone, const std::string& what) {
+  EXPECT_EQ(r.status, lone.status) << what;
+  EXPECT_EQ(r.steps, lone.steps) << what;
+  EXPECT_EQ(r.settling_time, lone.settling_time) << what;
+  EXPECT_EQ(r.peak_u, lone.peak_u) << what;
+  EXPECT_EQ(r.total_variation, lone.total_variation) << what;
+  EXPECT_EQ(r.integral_u2, lone.integral_u2) << what;
+  EXPECT_EQ(r.itae, lone.itae) << what;
+  EXPECT_EQ(r.message, lone.message) << what;
+}
+
 TEST_F(VectorEngine, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
   // Blocks of up to 64 lanes, a partial last vector, lanes that end early (beyond the divergence
   // limit at the start; NaN in d(t, x) from t = 0.3 where x1 > 0) and are replaced by the last
@@ -375,14 +391,7 @@ TEST_F(VectorEngine, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
       EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
       diverged += r.status == SimStatus::diverged;
       late += r.status == SimStatus::diverged && r.steps > 0;
-      EXPECT_EQ(r.status, lone.status) << i;
-      EXPECT_EQ(r.steps, lone.steps) << i;
-      EXPECT_EQ(r.settling_time, lone.settling_time) << i;
-      EXPECT_EQ(r.peak_u, lone.peak_u) << i;
-      EXPECT_EQ(r.total_variation, lone.total_variation) << i;
-      EXPECT_EQ(r.integral_u2, lone.integral_u2) << i;
-      EXPECT_EQ(r.itae, lone.itae) << i;
-      EXPECT_EQ(r.message, lone.message) << i;
+      expect_same_run(r, lone, std::to_string(i));
     }
     EXPECT_GT(diverged, late) << "the case needs lanes that end at the start";
     EXPECT_GT(late, 0) << "the case needs lanes that end in the middle of the run";
@@ -497,6 +506,156 @@ TEST_F(VectorEngine, SaturationAndTheCarsSingularActuatorMap) {
     EXPECT_EQ(x.status, y.status) << ::testing::PrintToString(ic);
     EXPECT_EQ(x.steps, y.steps) << ::testing::PrintToString(ic);
   }
+  }
+}
+
+// The comparison laws of order ≥ 2 (controllers/comparison_laws.hpp) on every shipped plant whose
+// loops have an order the law supports (the arm's and the helicopter's loops are of order 2, the
+// car's of order 3), each with the registry's example gains for that order on every loop.
+struct ComparisonCase {
+  std::string plant;
+  int order;  ///< of every loop of the plant
+  std::string law;
+};
+
+std::vector<ComparisonCase> comparison_cases() {
+  std::vector<ComparisonCase> out;
+  for (const auto& [plant, order] : {std::pair<std::string, int>{"robot_arm", 2}, {"car", 3}, {"helicopter", 2}})
+    for (const std::string law : {"linear", "twisting", "ctsmc", "hostc", "nested_hosm", "quasi_continuous"})
+      if (!find_controller_kind(law)->example(order).kind.empty()) out.push_back({plant, order, law});
+  return out;
+}
+
+Problem with_law(const ComparisonCase& c) {
+  Problem p = shipped(c.plant);
+  for (ControllerSpec& spec : p.controllers) spec = find_controller_kind(c.law)->example(c.order);
+  return p;
+}
+
+TEST_F(VectorEngine, RunsEveryComparisonLawOnEulerAndImplicit) {
+  const std::vector<ComparisonCase> cases = comparison_cases();
+  EXPECT_EQ(cases.size(), 15u) << "linear, hostc, nested_hosm on three plants; twisting, ctsmc, "
+                                  "quasi_continuous on the two of order 2";
+  for (const ComparisonCase& c : cases) {
+    const Problem p = with_law(c);
+    const ClosedLoop loop = make_closed_loop(p);
+    for (SimulationMethod m : kMethods) {
+      const SimOptions o = options(p, m, 1e-3, 1.0);
+      EXPECT_TRUE(runs_on_vector_engine(loop, o)) << c.law << " on " << c.plant << " " << method_name(m);
+      EXPECT_FALSE(runs_on_vector_engine(loop, scalar(o))) << c.law << " on " << c.plant;
+    }
+    EXPECT_FALSE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << c.law;
+  }
+}
+
+// How closely a comparison law's two runs agree (the file comment's reasoning, for these laws):
+//  - linear, twisting, nested_hosm on every plant, hostc and quasi_continuous on the arm and the
+//    car: their switchings are decided by values that agree to an ulp or exactly, and nothing
+//    on lanes departs from the scalar run by more than rounding (observed: ∫u², ITAE, TV, states
+//    ≤ 1e-14 relative, twisting and nested_hosm bit for bit): the file's smooth tolerances.
+//  - ctsmc (sign φ_L in its integrator, φ_L through pow on lanes) and hostc on the helicopter
+//    (sign x1 in its integrator, the plant's sin/cos): a sign decided at an ulp from 0 flips on
+//    one engine only, and from there the two chatter apart within the chattering band: ∫u² and
+//    ITAE to 1e-4 relative (observed ≤ 2.2e-5), TV to 1e-2 (observed ≤ 8e-3), the states to
+//    1e-4 relative from the start (observed ≤ 4.9e-5), settling within one step (observed: equal).
+//  - quasi_continuous on the helicopter: the law chatters over its whole range ±a at the origin,
+//    within the first second, so the two runs are two samples of the same chattering: ∫u², TV to
+//    0.1 (observed 5.1e-2, 4.2e-2), ITAE to 1e-2 (observed 1.8e-3), peak |u| (just below the
+//    saturation at 6) to 1e-6 (observed 3.3e-7), states to 1e-2 relative (observed 1.9e-3), and
+//    settling with ε = 0.05, above the chattering band, within one step.
+struct ComparisonTolerance {
+  double smooth = 1e-8, peak_u = 1e-8, tv = 1e-3;
+  double x_before = 1e-9, x_after = 1e-5;  ///< before / after the first sign change of u
+  double eps = 0;                          ///< > 0: settle to this ε instead of the problem's
+};
+
+ComparisonTolerance comparison_tolerance(const ComparisonCase& c) {
+  if (c.law == "ctsmc" || (c.law == "hostc" && c.plant == "helicopter"))
+    return {1e-4, 1e-8, 1e-2, 1e-4, 1e-4, 0};
+  if (c.law == "quasi_continuous" && c.plant == "helicopter") return {1e-1, 1e-6, 1e-1, 1e-2, 1e-2, 0.05};
+  return {};
+}
+
+void expect_rel_if(double a, double b, double tol, double* worst, const std::string& what) {
+  expect_rel(a, b, tol, what);
+  *worst = std::max(*worst, std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}));
+}
+
+// Every comparison law on lanes against the scalar engine, both methods (no law here has a
+// super-twisting part, so `implicit` is explicit Euler on both engines, which is checked), from
+// the problem's starts, its box corner and one more (light: none), within the tolerances above.
+TEST_F(VectorEngine, ComparisonLawsAgreeWithTheScalarEngine) {
+  for (const ComparisonCase& c : comparison_cases()) {
+    const Problem p = with_law(c);
+    const ClosedLoop loop = make_closed_loop(p);
+    const ComparisonTolerance tol = comparison_tolerance(c);
+    const double h = 1e-4;
+    for (SimulationMethod m : kMethods) {
+      SimOptions o = options(p, m, h, testing::full_or_light(4.0, 1.0));
+      o.record_trajectory = true;
+      o.output_rate = 50.0;
+      if (tol.eps > 0) o.eps = tol.eps;
+      SimOptions oe = o;
+      oe.settings.method = SimulationMethod::euler;
+      double worst[6] = {};  // relative: peak |u|, ∫u², ITAE, TV, states before / after switching
+      for (const auto& ic : ics_of(p, testing::full_or_light(1, 0))) {
+        const std::string what = c.law + " on " + c.plant + " " + method_name(m) + " ic " +
+                                 ::testing::PrintToString(ic);
+        const auto [a, b] = both(loop, ic, o);
+        if (m == SimulationMethod::implicit) {
+          EXPECT_EQ(a.itae, simulate(loop, ic, oe).itae) << what << ": implicit is Euler here";
+        }
+        ASSERT_EQ(a.status, b.status) << what;
+        EXPECT_EQ(a.steps, b.steps) << what;
+        ASSERT_EQ(a.settling_time.has_value(), b.settling_time.has_value()) << what;
+        if (a.settling_time) {
+          EXPECT_LE(std::abs(*a.settling_time - *b.settling_time), 1.0001 * h) << what;
+        }
+        expect_rel_if(a.peak_u, b.peak_u, tol.peak_u, &worst[0], what + " peak_u");
+        expect_rel_if(a.integral_u2, b.integral_u2, tol.smooth, &worst[1], what + " integral_u2");
+        expect_rel_if(a.itae, b.itae, tol.smooth, &worst[2], what + " itae");
+        expect_rel_if(a.total_variation, b.total_variation, tol.tv, &worst[3], what + " total_variation");
+        ASSERT_TRUE(a.trajectory && b.trajectory) << what;
+        const Trajectory &ta = *a.trajectory, &tb = *b.trajectory;
+        ASSERT_EQ(ta.t.size(), tb.t.size()) << what;
+        bool switched = false;
+        for (std::size_t j = 0; j < ta.t.size(); ++j) {
+          ASSERT_EQ(ta.t[j], tb.t[j]) << what;
+          for (std::size_t i = 0; i < tb.u[j].size(); ++i)
+            switched = switched || (j > 0 && (tb.u[j][i] > 0.0) != (tb.u[j - 1][i] > 0.0));
+          for (std::size_t i = 0; i < ta.x[j].size(); ++i) {
+            const double d = std::abs(ta.x[j][i] - tb.x[j][i]) / (1.0 + std::abs(tb.x[j][i]));
+            worst[switched ? 5 : 4] = std::max(worst[switched ? 5 : 4], d);
+            EXPECT_LE(d, switched ? tol.x_after : tol.x_before) << what << " x" << i + 1 << " at t = " << ta.t[j];
+          }
+        }
+      }
+      // The observed values the tolerances above quote (printed for the record).
+      std::printf("observed %s on %s %s: peak_u %.1e u2 %.1e itae %.1e tv %.1e x %.1e / %.1e\n",
+                  c.law.c_str(), c.plant.c_str(), method_name(m).c_str(), worst[0], worst[1],
+                  worst[2], worst[3], worst[4], worst[5]);
+    }
+  }
+}
+
+// A discontinuous law with state (ctsmc, helicopter) and one without (nested_hosm, car) in
+// batches: every job equals its lone run to the bit, on one thread and on two.
+TEST_F(VectorEngine, ComparisonLawBatchesGiveEveryJobItsLoneRun) {
+  for (const ComparisonCase& c : {ComparisonCase{"helicopter", 2, "ctsmc"}, ComparisonCase{"car", 3, "nested_hosm"}}) {
+    const Problem p = with_law(c);
+    const ClosedLoop loop = make_closed_loop(p);
+    const SimOptions o = options(p, SimulationMethod::euler, 1e-3, testing::full_or_light(2.0, 0.5));
+    std::vector<BatchJob> jobs;
+    for (const auto& ic : ics_of(p, 18)) jobs.push_back({ic, nullptr});
+    for (int threads : {1, 2}) {
+      const BatchSummary s = simulate_batch(loop, jobs, o, threads);
+      for (std::size_t i = 0; i < jobs.size(); ++i) {
+        const SimResult lone = simulate(loop, jobs[i].e0, o);
+        const SimResult& r = s.results[i];
+        EXPECT_EQ(r.engine, SimEngine::vector_lanes) << c.law << " " << i;
+        expect_same_run(r, lone, c.law + " on " + c.plant + " job " + std::to_string(i));
+      }
+    }
   }
 }
 
