@@ -32,4 +32,22 @@ void std_max(const double* a, const double* b, double* r) {
   L::store(r, L::std_max(L::load(a), L::load(b)));
 }
 
+namespace {
+void load_rows(int r, const double* x, L::Vec* v) {
+  for (int j = 0; j < r; ++j) v[j] = L::load(x + j * L::W);
+}
+}  // namespace
+
+void nested_hosm_norm(const NestedHosmLaw& g, int i, const double* x, double* r) {
+  L::Vec v[kNestedHosmLawOrder];
+  load_rows(g.r, x, v);
+  L::store(r, uchosma::nested_hosm_norm(g, i, v));
+}
+
+void nested_hosm_control(const NestedHosmLaw& g, const double* x, double* r) {
+  L::Vec v[kNestedHosmLawOrder];
+  load_rows(g.r, x, v);
+  L::store(r, uchosma::nested_hosm_control(g, v));
+}
+
 }  // namespace uchosma::lane_probe

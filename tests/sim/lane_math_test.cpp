@@ -14,10 +14,12 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "sim/lane_math_probe.hpp"
 #include "sim/simd_cpu.hpp"
+#include "uchosma/controllers/nested_hosm.hpp"
 #include "uchosma/controllers/uchosma_law.hpp"
 
 namespace uchosma {
@@ -347,6 +349,52 @@ TEST_F(LaneMath, TwoAndFiveThirdsPowersOfTinyArgumentsAreTheScalarLaws) {
   // Where x² underflows the value is 0 (a few hundred orders of magnitude below anything the
   // law adds it to), on both engines.
   EXPECT_EQ(SignedPowerForm(2.0 / 3.0)(1e-170), 0.0);
+}
+
+// Levant's nested law (controllers/comparison_laws.hpp) on lanes against the same template on
+// doubles: N_{i,4} where the sum overflows (log-sum-exp, libm's log and exp lane by lane: the
+// scalar value to the bit), at 0 (0), NaN (NaN), and of other arguments (pow on lanes: within
+// 4 + |p ln x| ulps per power, lane_math.hpp's pow_positive bound); u = −α Ψ of every case,
+// exactly.
+TEST_F(LaneMath, NestedHosmOnLanesIsTheScalarTemplate) {
+  const NestedHosmLaw g = nested_hosm_law(4, 2.0, {0.5, 1.0, 3.0});
+  // Columns: overflow in x1, x2 or x3, all three huge, 0, NaN, ordinary, negative ordinary.
+  const double cases[8][4] = {{1e120, 2.0, -3.0, 1.0}, {0.5, -1e80, 1.0, 0.0}, {-0.1, 0.2, 1e60, -1.0},
+                              {1e200, -1e150, 1e100, 5.0}, {0.0, 0.0, 0.0, 0.0}, {kNaN, 1.0, 2.0, 3.0},
+                              {0.3, -1.7, 2.2, 0.4}, {-8.0, 4.0, -100.0, 2.0}};
+  for (int first = 0; first < 8; first += w) {
+    double x[4 * kMaxW];
+    for (int j = 0; j < 4; ++j)
+      for (int l = 0; l < w; ++l) x[j * w + l] = cases[std::min(first + l, 7)][j];
+    for (int i = 1; i <= 3; ++i) {
+      double r[kMaxW];
+      P::nested_hosm_norm(g, i, x, r);
+      for (int l = 0; l < w; ++l) {
+        const double* c = cases[std::min(first + l, 7)];
+        const double want = nested_hosm_norm(g, i, c);
+        const std::string what = "N_" + std::to_string(i) + " of case " + std::to_string(std::min(first + l, 7));
+        // The overflow path is taken for i ≥ 2 (N_1 is one power); x^p on lanes is within
+        // ~|p ln x| ulps (lane_math.hpp), so the bound adds those of the terms and of the result.
+        double sum = 0.0, ulps = 4.0 + std::abs(std::log(std::abs(want)));
+        for (int j = 0; j < i; ++j) {
+          sum += std::pow(std::abs(c[j]), g.term_exp[j]);
+          if (c[j] != 0.0) ulps += std::abs(g.term_exp[j] * std::log(std::abs(c[j])));
+        }
+        if (std::isnan(want)) {
+          EXPECT_TRUE(std::isnan(r[l])) << what;
+        } else if ((i >= 2 && !std::isfinite(sum)) || want == 0.0) {
+          EXPECT_TRUE(same_bits(r[l], want)) << what << ": lanes " << r[l] << ", scalar " << want;
+        } else {
+          EXPECT_LE(std::abs(r[l] - want), ulps * std::abs(want) * std::numeric_limits<double>::epsilon())
+              << what << ": lanes " << r[l] << ", scalar " << want;
+        }
+      }
+    }
+    double u[kMaxW];
+    P::nested_hosm_control(g, x, u);
+    for (int l = 0; l < w; ++l)
+      EXPECT_EQ(u[l], nested_hosm_control(g, cases[std::min(first + l, 7)])) << "u of case " << first + l;
+  }
 }
 
 TEST_F(LaneMath, CbrtOfInfAndNaNIsLibm) {
