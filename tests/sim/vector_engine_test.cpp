@@ -559,20 +559,23 @@ TEST_F(VectorEngine, RunsEveryComparisonLawOnEulerAndImplicit) {
 //    ITAE to 1e-4 relative (observed ≤ 2.2e-5), TV to 1e-2 (observed ≤ 8e-3), the states to
 //    1e-4 relative from the start (observed ≤ 4.9e-5), settling within one step (observed: equal).
 //  - quasi_continuous on the helicopter: the law chatters over its whole range ±a at the origin,
-//    within the first second, so the two runs are two samples of the same chattering: ∫u², TV to
-//    0.1 (observed 5.1e-2, 4.2e-2), ITAE to 1e-2 (observed 1.8e-3), peak |u| (just below the
-//    saturation at 6) to 1e-6 (observed 3.3e-7), states to 1e-2 relative (observed 1.9e-3), and
-//    settling with ε = 0.05, above the chattering band, within one step.
+//    within the first second, so the two runs are two samples of the same chattering: ∫u² and TV
+//    (made of that chattering) to 0.3 — observed 5.1e-2 and 4.2e-2 over the 4 s horizon, 8.3e-2
+//    and 0.16 over the sanitizer build's 1 s, where less of the chattering averages out —,
+//    ITAE to 1e-2 (observed 1.8e-3), peak |u| (just below the saturation at 6) to 1e-6
+//    (observed 3.3e-7), states to 1e-2 relative (observed 1.9e-3), and settling with ε = 0.05,
+//    above the chattering band, within one step.
 struct ComparisonTolerance {
   double smooth = 1e-8, peak_u = 1e-8, tv = 1e-3;
+  double u2 = -1;                          ///< ∫u² when it differs from `smooth` (< 0: smooth)
   double x_before = 1e-9, x_after = 1e-5;  ///< before / after the first sign change of u
   double eps = 0;                          ///< > 0: settle to this ε instead of the problem's
 };
 
 ComparisonTolerance comparison_tolerance(const ComparisonCase& c) {
   if (c.law == "ctsmc" || (c.law == "hostc" && c.plant == "helicopter"))
-    return {1e-4, 1e-8, 1e-2, 1e-4, 1e-4, 0};
-  if (c.law == "quasi_continuous" && c.plant == "helicopter") return {1e-1, 1e-6, 1e-1, 1e-2, 1e-2, 0.05};
+    return {1e-4, 1e-8, 1e-2, -1, 1e-4, 1e-4, 0};
+  if (c.law == "quasi_continuous" && c.plant == "helicopter") return {1e-2, 1e-6, 0.3, 0.3, 1e-2, 1e-2, 0.05};
   return {};
 }
 
@@ -612,7 +615,7 @@ TEST_F(VectorEngine, ComparisonLawsAgreeWithTheScalarEngine) {
           EXPECT_LE(std::abs(*a.settling_time - *b.settling_time), 1.0001 * h) << what;
         }
         expect_rel_if(a.peak_u, b.peak_u, tol.peak_u, &worst[0], what + " peak_u");
-        expect_rel_if(a.integral_u2, b.integral_u2, tol.smooth, &worst[1], what + " integral_u2");
+        expect_rel_if(a.integral_u2, b.integral_u2, tol.u2 < 0 ? tol.smooth : tol.u2, &worst[1], what + " integral_u2");
         expect_rel_if(a.itae, b.itae, tol.smooth, &worst[2], what + " itae");
         expect_rel_if(a.total_variation, b.total_variation, tol.tv, &worst[3], what + " total_variation");
         ASSERT_TRUE(a.trajectory && b.trajectory) << what;
