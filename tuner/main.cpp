@@ -48,7 +48,7 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 struct Options {
   std::string problem;
   std::string optimizer = "default";
-  long long budget = 300;
+  long long budget = 1000;
   std::string out = "tune_out";
   unsigned long long seed = 1;
   int threads = 0;
@@ -166,6 +166,8 @@ int run(const Options& opt) {
   }
   summary["stages"] = r.stages;
   summary["evaluations"] = r.evaluations;
+  summary["budget"] = r.budget;
+  summary["stalled_evaluations"] = r.stalled_evaluations;  // at the end, without improvement
   summary["simulations"] = r.simulations;
   summary["elapsed_seconds"] = r.elapsed_seconds;
   summary["tune_step"] = r.tune_step;    // the objective's simulations and start_full

@@ -264,5 +264,98 @@ TEST(Tune, AStageThatRanOutOfEvaluationsSaysSo) {
   EXPECT_TRUE(seen) << "no COBYLA stage ran";
 }
 
+LogEntry entry(std::vector<double> u, double value, double violation) {
+  LogEntry e;
+  e.u = std::move(u);
+  e.eval.value = value;
+  if (violation > 0) e.eval.constraints = {violation};
+  return e;
+}
+
+TEST(DistinctStarts, BestFirstFeasibleFirstAndFarApart) {
+  // RMS distances in the unit square: a–b 0.05, a–c 0.4, a–d ≈ 0.566, c–d 0.2.
+  const std::vector<LogEntry> log{
+      entry({0.9, 0.9}, 0.1, 0.0),   // 0: before `first`: never chosen, although the best
+      entry({0.1, 0.1}, 1.0, 0.0),   // 1: a
+      entry({0.15, 0.05}, 0.5, 0.0), // 2: b, better than a but 0.05 from it
+      entry({0.5, 0.5}, 2.0, 0.0),   // 3: c
+      entry({0.7, 0.7}, 0.2, 0.3),   // 4: d: the lowest value, but infeasible
+  };
+  using Starts = std::vector<std::vector<double>>;
+  EXPECT_EQ(distinct_starts(log, 1, 2, 0.15, 1e-9), (Starts{{0.15, 0.05}, {0.5, 0.5}}));  // b, then c (a too close)
+  EXPECT_EQ(distinct_starts(log, 1, 3, 0.15, 1e-9), (Starts{{0.15, 0.05}, {0.5, 0.5}, {0.7, 0.7}}));
+  EXPECT_EQ(distinct_starts(log, 1, 4, 0.01, 1e-9),
+            (Starts{{0.15, 0.05}, {0.1, 0.1}, {0.5, 0.5}, {0.7, 0.7}}));  // all, feasible by value
+  EXPECT_EQ(distinct_starts(log, 1, 3, 0.3, 1e-9), (Starts{{0.15, 0.05}, {0.5, 0.5}}));  // d is 0.2 from c
+  EXPECT_EQ(distinct_starts(log, 5, 2, 0.15, 1e-9), Starts{});
+}
+
+TEST(Tune, TheDefaultPipelineRefinesTwoDistinctPointsOfTheGlobalStage) {
+  const Problem p = testing::tiny_problem();
+  TuneOptions o = small_options();
+  auto round0_stages = [](const TuneResult& r) {
+    std::vector<std::string> out;
+    for (const std::string& s : r.stages)
+      if (s.rfind("round 0: ", 0) == 0 && s.find("u_max constraint") == std::string::npos) out.push_back(s);
+    return out;
+  };
+  // 7 free gains: two starts need 2 · 4 (7 + 1) = 64 evaluations after the global stage. Budget
+  // 60 (round 0: 36, global stage 17) leaves 18: one start, the global stage's best.
+  o.budget = 60;
+  const std::vector<std::string> small = round0_stages(tune(p, o));
+  ASSERT_EQ(small.size(), 2u) << ::testing::PrintToString(small);
+  EXPECT_EQ(small[1].rfind("round 0: LN_COBYLA", 0), 0u) << small[1];
+  // Budget 250 (round 0: 150, global stage 74) leaves 75: two starts.
+  o.budget = 250;
+  const TuneResult r = tune(p, o);
+  const std::vector<std::string> round0 = round0_stages(r);
+  ASSERT_EQ(round0.size(), 3u) << ::testing::PrintToString(r.stages);
+  EXPECT_NE(round0[0].find("GN_ISRES"), std::string::npos) << round0[0];
+  EXPECT_EQ(round0[1].rfind("round 0: start 1: LN_COBYLA", 0), 0u) << round0[1];
+  EXPECT_EQ(round0[2].rfind("round 0: start 2: LN_COBYLA", 0), 0u) << round0[2];
+  EXPECT_EQ(r.budget, 250);
+  EXPECT_LE(r.evaluations, 250);
+  // The log: the round's start, the global stage's n1 evaluations, then each local stage, whose
+  // first evaluation is its start. Both starts are points of the global stage, at least 0.15
+  // apart (RMS, unit cube), and the first is the global stage's best.
+  auto count = [](const std::string& s) { return std::stoll(s.substr(s.rfind('(') + 1)); };
+  const long long n1 = count(round0[0]), n2 = count(round0[1]);
+  ASSERT_GT(n1, 0);
+  ASSERT_LT(1 + n1 + n2, static_cast<long long>(r.log.size()));
+  const std::vector<double>& a = r.log[static_cast<std::size_t>(1 + n1)].u;
+  const std::vector<double>& b = r.log[static_cast<std::size_t>(1 + n1 + n2)].u;
+  auto in_global = [&](const std::vector<double>& u) {
+    for (long long i = 1; i <= n1; ++i)
+      if (r.log[static_cast<std::size_t>(i)].u == u) return true;
+    return false;
+  };
+  EXPECT_TRUE(in_global(a));
+  EXPECT_TRUE(in_global(b));
+  double d2 = 0.0;
+  for (std::size_t j = 0; j < a.size(); ++j) d2 += (a[j] - b[j]) * (a[j] - b[j]);
+  EXPECT_GE(std::sqrt(d2 / static_cast<double>(a.size())), 0.15);
+  for (long long i = 1; i <= n1; ++i) {
+    const Evaluation& e = r.log[static_cast<std::size_t>(i)].eval;
+    if (e.violation() <= 1e-9) {
+      EXPECT_GE(e.value, r.log[static_cast<std::size_t>(1 + n1)].eval.value);
+    }
+  }
+}
+
+TEST(Tune, StalledEvaluationsCountTheLastRoundsEvaluationsWithoutImprovement) {
+  const Problem p = testing::tiny_problem();
+  const TuneResult r = tune(p, small_options());
+  ASSERT_FALSE(r.log.empty());
+  // From history.csv's columns: the trailing rows of the last round whose best_so_far equals the
+  // last row's, not counting the first of them (where the best was reached).
+  long long expected = 0;
+  for (std::size_t i = r.log.size() - 1; i > 0; --i) {
+    if (r.log[i - 1].round != r.log.back().round || r.log[i - 1].best != r.log.back().best) break;
+    ++expected;
+  }
+  EXPECT_EQ(r.stalled_evaluations, expected);
+  EXPECT_LT(r.stalled_evaluations, r.evaluations);
+}
+
 }  // namespace
 }  // namespace uchosma::tune

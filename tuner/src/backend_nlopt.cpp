@@ -70,14 +70,22 @@ const char* stop_reason(nlopt::result r) {
   }
 }
 
-nlopt::opt make(nlopt::algorithm a, unsigned d, long long budget) {
+// A local stage has converged when its steps change the unit-cube gains by less than 1e-4
+// (relative). The settling times it minimises are resolved to one tuning step (5e-4 s of a 1 s
+// worst case on robot_arm), so finer steps spend evaluations on a piecewise-constant surface:
+// at 1e-6 a converged local stage took about 230 evaluations, at 1e-4 about 100-150, which leaves
+// evaluations for a second start (tuner/README.md, "The default pipeline").
+constexpr double kLocalXtolRel = 1e-4;
+
+nlopt::opt make(nlopt::algorithm a, unsigned d, long long budget, unsigned population) {
   nlopt::opt o(a, d);
   o.set_lower_bounds(std::vector<double>(d, 0.0));
   o.set_upper_bounds(std::vector<double>(d, 1.0));
   if (is_local(a)) {
-    o.set_xtol_rel(1e-6);
+    o.set_xtol_rel(kLocalXtolRel);
     o.set_initial_step(0.1);
   }
+  if (a == nlopt::GN_ISRES && population > 0) o.set_population(population);
   if (a == nlopt::GN_MLSL) {
     nlopt::opt local(nlopt::LN_BOBYQA, d);
     local.set_xtol_rel(1e-3);
@@ -97,7 +105,7 @@ std::vector<std::string> nlopt_names() {
 }
 
 std::string run_nlopt(const std::string& algorithm, Evaluator& ev, const std::vector<double>& u0,
-                      long long budget, std::uint64_t seed) {
+                      long long budget, std::uint64_t seed, unsigned population) {
   const auto it = algorithms().find(algorithm);
   if (it == algorithms().end()) throw std::invalid_argument("unknown NLopt algorithm '" + algorithm + "'");
   const unsigned d = static_cast<unsigned>(u0.size());
@@ -110,13 +118,13 @@ std::string run_nlopt(const std::string& algorithm, Evaluator& ev, const std::ve
     opt = nlopt::opt(nlopt::AUGLAG, d);
     opt.set_lower_bounds(std::vector<double>(d, 0.0));
     opt.set_upper_bounds(std::vector<double>(d, 1.0));
-    nlopt::opt sub = make(it->second, d, budget);
+    nlopt::opt sub = make(it->second, d, budget, population);
     // Several outer (multiplier) updates within the budget.
     sub.set_maxeval(static_cast<int>(std::max<long long>(20, budget / 4)));
     opt.set_local_optimizer(sub);
     opt.set_xtol_rel(1e-6);
   } else {
-    opt = make(it->second, d, budget);
+    opt = make(it->second, d, budget, population);
   }
   opt.set_maxeval(maxeval);
   Context ctx{&ev, std::nullopt};

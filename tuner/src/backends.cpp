@@ -25,14 +25,14 @@ bool is_backend(const std::string& name) {
 bool is_global_backend(const std::string& name) { return name.rfind("nlopt:G", 0) == 0; }
 
 std::string run_backend(const std::string& name, Evaluator& evaluator, const std::vector<double>& u0,
-                        long long budget, std::uint64_t seed) {
+                        long long budget, std::uint64_t seed, const BackendSettings& settings) {
   if (!is_backend(name)) throw std::invalid_argument("unknown optimizer '" + name + "'");
   evaluator.set_stage_budget(budget);
   std::string outcome;
   try {
     if (name == "ipopt") outcome = detail::run_ipopt(evaluator, u0, budget);
     else if (name == "ceres") outcome = detail::run_ceres(evaluator, u0, budget);
-    else outcome = detail::run_nlopt(name.substr(6), evaluator, u0, budget, seed);
+    else outcome = detail::run_nlopt(name.substr(6), evaluator, u0, budget, seed, settings.population);
   } catch (const EvaluationStop& s) {
     evaluator.clear_stage_budget();
     if (s.reason == EvaluationStop::Reason::interrupted) throw;

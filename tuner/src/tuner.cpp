@@ -19,8 +19,24 @@ namespace {
 
 // Factors of the u_max restoration (below), nearest first: the violations it is for are small.
 constexpr double kRestoreScales[] = {0.9999, 0.9995, 0.999, 0.998, 0.995, 0.99, 0.98, 0.95};
-constexpr int kCheckpointVersion = 3;  // 2: full-grid scans at the problem's step, ρ-corrected u_max;
-                                        // 3: the start gains ("start") must match
+constexpr int kCheckpointVersion = 4;  // 2: full-grid scans at the problem's step, ρ-corrected u_max;
+                                        // 3: the start gains ("start") must match; 4: multi-start,
+                                        // ISRES population and local tolerance (another path)
+
+// Round 0 of a GLOBAL+LOCAL pipeline (tuner/README.md, "The default pipeline"): the global stage
+// spends kGlobalShare % of the round's evaluations, then the local stage runs from the
+// kMultiStarts best points of the global stage that lie at least kMultiStartDistance apart (RMS
+// distance in the unit cube, i.e. 15 % of every bound's range), sharing the rest.
+constexpr long long kGlobalShare = 50;
+constexpr int kMultiStarts = 2;
+constexpr double kMultiStartDistance = 0.15;
+// ... when each start gets at least 4 (d + 1) evaluations (COBYLA's first simplex alone takes
+// d + 1); smaller budgets refine the global stage's best only.
+long long min_local_evaluations(int dimension) { return 4LL * (dimension + 1); }
+// The global stage's ISRES population. NLopt's default, 20 (d + 1), is 200 for 9 gains: more
+// than the whole global stage of a default run, which then samples one generation at random.
+// 20 (2 (d + 1) beyond 9 gains) gives it generations to evolve.
+unsigned isres_population(int dimension) { return std::max(20u, 2u * static_cast<unsigned>(dimension + 1)); }
 
 nlohmann::json eval_to_json(const LogEntry& e) {
   nlohmann::json j;
@@ -164,6 +180,33 @@ ScanResult scan(const SettlingObjective& objective, const std::vector<double>& t
   s.peak_u = o.peak_u;
   s.max_total_variation_rate = o.max_total_variation_rate;
   return s;
+}
+
+std::vector<std::vector<double>> distinct_starts(const std::vector<LogEntry>& log, std::size_t first, int count,
+                                                 double min_distance, double feasibility_tolerance) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = first; i < log.size(); ++i) order.push_back(i);
+  // The evaluator's order: feasible first, then by value; infeasible by violation.
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const double va = log[a].eval.violation(), vb = log[b].eval.violation();
+    const bool fa = va <= feasibility_tolerance, fb = vb <= feasibility_tolerance;
+    if (fa != fb) return fa;
+    if (!fa) return va < vb;
+    return log[a].eval.value < log[b].eval.value;
+  });
+  std::vector<std::vector<double>> starts;
+  for (std::size_t i : order) {
+    if (static_cast<int>(starts.size()) >= count) break;
+    const std::vector<double>& u = log[i].u;
+    bool far = true;
+    for (const auto& c : starts) {
+      double d2 = 0.0;
+      for (std::size_t j = 0; j < u.size(); ++j) d2 += (c[j] - u[j]) * (c[j] - u[j]);
+      far = far && std::sqrt(d2 / static_cast<double>(u.size())) >= min_distance;
+    }
+    if (far) starts.push_back(u);
+  }
+  return starts;
 }
 
 namespace {
@@ -379,14 +422,25 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
       if (round > 0 && run.size() == 2) run.erase(run.begin());  // later rounds: local only
       if (round > 0 && run.size() == 1 && is_global_backend(run[0])) run = {"nlopt:LN_COBYLA"};
       long long left = round_budget - 1;
+      const std::uint64_t seed = options.seed + static_cast<std::uint64_t>(round);
+      const std::size_t round_first = ev.log().size();
       for (std::size_t s = 0; s < run.size() && left > 0; ++s) {
-        const long long b = s + 1 == run.size() ? left : std::max<long long>(1, (left * 7) / 10);
         stage_name = run[s];
-        const long long before = ev.evaluations();
-        const std::vector<double> from = ev.best_u();
-        const std::string msg = run_backend(run[s], ev, from, b, options.seed + static_cast<std::uint64_t>(round));
-        left -= ev.evaluations() - before;
-        result.stages.push_back(fmt::format("round {}: {} ({} evaluations)", round, msg, ev.evaluations() - before));
+        // After a global stage, the local one runs from each of its best distinct points
+        // (multi-start): the surface has local minima a single start ends in (tuner/README.md).
+        std::vector<std::vector<double>> starts{ev.best_u()};
+        if (s > 0 && is_global_backend(run[s - 1]) && left >= kMultiStarts * min_local_evaluations(space.dimension()))
+          starts = distinct_starts(ev.log(), round_first, kMultiStarts, kMultiStartDistance, tol);
+        for (std::size_t q = 0; q < starts.size() && left > 0; ++q) {
+          const long long b = s + 1 < run.size() ? std::max<long long>(1, (left * kGlobalShare) / 100)
+                                                 : left / static_cast<long long>(starts.size() - q);
+          const long long before = ev.evaluations();
+          const std::string msg = run_backend(run[s], ev, starts[q], b, seed, {isres_population(space.dimension())});
+          left -= ev.evaluations() - before;
+          result.stages.push_back(fmt::format("round {}: {}{} ({} evaluations)", round,
+                                              starts.size() > 1 ? fmt::format("start {}: ", q + 1) : "", msg,
+                                              ev.evaluations() - before));
+        }
       }
     } catch (const EvaluationStop& s) {
       if (s.reason == EvaluationStop::Reason::interrupted) interrupted = true;
@@ -514,6 +568,13 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
 
   result.active_size = active.size();
   result.evaluations = ev.evaluations();
+  result.budget = options.budget;
+  {
+    const std::vector<LogEntry>& lg = ev.log();
+    std::size_t k = lg.size();
+    while (k > 1 && lg[k - 1].round == lg[k - 2].round && lg[k - 1].best == lg[k - 2].best) --k;
+    result.stalled_evaluations = static_cast<long long>(lg.size() - k);
+  }
   result.replayed = ev.replayed();
   result.simulations = scan_sims;
   for (const auto& e : ev.log()) result.simulations += e.eval.simulations;
@@ -541,10 +602,11 @@ std::string TuneResult::BriefReport() const {
   return fmt::format(
       "termination {}; on the full grid ({} ICs): start at step {:g}: worst-case settling time {}, peak |u| {:.4g} "
       "-> tuned at step {:g} (the problem's): worst-case settling time {}, peak |u| {:.4g} (objective {:.4g} -> "
-      "{:.4g}); {} rounds, active set {} ICs, {} evaluations ({} replayed), {} simulations, {:.1f} s",
+      "{:.4g}); {} rounds, active set {} ICs, {} of {} evaluations ({} replayed; the last round's best unchanged "
+      "over its last {}), {} simulations, {:.1f} s",
       to_string(termination), full_size, tune_step, num(start_full.worst_settling), start_full.peak_u, check_step,
       num(best_full.worst_settling), best_full.peak_u, start_full.value, best_full.value,
-      rounds, active_size, evaluations, replayed, simulations, elapsed_seconds);
+      rounds, active_size, evaluations, budget, replayed, stalled_evaluations, simulations, elapsed_seconds);
 }
 
 std::string history_csv(const TuneResult& result) {

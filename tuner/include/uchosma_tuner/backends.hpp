@@ -34,10 +34,15 @@ bool is_backend(const std::string& name);
 /// True for the global NLopt algorithms (the pipeline runs them first).
 bool is_global_backend(const std::string& name);
 
+/// What a caller may set beyond the budget and the seed.
+struct BackendSettings {
+  unsigned population = 0;  ///< nlopt:GN_ISRES's population; 0 = NLopt's default, 20 (d + 1)
+};
+
 /// Runs back end `name` for at most `budget` evaluations from u0. Returns a one-line termination
 /// message. Lets EvaluationStop{interrupted} through (after the solver returned); a spent
 /// budget ends the run normally. Throws std::invalid_argument for an unknown name.
 std::string run_backend(const std::string& name, Evaluator& evaluator, const std::vector<double>& u0,
-                        long long budget, std::uint64_t seed);
+                        long long budget, std::uint64_t seed, const BackendSettings& settings = {});
 
 }  // namespace uchosma::tune

@@ -60,7 +60,7 @@ struct Progress {
 struct TuneOptions {
   /// "default" (nlopt:GN_ISRES then nlopt:LN_COBYLA), one back end name, or "GLOBAL+LOCAL".
   std::string optimizer = "default";
-  long long budget = 300;          ///< objective evaluations in total (all rounds)
+  long long budget = 1000;         ///< objective evaluations in total (all rounds)
   std::uint64_t seed = 1;
   int threads = 0;                 ///< simulation threads (0 = all cores); results do not depend on it
   std::vector<std::string> loops;  ///< loops to tune (empty: every uchosma loop)
@@ -81,6 +81,12 @@ struct TuneOptions {
   /// The back ends of the pipeline, in order ("default" expanded).
   std::vector<std::string> stages() const;
 };
+
+/// The starts of a multi-start local stage: up to `count` points of log[first..], best first in
+/// the evaluator's order (feasible first, then by value; infeasible ones by violation), each at
+/// RMS distance >= min_distance (unit cube) from every point already chosen.
+std::vector<std::vector<double>> distinct_starts(const std::vector<LogEntry>& log, std::size_t first, int count,
+                                                 double min_distance, double feasibility_tolerance);
 
 /// How a run ended. Every value says whether the gains are usable.
 enum class Termination {
@@ -114,6 +120,10 @@ struct TuneResult {
   int rounds = 0;
   std::size_t active_size = 0, full_size = 0;
   long long evaluations = 0, simulations = 0, replayed = 0;
+  long long budget = 0;                      ///< TuneOptions::budget: what the search may spend
+  /// How long the search had stalled when it stopped: the evaluations at the end over which the
+  /// last round's best did not improve.
+  long long stalled_evaluations = 0;
   double elapsed_seconds = 0.0;
   double tune_step = 0.0;                    ///< the objective's simulation step
   double check_step = 0.0;                   ///< the full-grid scans' step: the problem's
