@@ -68,6 +68,32 @@ if(NOT UCHOSMA_SIMD STREQUAL "OFF")
     PROPERTIES COMPILE_OPTIONS
     "-march=${UCHOSMA_SIMD};-ffp-contract=off;$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized;-Wno-maybe-uninitialized>")
 endif()
+# Compiled expressions (expr/codegen.hpp): every generated source starts with the prelude, the
+# text of the headers the generated template needs (their own #include "..." and #pragma once
+# lines dropped), embedded here so the cache key covers all of it. The compiler is told the
+# vector engine's instruction set, SLEEF and xsimd.
+set(_prelude "")
+foreach(h include/uchosma/math/scalar_ops.hpp src/sim/vector/lane_math.hpp src/expr/codegen_ops.hpp)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${h} _text)
+  string(REGEX REPLACE "#pragma once\n" "" _text "${_text}")
+  string(REGEX REPLACE "#include \"[^\"]*\"\n" "" _text "${_text}")
+  string(APPEND _prelude "// ---- ${h}\n${_text}")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${h})
+endforeach()
+set(UCHOSMA_CODEGEN_PRELUDE "${_prelude}")
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/expr/codegen_prelude.cpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/codegen_prelude.cpp @ONLY)
+target_sources(uchosma_plants PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/codegen_prelude.cpp)
+if(NOT UCHOSMA_SIMD STREQUAL "OFF")
+  find_path(UCHOSMA_XSIMD_INCLUDE_DIR xsimd/xsimd.hpp)
+  target_compile_definitions(uchosma_plants PRIVATE UCHOSMA_CODEGEN
+    "UCHOSMA_CODEGEN_MARCH=\"${UCHOSMA_SIMD}\""
+    "UCHOSMA_CODEGEN_XSIMD_INCLUDE=\"${UCHOSMA_XSIMD_INCLUDE_DIR}\""
+    "UCHOSMA_CODEGEN_SLEEF_INCLUDE=\"${UCHOSMA_SLEEF_INCLUDE_DIR}\""
+    "UCHOSMA_CODEGEN_SLEEF_LIBRARY=\"${UCHOSMA_SLEEF_LIBRARY}\"")
+endif()
+target_link_libraries(uchosma_plants PRIVATE ${CMAKE_DL_LIBS})
+
 uchosma_part(report  DIRS report                 DEPS uchosma_control nlohmann_json::nlohmann_json
              PRIVATE_DEPS fmt::fmt)
 

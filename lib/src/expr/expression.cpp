@@ -11,6 +11,8 @@
 // batch engine) costs one compare.
 #include "uchosma/expr/expression.hpp"
 
+#include "uchosma/expr/syntax_tree.hpp"
+
 #include <muParser.h>
 
 #include <algorithm>
@@ -20,6 +22,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -79,6 +82,10 @@ struct Expression::Impl {
   /// Depends on t alone: its value is cached per thread by t (CompiledParser::last_t).
   bool time_only = false;
   double constant_value = 0.0;
+  /// The syntax tree, when the text is in the grammar the tree covers (validated by muparser
+  /// first, so its messages stay those of every other error).
+  std::optional<expr::Tree> tree;
+  std::string not_compiled;
 
   /// A fresh parser bound to its own variable storage. The text was validated at construction.
   std::unique_ptr<CompiledParser> compile() const {
@@ -150,7 +157,10 @@ thread_local ThreadCache t_cache;
                             std::to_string(pos) + " in " + quoted + " (variables: " +
                             allowed_list(n_states, extra) + ")");
     case mu::ecUNEXPECTED_PARENS: {
-      // "foo(t)" with foo unknown: muparser sees the name as a variable and trips on "(".
+      // "foo(t)" with foo unknown: muparser sees the name as a variable and trips on "(" (a
+      // stray ")" after a name, as in "x1) + 1", is a plain syntax error).
+      if (pos < 0 || static_cast<std::size_t>(pos) >= text.size() || text[static_cast<std::size_t>(pos)] != '(')
+        break;
       int b = pos;
       while (b > 0 && (std::isalnum(static_cast<unsigned char>(text[b - 1])) || text[b - 1] == '_'))
         --b;
@@ -185,6 +195,7 @@ Expression::Expression() {
     impl->text.assign(1, '0');  // not = "0": g++ 12 -Wrestrict false positive
     impl->names = {"t"};
     impl->is_constant = true;
+    impl->tree = expr::parse_syntax_tree(impl->text, impl->names).tree;
     return impl;
   }();
   impl_ = zero;
@@ -266,6 +277,9 @@ Expression::Expression(const std::string& text, int n_states,
   } catch (const mu::ParserError& e) {
     rethrow_parse_error(e, text, n_states, extra_variables);
   }
+  expr::ParseOutcome parsed = expr::parse_syntax_tree(text, impl->names);
+  impl->tree = std::move(parsed.tree);
+  impl->not_compiled = std::move(parsed.why);
   impl_ = std::move(impl);
 }
 
@@ -295,5 +309,7 @@ const std::string& Expression::text() const { return impl_->text; }
 int Expression::n_states() const { return impl_->n_states; }
 bool Expression::depends_on_state() const { return impl_->uses_state; }
 bool Expression::depends_on_time() const { return impl_->uses_time; }
+const expr::Tree* Expression::syntax_tree() const { return impl_->tree ? &*impl_->tree : nullptr; }
+const std::string& Expression::not_compiled_reason() const { return impl_->not_compiled; }
 
 }  // namespace uchosma

@@ -11,6 +11,10 @@
 
 namespace uchosma {
 
+namespace expr {
+struct Tree;
+}
+
 /// Parse failure; what() is "reason" and the caller adds file/key context.
 class ExpressionError : public std::invalid_argument {
  public:
@@ -37,6 +41,11 @@ class Expression {
   bool depends_on_state() const;
   /// True if the text uses t.
   bool depends_on_time() const;
+  /// The syntax tree (expr/syntax_tree.hpp) that compiled code is generated from, or null when
+  /// the text uses what the tree does not cover (then it runs through muparser only, and
+  /// not_compiled_reason() says why).
+  const expr::Tree* syntax_tree() const;
+  const std::string& not_compiled_reason() const;
 
  private:
   struct Impl;

@@ -1,0 +1,215 @@
+// Recursive-descent parser of the expression grammar (uchosma/expr/syntax_tree.hpp).
+#include "uchosma/expr/syntax_tree.hpp"
+
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+
+namespace uchosma::expr {
+
+const FunctionInfo kFunctions[] = {
+    {"sin", Fn::sin, 1},     {"cos", Fn::cos, 1},     {"tan", Fn::tan, 1},
+    {"asin", Fn::asin, 1},   {"acos", Fn::acos, 1},   {"atan", Fn::atan, 1},
+    {"sinh", Fn::sinh, 1},   {"cosh", Fn::cosh, 1},   {"tanh", Fn::tanh, 1},
+    {"asinh", Fn::asinh, 1}, {"acosh", Fn::acosh, 1}, {"atanh", Fn::atanh, 1},
+    {"exp", Fn::exp, 1},     {"log", Fn::log, 1},     {"ln", Fn::log, 1},
+    {"log2", Fn::log2, 1},   {"log10", Fn::log10, 1}, {"sqrt", Fn::sqrt, 1},
+    {"abs", Fn::abs, 1},     {"sign", Fn::sign, 1},   {"rint", Fn::rint, 1},
+    {"atan2", Fn::atan2, 2}, {"pow", Fn::pow, 2},     {"min", Fn::min, -1},
+    {"max", Fn::max, -1},    {"sum", Fn::sum, -1},    {"avg", Fn::avg, -1},
+};
+const int kFunctionCount = static_cast<int>(sizeof(kFunctions) / sizeof(kFunctions[0]));
+
+namespace {
+
+struct Unsupported {
+  std::string why;
+};
+
+bool is_id_start(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
+bool is_id(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+class Parser {
+ public:
+  Parser(const std::string& text, const std::vector<std::string>& names) : s_(text), names_(names) {}
+
+  Tree run() {
+    sum(0);
+    skip();
+    if (at_ < s_.size()) fail("unsupported token", at_);
+    return std::move(tree_);
+  }
+
+ private:
+  [[noreturn]] void fail(const std::string& what, std::size_t pos) {
+    std::string tok;
+    if (pos < s_.size()) tok = s_.substr(pos, 1);
+    throw Unsupported{what + (tok.empty() ? std::string() : " '" + tok + "'") + " at position " +
+                      std::to_string(pos)};
+  }
+  void skip() {
+    while (at_ < s_.size() && (s_[at_] == ' ' || s_[at_] == '\t' || s_[at_] == '\r' || s_[at_] == '\n'))
+      ++at_;
+  }
+  bool eat(char c) {
+    skip();
+    if (at_ < s_.size() && s_[at_] == c) {
+      ++at_;
+      return true;
+    }
+    return false;
+  }
+  int add(Node n) {
+    if (static_cast<int>(tree_.nodes.size()) >= kMaxNodes)
+      throw Unsupported{"more than " + std::to_string(kMaxNodes) + " nodes"};
+    tree_.nodes.push_back(std::move(n));
+    return static_cast<int>(tree_.nodes.size()) - 1;
+  }
+  int binary(Op op, int a, int b) {
+    Node n;
+    n.op = op;
+    n.args = {a, b};
+    return add(std::move(n));
+  }
+  void enter(int depth) {
+    if (depth > kMaxDepth) throw Unsupported{"nesting deeper than " + std::to_string(kMaxDepth)};
+  }
+
+  // `depth` counts the nestings that recurse: parentheses, function arguments, exponents.
+  int sum(int depth) {
+    int a = product(depth);
+    for (;;) {
+      if (eat('+')) a = binary(Op::add, a, product(depth));
+      else if (eat('-')) a = binary(Op::sub, a, product(depth));
+      else return a;
+    }
+  }
+  int product(int depth) {
+    int a = signed_(depth);
+    for (;;) {
+      if (eat('*')) a = binary(Op::mul, a, signed_(depth));
+      else if (eat('/')) a = binary(Op::div, a, signed_(depth));
+      else return a;
+    }
+  }
+  int signed_(int depth) {
+    if (eat('-')) {
+      Node n;
+      n.op = Op::neg;
+      n.args = {power(depth)};
+      return add(std::move(n));
+    }
+    eat('+');
+    return power(depth);
+  }
+  int power(int depth) {
+    const int a = primary(depth);
+    if (eat('^')) {
+      enter(depth + 1);
+      return binary(Op::pow, a, signed_(depth + 1));
+    }
+    return a;
+  }
+  int primary(int depth) {
+    skip();
+    if (at_ >= s_.size()) fail("unexpected end", at_);
+    const char c = s_[at_];
+    if (c == '(') {
+      ++at_;
+      enter(depth + 1);
+      const int a = sum(depth + 1);
+      if (!eat(')')) fail("expected ')'", at_);
+      return a;
+    }
+    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') return number();
+    if (is_id_start(c)) return name(depth);
+    fail("unsupported token", at_);
+  }
+  int number() {
+    const std::size_t b = at_;
+    auto digits = [&] {
+      std::size_t k = 0;
+      while (at_ < s_.size() && std::isdigit(static_cast<unsigned char>(s_[at_]))) ++at_, ++k;
+      return k;
+    };
+    std::size_t k = digits();
+    if (at_ < s_.size() && s_[at_] == '.') {
+      ++at_;
+      k += digits();
+    }
+    if (k == 0) fail("unsupported token", b);
+    if (at_ < s_.size() && (s_[at_] == 'e' || s_[at_] == 'E')) {
+      ++at_;
+      if (at_ < s_.size() && (s_[at_] == '+' || s_[at_] == '-')) ++at_;
+      if (digits() == 0) fail("malformed number", b);
+    }
+    if (at_ < s_.size() && is_id(s_[at_])) fail("malformed number", b);
+    Node n;
+    n.op = Op::number;
+    const auto r = std::from_chars(s_.data() + b, s_.data() + at_, n.value, std::chars_format::general);
+    if (r.ec != std::errc() || r.ptr != s_.data() + at_ || !std::isfinite(n.value))
+      fail("number out of range", b);
+    return add(std::move(n));
+  }
+  int name(int depth) {
+    const std::size_t b = at_;
+    while (at_ < s_.size() && is_id(s_[at_])) ++at_;
+    const std::string id = s_.substr(b, at_ - b);
+    skip();
+    if (at_ < s_.size() && s_[at_] == '(') {
+      const FunctionInfo* f = nullptr;
+      for (int i = 0; i < kFunctionCount; ++i)
+        if (id == kFunctions[i].name) f = &kFunctions[i];
+      if (!f) throw Unsupported{"function '" + id + "' at position " + std::to_string(b) + " is not in the whitelist"};
+      ++at_;
+      enter(depth + 1);
+      Node n;
+      n.op = Op::call;
+      n.fn = f->fn;
+      n.args.push_back(sum(depth + 1));
+      while (eat(',')) n.args.push_back(sum(depth + 1));
+      if (!eat(')')) fail("expected ')'", at_);
+      if (f->arity >= 0 && static_cast<int>(n.args.size()) != f->arity)
+        throw Unsupported{"function '" + id + "' at position " + std::to_string(b) + " takes " +
+                          std::to_string(f->arity) + " arguments"};
+      return add(std::move(n));
+    }
+    for (std::size_t i = 0; i < names_.size(); ++i)
+      if (id == names_[i]) {
+        Node n;
+        n.op = Op::variable;
+        n.var = static_cast<int>(i);
+        return add(std::move(n));
+      }
+    Node n;
+    n.op = Op::number;
+    if (id == "pi" || id == "_pi") n.value = 3.14159265358979323846;
+    else if (id == "_e") n.value = 2.71828182845904523536;
+    else throw Unsupported{"unknown name '" + id + "' at position " + std::to_string(b)};
+    return add(std::move(n));
+  }
+
+  const std::string& s_;
+  const std::vector<std::string>& names_;
+  std::size_t at_ = 0;
+  Tree tree_;
+};
+
+}  // namespace
+
+ParseOutcome parse_syntax_tree(const std::string& text, const std::vector<std::string>& names) {
+  ParseOutcome out;
+  try {
+    out.tree = Parser(text, names).run();
+    if (out.tree->nodes.empty()) {
+      out.tree.reset();
+      out.why = "empty expression";
+    }
+  } catch (const Unsupported& u) {
+    out.why = u.why;
+  }
+  return out;
+}
+
+}  // namespace uchosma::expr
