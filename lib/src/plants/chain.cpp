@@ -2,15 +2,25 @@
 #include "uchosma/plants/chain.hpp"
 
 #include <cmath>
+#include <iostream>
 #include <limits>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 
+#include "uchosma/expr/codegen.hpp"
+
 namespace uchosma {
+
+struct ChainPlant::Compiled {
+  std::once_flag once;
+  expr::ChainOutcome outcome;
+};
 
 ChainPlant::ChainPlant(int order, Expression f, Expression g, Expression d,
                        std::vector<Expression> reference)
     : n_(order), f_(std::move(f)), g_(std::move(g)), d_(std::move(d)),
-      reference_(std::move(reference)) {
+      reference_(std::move(reference)), compiled_(std::make_shared<Compiled>()) {
   if (n_ < 1) throw std::invalid_argument("chain: order must be >= 1");
   for (const Expression* e : {&f_, &g_, &d_})
     if (e->n_states() != n_ && e->n_states() != 0)
@@ -33,30 +43,54 @@ void ChainPlant::state_from_chain(double t, const double* e, double* x) const {
 }
 
 void ChainPlant::chain_from_state(double t, const double* x, double* e) const {
-  for (int i = 0; i < n_; ++i) e[i] = x[i] - ref(i, t);
+  double tt[65];
+  time_terms(t, tt, n_);
+  ChainEquations::chain(n_, tt, x, e);
 }
 
 void ChainPlant::actuator_from_chain(double t, const double* x, const double* v, double* u) const {
-  const double g = g_(t, x);
-  if (g == 0.0 || !std::isfinite(g)) {
-    u[0] = std::numeric_limits<double>::quiet_NaN();  // the simulation reports divergence
-    return;
-  }
-  u[0] = (v[0] + ref(n_, t)) / g;
+  u[0] = ChainEquations::actuator(g_(t, x), v[0], ref(n_, t));
 }
 
 void ChainPlant::rhs(double t, const double* x, const double* u, double* dx) const {
-  for (int i = 0; i + 1 < n_; ++i) dx[i] = x[i + 1];
-  dx[n_ - 1] = f_(t, x) + g_(t, x) * (u[0] + d_(t, x));
+  ChainEquations::rhs(n_, ChainEquations::Local<double>{f_(t, x), g_(t, x), d_(t, x)}, x, u, dx);
 }
 
 void ChainPlant::chain_rate(double t, const double* /*x*/, const double* dx, double* de) const {
-  for (int i = 0; i < n_; ++i) de[i] = dx[i] - ref(i + 1, t);
+  double tt[66];
+  time_terms(t, tt, n_ + 1);
+  ChainEquations::chain_rate(n_, tt, dx, de);
+}
+
+void ChainPlant::time_terms(double t, double* tt, int count) const {
+  for (int k = 0; k < count; ++k) tt[k] = ref(k, t);
 }
 
 void ChainPlant::lumped_disturbance(double t, const double* x, const double* /*v*/,
                                     double* F) const {
   F[0] = f_(t, x) + g_(t, x) * d_(t, x);
+}
+
+LanePlant ChainPlant::lane_plant() const {
+  LanePlant l;
+  if (n_ < kMinLaneChainOrder || n_ > kMaxLaneChainOrder) return l;
+  Compiled& c = *compiled_;
+  std::call_once(c.once, [&] {
+    c.outcome = expr::compile_chain(n_, f_, g_, d_);
+    if (c.outcome.ok || !expr::compilation_enabled()) return;
+    static std::mutex m;  // one notice per reason and process
+    static std::set<std::string> told;
+    std::lock_guard<std::mutex> lock(m);
+    if (told.insert(c.outcome.why).second)
+      std::cerr << "uchosma: chain plant expressions run through muparser on the scalar engine ("
+                << c.outcome.why << ")\n";
+  });
+  if (!c.outcome.ok) return l;
+  l.kind = LanePlant::Kind::chain;
+  l.chain.fn = c.outcome.fn;
+  l.chain_order = n_;
+  for (const Expression& r : reference_) l.time_terms.push_back(&r);
+  return l;
 }
 
 std::optional<double> ChainPlant::chain_rate_bound(int /*loop*/, double u_max, double horizon) const {

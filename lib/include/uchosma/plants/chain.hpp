@@ -14,6 +14,10 @@
 // docs/theory.md §1), so the declared Δ must bound |d/dt (f + g d)|.
 // Where g(t,x) is 0 or not finite the actuator map returns NaN instead of throwing: this runs in
 // the simulation hot path, and the simulation reports a non-finite value as `diverged`.
+// The equations are ChainEquations (chain_model.hpp), with f, g, d from muparser here; the vector
+// engine runs the same equations with f, g, d compiled (expr/codegen.hpp), for orders
+// kMinLaneChainOrder..kMaxLaneChainOrder, compiled on first use.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,6 +45,9 @@ class ChainPlant final : public Plant {
   /// F = f + g d (closed form, independent of v).
   void lumped_disturbance(double t, const double* x, const double* v, double* F) const override;
   std::string describe() const override;
+  /// The chain lane model when f, g, d compile (on the first call; a one-line notice on stderr
+  /// when they do not, and the plant stays on the scalar engine).
+  LanePlant lane_plant() const override;
   /// When f, g, d depend on t alone: sup |f| + sup |g| (u_max + sup |d|) + sup |r^(n)| over
   /// [0, horizon] (sampled); nullopt when any of them depends on the state.
   std::optional<double> chain_rate_bound(int loop, double u_max, double horizon) const override;
@@ -53,11 +60,15 @@ class ChainPlant final : public Plant {
   }
 
  private:
+  /// r, r', ..., r^(count−1) at t (zeros without a reference).
+  void time_terms(double t, double* tt, int count) const;
   double ref(int k, double t) const { return reference_.empty() ? 0.0 : reference_[k].at_time(t); }
 
   int n_;
   Expression f_, g_, d_;
   std::vector<Expression> reference_;
+  struct Compiled;
+  std::shared_ptr<Compiled> compiled_;  ///< compiled f, g, d, made once on first use
 };
 
 }  // namespace uchosma

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "uchosma/plants/car_model.hpp"
+#include "uchosma/plants/chain_model.hpp"
 #include "uchosma/plants/helicopter_model.hpp"
 #include "uchosma/plants/robot_arm_model.hpp"
 
@@ -27,13 +28,17 @@ class Expression;
 /// instantiated for SIMD lanes in lib/src/sim/vector/), its parameters as plain data, and the
 /// expressions the engine evaluates for it: the time-only terms (`time_terms`, once per step, into
 /// the model's tt; none: zeros) and the disturbance d(t, x) (once per step when it depends on t
-/// alone, else lane by lane). `none`: the plant runs on the scalar engines.
+/// alone, else lane by lane). `none`: the plant runs on the scalar engines. `chain`: a chain of
+/// order chain_order (kMinLaneChainOrder..kMaxLaneChainOrder) whose f, g, d are compiled (ChainModel; its d is
+/// in the compiled functions, so `disturbance` is null).
 struct LanePlant {
-  enum class Kind { none, robot_arm, car, helicopter };
+  enum class Kind { none, robot_arm, car, helicopter, chain };
   Kind kind = Kind::none;
   RobotArmModel::Params robot_arm;
   CarModel::Params car;
   HelicopterModel::Params helicopter;
+  ChainLaneParams chain;
+  int chain_order = 0;
   std::vector<const Expression*> time_terms;
   const Expression* disturbance = nullptr;
 };

@@ -12,6 +12,7 @@
 #include "uchosma/controllers/comparison_laws.hpp"
 #include "uchosma/controllers/uchosma_loop.hpp"
 #include "uchosma/plants/car_model.hpp"
+#include "uchosma/plants/chain_model.hpp"
 #include "uchosma/plants/helicopter_model.hpp"
 #include "uchosma/plants/robot_arm_model.hpp"
 
@@ -79,7 +80,10 @@ UCHOSMA_LANE_FLATTEN Mask chunk(const typename P::Params& pp, const typename Law
   Vec x[nx], z[nza];
   for (int i = 0; i < nx; ++i) x[i] = load(R[M.x + i] + c);
   for (int j = 0; j < nz; ++j) z[j] = load(R[M.z + j] + c);
-  const auto local = P::local(pp, x);
+  const auto local = [&] {  // the chain's f, g, d depend on t as well
+    if constexpr (requires { P::local(pp, in.t, x); }) return P::local(pp, in.t, x);
+    else return P::local(pp, x);
+  }();
   Vec e[ne];
   P::chain(pp, in.tt, local, x, e);
   Vec vchain[nl], dz[nza], sigma[nl], u0[nl];
@@ -186,7 +190,32 @@ void advance(const RowMap& M, double* soa, int cap, int n, double h, bool implic
 
 }  // namespace
 
+// Chains from expressions (ChainModel<N>, f, g, d compiled: expr/codegen.hpp), with the laws
+// that exist for order N (N = 2..4: a first-order chain stays on the scalar engine): UCHOSMA,
+// Bhat–Bernstein's, linear and nested_hosm for every N; hostc for N = 2, 3; twisting, ctsmc and
+// quasi_continuous for N = 2.
+template <int N>
+StepKernel chain_kernel(int law_kind) {
+  using P = ChainModel<N>;
+  if (law_kind == kLinear) return &step<P, LinearLoopModel>;
+  if (law_kind == kNestedHosm) return &step<P, NestedHosmLoopModel>;
+  if (law_kind == kUchosma) return &step<P, UchosmaLoopModel>;
+  if (law_kind == kNominal) return &step<P, NominalLoopModel>;
+  if constexpr (N == 2 || N == 3)
+    if (law_kind == kHostc) return &step<P, HostcLoopModel>;
+  if constexpr (N == 2) {
+    if (law_kind == kTwisting) return &step<P, TwistingLoopModel>;
+    if (law_kind == kCtsmc) return &step<P, CtsmcLoopModel>;
+    if (law_kind == kQuasiContinuous) return &step<P, QuasiContinuousLoopModel>;
+  }
+  return nullptr;
+}
+
 StepKernel step_kernel(int plant_kind, int law_kind) {
+  static_assert(kMaxLaneChainOrder == 4);
+  if (plant_kind == kChain1 + 1) return chain_kernel<2>(law_kind);
+  if (plant_kind == kChain1 + 2) return chain_kernel<3>(law_kind);
+  if (plant_kind == kChain1 + 3) return chain_kernel<4>(law_kind);
   // One line per plant and law with a lane model.
   if (law_kind == kUchosma) {
     if (plant_kind == kRobotArm) return &step<RobotArmModel, UchosmaLoopModel>;

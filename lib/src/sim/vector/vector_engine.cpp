@@ -68,6 +68,12 @@ PlantDims plant_dims(const LanePlant& p) {
     case LanePlant::Kind::robot_arm: return dims_of<RobotArmModel>(p.robot_arm);
     case LanePlant::Kind::car: return dims_of<CarModel>(p.car);
     case LanePlant::Kind::helicopter: return dims_of<HelicopterModel>(p.helicopter);
+    case LanePlant::Kind::chain:
+      static_assert(kMaxLaneChainOrder == 4);
+      if (p.chain_order == 2) return dims_of<ChainModel<2>>(p.chain);
+      if (p.chain_order == 3) return dims_of<ChainModel<3>>(p.chain);
+      if (p.chain_order == 4) return dims_of<ChainModel<4>>(p.chain);
+      break;
     case LanePlant::Kind::none: break;
   }
   return {};
@@ -186,14 +192,18 @@ std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const
   v->plant = L.plant->lane_plant();
   v->laws = loop_laws(L);
   v->dims = plant_dims(v->plant);
-  v->step = lanes::step_kernel(static_cast<int>(v->plant.kind), static_cast<int>(v->laws.kind));
+  const int plant_id = v->plant.kind == LanePlant::Kind::chain
+                           ? lanes::kChain1 + v->plant.chain_order - 1
+                           : static_cast<int>(v->plant.kind);
+  v->step = lanes::step_kernel(plant_id, static_cast<int>(v->laws.kind));
   if (!v->step) return nullptr;
   // The models must agree with the layout (a plant class and its model written apart).
   const PlantDims& d = v->dims;
   const bool agree = d.nx == L.nx && d.ne == L.ne && d.nu == L.nu && d.nloops == L.nloops &&
                      v->laws.nz * L.nloops == L.nz && (L.measure_all || L.nu == L.nloops) &&
                      static_cast<int>(v->plant.time_terms.size()) <= 8 &&
-                     (v->plant.time_terms.empty() || static_cast<int>(v->plant.time_terms.size()) == d.n_time);
+                     (v->plant.time_terms.empty() || static_cast<int>(v->plant.time_terms.size()) == d.n_time) &&
+                     (v->plant.kind != LanePlant::Kind::chain || v->plant.chain.fn.width == lanes::lane_width());
   if (!agree) return nullptr;
   v->rows = row_map(d, v->laws.nz * L.nloops);
   return v;

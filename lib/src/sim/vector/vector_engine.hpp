@@ -5,9 +5,11 @@
 // scalar engine runs on doubles. Today, on every loop of the robot arm, the car or the helicopter
 // (one law for all loops): UCHOSMA, Bhat–Bernstein's law, and the comparison laws linear,
 // twisting, ctsmc, hostc, nested_hosm and quasi_continuous (controllers/comparison_laws.hpp) where
-// the loop's order is one they support (docs/theory.md §11). Everything else — the super-twisting
-// laws on first-order loops (augmented coordinates), `sampled`, chain plants — runs on the scalar
-// engine (fixed_step.cpp).
+// the loop's order is one they support (docs/theory.md §11), and on chain plants of order 2..4
+// whose f, g, d compile (ChainModel, expr/codegen.hpp) with the same laws where the order fits.
+// Everything else — the super-twisting laws on first-order loops (augmented coordinates),
+// `sampled`, chain plants of higher order or with expressions outside the compiled grammar —
+// runs on the scalar engine (fixed_step.cpp).
 //
 // It is the engine for those loops whether the block has one lane (simulate) or many
 // (simulate_batch), so a job's result does not depend on the blocking or the thread count, and
