@@ -2,9 +2,11 @@
 // against a plain scalar loop written here (same equations, std::pow, one thread, one trajectory
 // at a time). Whole-program timing, not a test.
 //
-//   bench_batch [--arm N] [--car NX,NY,NZ] [--threads T] [--horizon S] [--method euler|implicit]
-//               [--scalar-engine] [--skip-baseline]
+//   bench_batch [--arm N] [--car NX,NY,NZ] [--chain FILE,N] [--threads T] [--horizon S]
+//               [--method euler|implicit] [--scalar-engine] [--skip-baseline]
 // Defaults: robot_arm 32×32 (theorem variant, euler, h = 1e-4, 20 s), car 16×16×4, T = 2.
+// --chain: a chain plant from expressions on an N×N grid (problems/mass_spring_friction.toml and
+// bench/pendulum_chain.toml have hand-written baselines below).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -105,6 +107,32 @@ double baseline_car(const Law& law, const CarPlant& car, const std::vector<doubl
   return st.result();
 }
 
+// The two chain plants of bench/README.md "Chain plants from expressions", written out by hand:
+// x2' = f + g (u + d), u = v / g (chain.hpp), the law as above.
+double baseline_chain(const Law& law, const std::string& name, double e10, double e20, double h,
+                      long long K, double eps) {
+  const bool pendulum = name == "pendulum_chain";
+  double x1 = e10, x2 = e20, I = 0, v = 0;
+  Settle st{eps};
+  for (long long k = 0;; ++k) {
+    const double t = k < K ? static_cast<double>(k) * h : static_cast<double>(K) * h;
+    const double e[2] = {x1, x2};
+    st.see(t, std::max(std::abs(e[0]), std::abs(e[1])));
+    if (k == K) break;
+    double dI, dv;
+    const double u = law.eval(e, I, v, &dI, &dv);  // g = 1
+    const double f = pendulum ? -9.81 * std::sin(x1) - 0.2 * x2
+                              : (-2 * x1 - 0.5 * x2 - 0.3 * std::tanh(x2 / 0.5)) / 1.0;
+    const double d = pendulum ? 0.5 * std::sin(2 * t) : 1.0;
+    const double dx2 = f + (u + d);
+    x1 += h * x2;
+    x2 += h * dx2;
+    I += h * dI;
+    v += h * dv;
+  }
+  return st.result();
+}
+
 std::vector<std::vector<double>> grid(const ScenarioSettings& s, const std::vector<int>& n) {
   std::vector<std::vector<double>> out{{}};
   for (std::size_t d = 0; d < n.size(); ++d) {
@@ -140,7 +168,10 @@ void print(const char* what, const Figures& f, std::size_t n, long long K) {
 
 void run(const char* name, const std::vector<int>& n, int threads, double horizon, bool baseline,
          SimulationMethod method, bool scalar_engine) {
-  Problem p = load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
+  const std::string file = std::string(name).find('/') != std::string::npos
+                               ? std::string(name)
+                               : std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml";
+  Problem p = load_problem(file);
   p.controllers[0].variant = "theorem";
   SimOptions o = sim_options_from_problem(p);
   o.settings.method = method;
@@ -152,8 +183,8 @@ void run(const char* name, const std::vector<int>& n, int threads, double horizo
   for (const auto& ic : ics) jobs.push_back({ic, nullptr});
   const long long K = std::llround(o.horizon / o.settings.step);
   const char* mname = method == SimulationMethod::euler ? "euler" : "implicit";
-  std::printf("%s: %zu trajectories x %lld steps (%s, h = 1e-4, %.0f s)\n", name, jobs.size(), K,
-              mname, o.horizon);
+  std::printf("%s: %zu trajectories x %lld steps (%s, h = 1e-4, %.0f s), %s\n", name, jobs.size(), K,
+              mname, o.horizon, runs_on_vector_engine(loop, o) ? "vector engine" : "scalar engine");
   for (int variant = 0; variant < (scalar_engine ? 3 : 2); ++variant) {
     const bool dist = variant != 1;
     o.disturbance_metrics = dist;
@@ -171,22 +202,29 @@ void run(const char* name, const std::vector<int>& n, int threads, double horizo
                               (dist ? ", all metrics" : ", no F metrics");
     print(label.c_str(), f, jobs.size(), K);
   }
-  if (!baseline || method != SimulationMethod::euler) return;  // the baseline loop is Euler
+  // The baseline loop is Euler; against an `implicit` run it is a lower bound on the cost of a
+  // hand-written implicit loop (which adds the super-twisting solve).
+  if (!baseline) return;
   const auto* uc = dynamic_cast<const UchosmaController*>(loop.controllers[0].get());
   const Law law(uc->gains());
   const auto* car = dynamic_cast<const CarPlant*>(loop.plant.get());
+  const bool chain = loop.plant->kind() == "chain";
+  if (chain && p.name != "mass_spring_friction" && p.name != "pendulum_chain") return;
   Figures f;
   const auto t0 = Clock::now();
   const double c0 = cpu_seconds();
   for (std::size_t j = 0; j < ics.size(); ++j) {
-    const double ts = car ? baseline_car(law, *car, ics[j], o.settings.step, K, o.eps)
-                          : baseline_robot_arm(law, ics[j][0], ics[j][1], o.settings.step, K, o.eps);
+    const double ts = car     ? baseline_car(law, *car, ics[j], o.settings.step, K, o.eps)
+                      : chain ? baseline_chain(law, p.name, ics[j][0], ics[j][1], o.settings.step, K, o.eps)
+                              : baseline_robot_arm(law, ics[j][0], ics[j][1], o.settings.step, K, o.eps);
     const double key = ts < 0 ? INFINITY : ts;
     if (f.worst_job < 0 || key > f.worst) f.worst = key, f.worst_job = static_cast<int>(j);
   }
   f.wall = std::chrono::duration<double>(Clock::now() - t0).count();
   f.cpu = cpu_seconds() - c0;
-  print("baseline (scalar, std::pow, 1 thread)", f, ics.size(), K);
+  print(method == SimulationMethod::euler ? "baseline (scalar, std::pow, 1 thread)"
+                                          : "baseline EULER (scalar, std::pow, 1 thread)",
+        f, ics.size(), K);
 }
 
 std::vector<int> parse_list(const char* s) {
@@ -205,6 +243,8 @@ std::vector<int> parse_list(const char* s) {
 int main(int argc, char** argv) {
   int arm = 32, threads = 2;
   std::vector<int> car = {16, 16, 4};
+  std::string chain_file;
+  int chain_n = 16;
   double horizon = 20.0;
   bool baseline = true, scalar_engine = false;
   SimulationMethod method = SimulationMethod::euler;
@@ -215,12 +255,18 @@ int main(int argc, char** argv) {
     else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
     else if (a == "--horizon" && i + 1 < argc) horizon = std::atof(argv[++i]);
     else if (a == "--skip-baseline") baseline = false;
+    else if (a == "--chain" && i + 1 < argc) {
+      const std::string v = argv[++i];
+      const auto comma = v.rfind(',');
+      chain_file = v.substr(0, comma);
+      if (comma != std::string::npos) chain_n = std::atoi(v.c_str() + comma + 1);
+    }
     else if (a == "--scalar-engine") scalar_engine = true;
     else if (a == "--method" && i + 1 < argc && std::string(argv[i + 1]) == "euler") method = SimulationMethod::euler, ++i;
     else if (a == "--method" && i + 1 < argc && std::string(argv[i + 1]) == "implicit") method = SimulationMethod::implicit, ++i;
     else {
       std::fprintf(stderr,
-                   "usage: bench_batch [--arm N] [--car NX,NY,NZ] [--threads T] [--horizon S] "
+                   "usage: bench_batch [--arm N] [--car NX,NY,NZ] [--chain FILE,N] [--threads T] [--horizon S] "
                    "[--method euler|implicit] [--scalar-engine] [--skip-baseline]\n"
                    "  (--arm 0 or --car 0 skips that problem; --scalar-engine adds a row with the\n"
                    "  scalar engine on the same jobs; the hand-written baseline is Euler only)\n");
@@ -229,5 +275,7 @@ int main(int argc, char** argv) {
   }
   if (arm > 0) run("robot_arm", {arm, arm}, threads, horizon, baseline, method, scalar_engine);
   if (!car.empty() && car[0] > 0) run("car", car, threads, horizon, baseline, method, scalar_engine);
+  if (!chain_file.empty())
+    run(chain_file.c_str(), {chain_n, chain_n}, threads, horizon, baseline, method, scalar_engine);
   return 0;
 }

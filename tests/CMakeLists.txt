@@ -22,7 +22,9 @@ function(uchosma_test_folder folder)
     UCHOSMA_PROBLEMS_DIR="${UCHOSMA_PROBLEMS_DIR}"
     UCHOSMA_TESTS_DIR="${UCHOSMA_TESTS_DIR}"
     UCHOSMA_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder})
+  # one cache of compiled expressions for the whole test run (expr/codegen.hpp)
+  gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder}
+                       ENVIRONMENT "UCHOSMA_CACHE_DIR=${PROJECT_BINARY_DIR}/expr-cache")
 endfunction()
 
 uchosma_test_folder(theory      LINKS uchosma::control)
@@ -42,6 +44,7 @@ else()
     "-march=${UCHOSMA_SIMD};-ffp-contract=off;$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized;-Wno-maybe-uninitialized>")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/sim/lane_math_test.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/sim/vector_engine_test.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/sim/expr_codegen_test.cpp
     PROPERTIES COMPILE_DEFINITIONS
     UCHOSMA_SIMD_LEVEL=$<IF:$<STREQUAL:${UCHOSMA_SIMD},x86-64-v4>,4,3>)
   target_include_directories(test_sim SYSTEM PRIVATE

@@ -21,3 +21,9 @@ if(TARGET uchosma-tune)
   # heavy: 13 tuning runs; excluded from the sanitizer run.
   set_tests_properties(reliability.interrupt_tune PROPERTIES LABELS "reliability;heavy" TIMEOUT 1800)
 endif()
+
+# one cache of compiled expressions for the whole test run (expr/codegen.hpp)
+get_property(_uchosma_tests DIRECTORY PROPERTY TESTS)
+if(_uchosma_tests)
+  set_property(TEST ${_uchosma_tests} APPEND PROPERTY ENVIRONMENT "UCHOSMA_CACHE_DIR=${PROJECT_BINARY_DIR}/expr-cache")
+endif()

@@ -662,5 +662,106 @@ TEST_F(VectorEngine, ComparisonLawBatchesGiveEveryJobItsLoneRun) {
   }
 }
 
+
+// ---- Chain plants from expressions (f, g, d compiled: lib/include/uchosma/expr/codegen.hpp).
+// The compiled double and lane functions follow the same operations as muparser except the
+// lane transcendental functions (SLEEF, ≤ 1 ulp, as the arm's cos), so the file's tolerances
+// apply. The shipped chain problems: mass_spring_friction (tanh of the state), chain3 (order 3,
+// d = 0.2 sin t), double_integrator (d = sin t), and a pendulum (sin x1 in f) written here.
+Problem pendulum_chain() {
+  return parse_problem(R"TOML(name = "pendulum_chain"
+[plant]
+kind = "chain"
+order = 2
+f = "-9.81*sin(x1) - 0.2*x2"
+g = "1/(1 + 0.1*x1^2)"
+[disturbance]
+d = "0.5*sin(2*t) + 0.1*x2"
+Delta = 20.0
+[controller]
+kind = "uchosma"
+alpha = 0.75
+k = [6.0, 6.0]
+chi = [3.0, 3.0]
+lambda = [12.0, 40.0]
+mu = [1.0, 1.0]
+[scenario]
+ic_box = [[-1.0, 1.0], [-1.0, 1.0]]
+grid = [3, 3]
+horizon = 10.0
+eps = 1e-3
+[simulation]
+method = "implicit"
+step = 1e-4
+)TOML", "pendulum_chain.toml");
+}
+
+std::vector<std::pair<std::string, Problem>> chain_problems() {
+  std::vector<std::pair<std::string, Problem>> out;
+  for (const std::string name : {"mass_spring_friction", "chain3", "double_integrator"})
+    out.emplace_back(name, shipped(name));
+  out.emplace_back("pendulum_chain", pendulum_chain());
+  return out;
+}
+
+TEST_F(VectorEngine, RunsChainPlantsFromExpressionsOnEulerAndImplicit) {
+  for (const auto& [name, p] : chain_problems()) {
+    const ClosedLoop loop = make_closed_loop(p);
+    for (SimulationMethod m : kMethods) {
+      const SimOptions o = options(p, m, 1e-3, 1.0);
+      ASSERT_TRUE(runs_on_vector_engine(loop, o)) << name << " " << method_name(m);
+      EXPECT_FALSE(runs_on_vector_engine(loop, scalar(o))) << name;
+    }
+    EXPECT_FALSE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << name;
+  }
+  // What the syntax tree does not cover (here ?: and >) runs through muparser, on the scalar engine.
+  const Problem q = shipped_with_d("double_integrator", "t > 0.3 ? 1 : 2");
+  EXPECT_FALSE(runs_on_vector_engine(make_closed_loop(q), options(q, SimulationMethod::euler, 1e-3, 1.0)));
+}
+
+TEST_F(VectorEngine, ChainPlantsAgreeWithTheScalarEngine) {
+  for (const auto& [name, p] : chain_problems()) {
+    const ClosedLoop loop = make_closed_loop(p);
+    const double h = 1e-4;
+    for (SimulationMethod m : kMethods) {
+      SimOptions o = options(p, m, h, testing::full_or_light(10.0, 1.0));
+      o.record_trajectory = true;
+      o.output_rate = 50.0;
+      for (const auto& ic : ics_of(p, testing::full_or_light(3, 0))) {
+        const std::string what = name + " " + method_name(m) + " ic " + ::testing::PrintToString(ic);
+        const auto [a, b] = both(loop, ic, o);
+        ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, h, 1e-8, what));
+        expect_rel(a.sup_sigma_after_settling, b.sup_sigma_after_settling, 1e-4, what + " sup_sigma");
+        ASSERT_TRUE(a.trajectory && b.trajectory) << what;
+        const Trajectory &ta = *a.trajectory, &tb = *b.trajectory;
+        ASSERT_EQ(ta.t.size(), tb.t.size()) << what;
+        for (std::size_t k = 0; k < ta.t.size(); ++k)
+          for (std::size_t j = 0; j < ta.x[k].size(); ++j)
+            EXPECT_LE(std::abs(ta.x[k][j] - tb.x[k][j]), 1e-5 * std::max(1.0, std::abs(tb.x[k][j])))
+                << what << " x" << j + 1 << " at t = " << ta.t[k];
+      }
+    }
+  }
+}
+
+TEST_F(VectorEngine, ChainBatchesGiveEveryJobItsLoneRunOnAnyThreadCount) {
+  const Problem p = pendulum_chain();
+  const ClosedLoop loop = make_closed_loop(p);
+  for (SimulationMethod m : kMethods) {
+    SimOptions o = options(p, m, 1e-3, testing::full_or_light(2.0, 0.5));
+    o.divergence_limit = 30.0;  // a few starts of the wider box below diverge
+    std::vector<BatchJob> jobs;
+    for (const auto& ic : ics_of(p, 70)) jobs.push_back({{3 * ic[0], 20 * ic[1]}, nullptr});
+    for (int threads : {1, 2}) {
+      const BatchSummary s = simulate_batch(loop, jobs, o, threads);
+      for (std::size_t i = 0; i < jobs.size(); ++i) {
+        const SimResult lone = simulate(loop, jobs[i].e0, o);
+        EXPECT_EQ(s.results[i].engine, SimEngine::vector_lanes) << i;
+        EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
+        expect_same_run(s.results[i], lone, method_name(m) + " " + std::to_string(i));
+      }
+    }
+  }
+}
 }  // namespace
 }  // namespace uchosma

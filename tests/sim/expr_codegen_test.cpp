@@ -1,0 +1,349 @@
+// Compiled expressions (lib/include/uchosma/expr/codegen.hpp): the syntax tree, the generated
+// code against muparser (the reference), the cache and its fallbacks, and inputs that try to
+// reach the generated source. The compiler runs only for the few distinct plants here; the cache
+// is shared by the test run (UCHOSMA_CACHE_DIR, tests/CMakeLists.txt), so each is compiled once.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "sim/simd_cpu.hpp"
+#include "uchosma/expr/codegen.hpp"
+#include "uchosma/expr/syntax_tree.hpp"
+#include "uchosma/plants/chain.hpp"
+#include "uchosma/problem/problem_file.hpp"
+
+namespace uchosma {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Sets an environment variable for the scope of the object.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const std::string& value) : name_(name) {
+    if (const char* v = std::getenv(name)) old_ = v, had_ = true;
+    ::setenv(name, value.c_str(), 1);
+  }
+  ~ScopedEnv() {
+    if (had_) ::setenv(name_, old_.c_str(), 1);
+    else ::unsetenv(name_);
+  }
+
+ private:
+  const char* name_;
+  std::string old_;
+  bool had_ = false;
+};
+
+/// A fresh directory under the build tree, removed at the end.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag) {
+    path_ = fs::path(UCHOSMA_BINARY_DIR) / "test-tmp" / (tag + "-" + std::to_string(::getpid()));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+    ::chmod(path_.c_str(), 0700);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::vector<std::string> names(int n) {
+  std::vector<std::string> v = {"t"};
+  for (int i = 1; i <= n; ++i) {
+    std::string name = "x";  // not "x" + to_string(i): g++ 12 -Wrestrict false positive
+    name += std::to_string(i);
+    v.push_back(name);
+  }
+  return v;
+}
+
+TEST(SyntaxTree, CoversTheGrammarOfTheShippedFiles) {
+  for (const std::string text :
+       {"(-2*x1 - 0.5*x2 - 0.3*tanh(x2/0.5))/1.0", "1/1.0", "0.2*sin(t)", "2 + 4*sin(t/2) + 0.6*sin(10*t)",
+        "-0.5*x2 - 2*sign(x2)", "2^3^2", "-x1^2", "2^-1", "pow(2, 0.5)", "atan2(1, 1)", "min(x1, x2, 3)",
+        "pi*_e + _pi", "1e-3 + .5 + 5.", "ln(x1) + log10(x2) + log2(t)"}) {
+    const expr::ParseOutcome r = expr::parse_syntax_tree(text, names(2));
+    EXPECT_TRUE(r.tree) << text << ": " << r.why;
+  }
+}
+
+TEST(SyntaxTree, RefusesWhatItDoesNotCoverAndSaysWhere) {
+  struct Case {
+    std::string text, why;
+  };
+  for (const Case& c : {Case{"x1 < 0", "unsupported token '<' at position 3"},
+                        Case{"x1 > 0 ? 1 : 2", "unsupported token '>' at position 3"},
+                        Case{"system(1)", "function 'system' at position 0 is not in the whitelist"},
+                        Case{"x3", "unknown name 'x3' at position 0"},
+                        Case{"x1); system(\"id\"", "unsupported token ')' at position 2"},
+                        Case{"#include <x>", "unsupported token '#' at position 0"},
+                        Case{"sin(x1, x2)", "function 'sin' at position 0 takes 1 arguments"},
+                        Case{"1e999", "number out of range"},
+                        Case{std::string(101, '(') + "x1" + std::string(101, ')'), "nesting deeper than 100"}}) {
+    const expr::ParseOutcome r = expr::parse_syntax_tree(c.text, names(2));
+    EXPECT_FALSE(r.tree) << c.text;
+    EXPECT_NE(r.why.find(c.why), std::string::npos) << c.text << ": " << r.why;
+  }
+  // 100 levels are taken; long flat input is bounded by the node count, not the stack.
+  EXPECT_TRUE(expr::parse_syntax_tree(std::string(100, '(') + "x1" + std::string(100, ')'), names(2)).tree);
+  std::string flat = "x1";
+  for (int i = 0; i < 12000; ++i) flat += "+x1";
+  EXPECT_NE(expr::parse_syntax_tree(flat, names(2)).why.find("more than 20000 nodes"), std::string::npos);
+}
+
+TEST(SyntaxTree, TheGeneratedCodeNamesOnlyTheVariablesAndWhitelistedFunctions) {
+  const auto r = expr::parse_syntax_tree("-x2 + 0.1*sin(t)^2", names(2));
+  ASSERT_TRUE(r.tree);
+  EXPECT_EQ(expr::generate_function(*r.tree, "f"),
+            "template <class T, class O>\nT f(const T& t, const T* x) {\n"
+            "  const T v0 = x[1];\n  const T v1 = -v0;\n  const T v2 = O::c(0x1.999999999999ap-4);\n"
+            "  const T v3 = t;\n  const T v4 = O::sin(v3);\n  const T v5 = O::c(0x1p+1);\n"
+            "  const T v6 = v4 * v4;\n  const T v7 = v2 * v6;\n  const T v8 = v1 + v7;\n"
+            "  return v8;\n}\n");
+}
+
+// ---- compiled values against muparser
+
+class Compiled : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!testing::cpu_runs_simd()) GTEST_SKIP() << "this build or CPU has no vector engine";
+  }
+};
+
+/// Distance in units in the last place (0 for equal values, both NaN included).
+std::uint64_t ulps(double a, double b) {
+  if (std::isnan(a) && std::isnan(b)) return 0;
+  if (std::isnan(a) || std::isnan(b)) return UINT64_MAX;
+  auto key = [](double v) {
+    const auto u = std::bit_cast<std::int64_t>(v);
+    return u < 0 ? INT64_MIN - u : u;
+  };
+  const std::int64_t ka = key(a), kb = key(b);
+  return ka > kb ? static_cast<std::uint64_t>(ka - kb) : static_cast<std::uint64_t>(kb - ka);
+}
+
+/// f, g, d compiled for order 2 compared with muparser on `points` random (t, x1, x2): the double
+/// instance within `double_ulps`, the lane instance within `lane_ulps`.
+void expect_matches_muparser(const std::string& f, const std::string& g, const std::string& d,
+                             std::uint64_t double_ulps, std::uint64_t lane_ulps) {
+  const Expression ef(f, 2), eg(g, 2), ed(d, 2);
+  const expr::ChainOutcome c = expr::compile_chain(2, ef, eg, ed);
+  ASSERT_TRUE(c.ok) << c.why;
+  const int W = c.fn.width;
+  ASSERT_GE(W, 2);
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  std::vector<double> xs(2 * W), out(3 * W);
+  const Expression* e[3] = {&ef, &eg, &ed};
+  for (int k = 0; k < 200; ++k) {
+    const double t = std::abs(u(rng));
+    for (int i = 0; i < W; ++i) {
+      xs[i] = u(rng);
+      xs[W + i] = i == 0 ? 0.0 : u(rng);  // a zero in x2 (sign, division)
+    }
+    c.fn.lanes(t, xs.data(), out.data());
+    for (int i = 0; i < W; ++i) {
+      const double x[2] = {xs[i], xs[W + i]};
+      double s[3];
+      c.fn.scalar(t, x, s);
+      for (int j = 0; j < 3; ++j) {
+        const double ref = (*e[j])(t, x);
+        EXPECT_LE(ulps(s[j], ref), double_ulps) << e[j]->text() << " at t=" << t << " x=" << x[0] << "," << x[1]
+                                                << ": " << s[j] << " vs " << ref;
+        EXPECT_LE(ulps(out[j * W + i], s[j]), lane_ulps) << e[j]->text() << " lane " << i << " at t=" << t
+                                                         << " x=" << x[0] << "," << x[1];
+      }
+    }
+  }
+}
+
+// Arithmetic, x^2..x^4 (muparser's products), min/max/sum/avg folded as muparser folds them,
+// abs, sign, rint (floor(x + 0.5)) and sqrt are the same IEEE operations in the same order on all
+// three: equal to the bit.
+TEST_F(Compiled, ArithmeticIsMuparsersToTheBit) {
+  expect_matches_muparser("(-2*x1 - 0.5*x2 - 0.3*x2/0.5)/1.0 + t",
+                          "1/(1 + 0.1*x1^2) - x2^3 + -x1^4 + x2/x1",
+                          "min(x1, x2, 0.5) + max(x1, -x2) - abs(x1)*sign(x2) + rint(x1*3) + "
+                          "sqrt(abs(x2)) + sum(x1, x2, t) + avg(x1, t)",
+                          0, 0);
+}
+
+// The transcendental functions: the double instance calls the same libm functions as muparser
+// (equal to the bit); the lanes call SLEEF's (≤ 1 ulp from the exact value, as glibc's, so ≤ 2
+// ulps apart). Each is alone in its expression, so no cancellation magnifies the difference.
+TEST_F(Compiled, TranscendentalFunctionsAreWithinTwoUlps) {
+  expect_matches_muparser("sin(x1)", "tanh(x2)", "exp(x1)", 0, 2);
+  expect_matches_muparser("cos(x2)", "log(abs(x1))", "atan2(x1, x2)", 0, 2);
+}
+
+// ---- the cache
+
+std::string probe_source(const std::string& tag) {
+  return "// cache probe " + tag + "\nextern \"C\" int uchosma_probe() { return 7; }\n";
+}
+
+TEST(ExprCache, ADirectoryOthersMayWriteOrAnotherUserOwnsIsRefused) {
+  TempDir tmp("cache-perm");
+  const fs::path dir = tmp.path() / "c";
+  fs::create_directory(dir);
+  ScopedEnv env("UCHOSMA_CACHE_DIR", dir.string());
+  ::chmod(dir.c_str(), 0777);
+  expr::ModuleOutcome m = expr::load_module(probe_source("perm-777"), false);
+  EXPECT_EQ(m.handle, nullptr);
+  EXPECT_NE(m.why.find("writable by group or others"), std::string::npos) << m.why;
+  ::chmod(dir.c_str(), 0720);
+  m = expr::load_module(probe_source("perm-720"), false);
+  EXPECT_NE(m.why.find("writable by group or others"), std::string::npos) << m.why;
+  EXPECT_TRUE(fs::is_empty(dir)) << "nothing is written to a refused directory";
+  // a symbolic link to a private directory is refused too (it is not the directory itself)
+  ::chmod(dir.c_str(), 0700);
+  const fs::path link = tmp.path() / "link";
+  fs::create_directory_symlink(dir, link);
+  {
+    ScopedEnv env2("UCHOSMA_CACHE_DIR", link.string());
+    m = expr::load_module(probe_source("perm-link"), false);
+    EXPECT_NE(m.why.find("is not a directory"), std::string::npos) << m.why;
+  }
+  if (::geteuid() == 0) {  // only root can give a directory to another user
+    ASSERT_EQ(::chown(dir.c_str(), 65534, 65534), 0);
+    m = expr::load_module(probe_source("perm-owner"), false);
+    EXPECT_NE(m.why.find("belongs to another user"), std::string::npos) << m.why;
+    ASSERT_EQ(::chown(dir.c_str(), 0, 0), 0);
+  }
+  // a missing directory is created 0700
+  const fs::path fresh = tmp.path() / "fresh";
+  ScopedEnv env3("UCHOSMA_CACHE_DIR", fresh.string());
+  m = expr::load_module(probe_source("perm-fresh"), false);
+  EXPECT_NE(m.handle, nullptr) << m.why;
+  struct stat st {};
+  ASSERT_EQ(::lstat(fresh.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0700u);
+}
+
+TEST(ExprCache, AChainPlantFallsBackToMuparserWhenTheCacheIsRefused) {
+  TempDir tmp("cache-plant");
+  ::chmod(tmp.path().c_str(), 0777);
+  ScopedEnv env("UCHOSMA_CACHE_DIR", tmp.path().string());
+  // an expression no other test compiles, so this process has not loaded it already
+  const ChainPlant p(2, Expression("-x1 - 0.125*x2", 2), Expression("1", 2), Expression("0.375", 2));
+  EXPECT_EQ(p.lane_plant().kind, LanePlant::Kind::none);
+  ::chmod(tmp.path().c_str(), 0700);
+}
+
+TEST(ExprCache, ACorruptedEntryIsDetectedAndRebuilt) {
+  TempDir tmp("cache-corrupt");
+  ScopedEnv env("UCHOSMA_CACHE_DIR", tmp.path().string());
+  const std::string src = probe_source("corrupt");
+  expr::ModuleOutcome m = expr::load_module(src, false);
+  ASSERT_NE(m.handle, nullptr) << m.why;
+  EXPECT_EQ(m.cache, expr::CacheResult::built);
+  m = expr::load_module(src, false);
+  EXPECT_EQ(m.cache, expr::CacheResult::hit);
+  const std::string so = m.path, sum = so.substr(0, so.size() - 3) + ".sum";
+  for (const std::string& victim : {so, sum}) {
+    {
+      std::fstream f(victim, std::ios::in | std::ios::out | std::ios::binary);
+      ASSERT_TRUE(f) << victim;
+      f.seekp(std::max<std::streamoff>(0, static_cast<std::streamoff>(fs::file_size(victim)) / 2));
+      f.put('\x5a');
+      f.put('\xa5');
+    }
+    m = expr::load_module(src, false);
+    EXPECT_NE(m.handle, nullptr) << m.why;
+    EXPECT_EQ(m.cache, expr::CacheResult::rebuilt) << victim;
+    EXPECT_EQ(expr::load_module(src, false).cache, expr::CacheResult::hit) << victim;
+  }
+  // no temporary files are left behind
+  for (const auto& entry : fs::directory_iterator(tmp.path()))
+    EXPECT_NE(entry.path().filename().string().rfind("tmp-", 0), 0u) << entry.path();
+}
+
+TEST(ExprCache, NoCompilerOrAFailedCompilationIsAReasonNotACrash) {
+  TempDir tmp("cache-nocc");
+  ScopedEnv env("UCHOSMA_CACHE_DIR", tmp.path().string());
+  {
+    ScopedEnv cxx("UCHOSMA_CXX", "/nonexistent/g++");
+    const expr::ModuleOutcome m = expr::load_module(probe_source("nocc"), false);
+    EXPECT_EQ(m.handle, nullptr);
+    EXPECT_NE(m.why.find("no C++ compiler found"), std::string::npos) << m.why;
+  }
+  const expr::ModuleOutcome m = expr::load_module("this is not C++\n", false);
+  EXPECT_EQ(m.handle, nullptr);
+  EXPECT_NE(m.why.find("failed (exit 1)"), std::string::npos) << m.why;
+  EXPECT_TRUE(fs::is_empty(tmp.path())) << "a failed compilation leaves nothing in the cache";
+}
+
+TEST(ExprCache, CompilationCanBeForcedOff) {
+  ScopedEnv off("UCHOSMA_EXPR_COMPILE", "off");
+  EXPECT_FALSE(expr::compilation_enabled());
+  const Expression f("-x1", 2), g("1", 2), d("0", 2);
+  const expr::ChainOutcome c = expr::compile_chain(2, f, g, d);
+  EXPECT_FALSE(c.ok);
+  EXPECT_EQ(c.why, "UCHOSMA_EXPR_COMPILE=off");
+  EXPECT_EQ(ChainPlant(2, f, g, d).lane_plant().kind, LanePlant::Kind::none);
+}
+
+// ---- input that tries to reach the generated source
+
+// Each is refused by the expression layer with the problem file, the key and the reason, before
+// anything is generated: the cache directory stays empty.
+TEST(ExprSecurity, InjectionAttemptsAreRejectedBeforeAnythingIsCompiled) {
+  TempDir tmp("cache-inject");
+  ScopedEnv env("UCHOSMA_CACHE_DIR", tmp.path().string());
+  const std::string head = "name = \"inject\"\n[plant]\nkind = \"chain\"\norder = 2\ng = \"1\"\nf = ";
+  const std::string tail = R"(
+[disturbance]
+d = "0"
+Delta = 1.0
+[controller]
+kind = "uchosma"
+alpha = 0.75
+k = [6.0, 6.0]
+chi = [3.0, 3.0]
+lambda = [8.0, 30.0]
+mu = [1.0, 1.0]
+[scenario]
+ic_box = [[-1.0, 1.0], [-1.0, 1.0]]
+grid = [2, 2]
+horizon = 1.0
+[simulation]
+method = "euler"
+step = 1e-3
+)";
+  for (const std::string f :
+       {R"('x1); system("id"')", R"('__builtin_trap()')", R"('#include <cstdlib>')", R"('"x1"')",
+        R"('x1; x2')", R"('{x1}')", R"('x1 \\ 2')", R"('x1 + abc')", R"('asm("int3")')",
+        R"('x1 /* c */')", R"('x1 // c')", R"('O::c(1)')", R"('x[5]')", R"('v0')"}) {
+    SCOPED_TRACE(f);
+    try {
+      (void)parse_problem(head + f + tail, "inject.toml");
+      ADD_FAILURE() << "accepted";
+    } catch (const std::exception& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("inject.toml"), std::string::npos) << what;
+      EXPECT_NE(what.find("plant.f"), std::string::npos) << what;
+    }
+  }
+  EXPECT_TRUE(fs::is_empty(tmp.path()));
+}
+
+}  // namespace
+}  // namespace uchosma
