@@ -132,9 +132,9 @@ void expect_rel(double a, double b, double tol, const std::string& what) {
 
 // What every engine comparison below checks, with the tolerances of the file comment: the same
 // status and steps, the settling time within one step h, peak |u| to 1e-8 relative, ∫u² and ITAE
-// to `smooth_tol`, the total variation to 1e-3. Call under ASSERT_NO_FATAL_FAILURE.
+// to `smooth_tol`, the total variation to `tv_tol` (1e-3). Call under ASSERT_NO_FATAL_FAILURE.
 void expect_engines_agree(const SimResult& a, const SimResult& b, double h, double smooth_tol,
-                          const std::string& what) {
+                          const std::string& what, double tv_tol = 1e-3) {
   ASSERT_EQ(a.status, b.status) << what;
   EXPECT_EQ(a.steps, b.steps) << what;
   ASSERT_EQ(a.settling_time.has_value(), b.settling_time.has_value()) << what;
@@ -144,7 +144,7 @@ void expect_engines_agree(const SimResult& a, const SimResult& b, double h, doub
   expect_rel(a.peak_u, b.peak_u, 1e-8, what + " peak_u");
   expect_rel(a.integral_u2, b.integral_u2, smooth_tol, what + " integral_u2");
   expect_rel(a.itae, b.itae, smooth_tol, what + " itae");
-  expect_rel(a.total_variation, b.total_variation, 1e-3, what + " total_variation");
+  expect_rel(a.total_variation, b.total_variation, tv_tol, what + " total_variation");
 }
 
 TEST_F(VectorEngine, RunsTheShippedArmCarAndHelicopterOnEulerAndImplicitButNotSampled) {
@@ -730,8 +730,18 @@ TEST_F(VectorEngine, ChainPlantsAgreeWithTheScalarEngine) {
       for (const auto& ic : ics_of(p, testing::full_or_light(3, 0))) {
         const std::string what = name + " " + method_name(m) + " ic " + ::testing::PrintToString(ic);
         const auto [a, b] = both(loop, ic, o);
-        ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, h, 1e-8, what));
-        expect_rel(a.sup_sigma_after_settling, b.sup_sigma_after_settling, 1e-4, what + " sup_sigma");
+        // Under explicit Euler the sliding regime chatters, and here the lanes differ from the
+        // scalar engine by an ulp in a function of the state or of t itself (SLEEF's tanh, sin:
+        // the compiled d(t) is evaluated per lane, where the arm's d(t) is one muparser value
+        // for all lanes), so from the first flip the two chatter apart: TV to 1e-2 relative
+        // (observed ≤ 2.3e-3), sup σ after settling — the chattering band, ~2e-7 — to 20 %
+        // (observed ≤ 7.6 %). Under `implicit` σ is 0 after settling up to rounding (~1e-19):
+        // an absolute 1e-15 there.
+        const bool euler = m == SimulationMethod::euler;
+        ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, h, 1e-8, what, euler ? 1e-2 : 1e-3));
+        EXPECT_LE(std::abs(a.sup_sigma_after_settling - b.sup_sigma_after_settling),
+                  0.2 * std::max(a.sup_sigma_after_settling, b.sup_sigma_after_settling) + 1e-15)
+            << what << " sup_sigma " << a.sup_sigma_after_settling << " vs " << b.sup_sigma_after_settling;
         ASSERT_TRUE(a.trajectory && b.trajectory) << what;
         const Trajectory &ta = *a.trajectory, &tb = *b.trajectory;
         ASSERT_EQ(ta.t.size(), tb.t.size()) << what;
