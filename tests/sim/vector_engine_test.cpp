@@ -1,7 +1,7 @@
 // The vector engine (lib/src/sim/vector/: SIMD across the trajectories of a block, for `euler`
-// and `implicit` on one UCHOSMA loop of the robot arm or the car, the same model and law templates
-// as the scalar engine) against the scalar engine (SimOptions::vector_lanes = false), which is the
-// reference. Every test runs both methods.
+// and `implicit` on the robot arm, the car, the helicopter and chain plants from compiled
+// expressions, the same model and law templates as the scalar engine) against the scalar engine
+// (SimOptions::vector_lanes = false), which is the reference. Every test runs both methods.
 //
 // The two perform the same floating-point operations in the same order except cos/sin/tan, ∛
 // and pow, where the vector versions (sim/vector/lane_math.hpp) differ from glibc's by a few

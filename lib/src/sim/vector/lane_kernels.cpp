@@ -56,7 +56,7 @@ void store_metrics(const Rows& R, int m, int c, const MetricLanes<Vec>& s) {
 // function that is not inlined goes through memory (it is a class type), which cost the generic
 // kernel ~25 % against the hand-written one it replaced. Not under AddressSanitizer, where the
 // flattened, instrumented kernel takes GCC a quarter of an hour to compile. In Release the file
-// compiles in ~20 s of CPU with its 21 (plant, law) pairs (11 s with the first 6; GCC 12,
+// compiles in ~23 s of CPU with its 38 (plant, law) pairs (13.5 s with 21; GCC 12,
 // bench/README.md "Compile time of the lane kernels"), so one translation unit still serves.
 #if defined(__SANITIZE_ADDRESS__)
 #define UCHOSMA_LANE_FLATTEN
