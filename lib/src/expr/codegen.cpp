@@ -152,12 +152,16 @@ std::vector<std::string> compile_flags() {
   return f;
 }
 
-/// Runs the compiler on `src` into `out` (no shell: argv is fixed), its output into `log`.
+/// Runs the compiler on `src` into `out` (no shell: argv is fixed), its output into `log`. The
+/// source comes on standard input, so the temporary file's name does not reach the object and
+/// two processes building one entry write the same bytes.
 int run_compiler(const std::string& compiler, const std::string& src, const std::string& out,
                  const std::string& log) {
   std::vector<std::string> args = {compiler};
   for (const auto& f : compile_flags()) args.push_back(f);
-  for (const std::string& a : {std::string("-o"), out, src, std::string(UCHOSMA_CODEGEN_SLEEF_LIBRARY)})
+  for (const std::string& a : {std::string("-o"), out, std::string("-x"), std::string("c++"),
+                               std::string("-"), std::string("-x"), std::string("none"),
+                               std::string(UCHOSMA_CODEGEN_SLEEF_LIBRARY)})
     args.push_back(a);
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -166,7 +170,7 @@ int run_compiler(const std::string& compiler, const std::string& src, const std:
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, 0, src.c_str(), O_RDONLY, 0);
   pid_t pid = 0;
   const int rc = ::posix_spawn(&pid, compiler.c_str(), &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
