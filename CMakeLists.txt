@@ -34,6 +34,15 @@ endif()
 set(UCHOSMA_SIMD ${_uchosma_simd_default} CACHE STRING
     "ISA of the vector engine kernels: x86-64-v4, x86-64-v3 or OFF")
 set_property(CACHE UCHOSMA_SIMD PROPERTY STRINGS x86-64-v4 x86-64-v3 OFF)
+# Compiler cache: scripts/test builds three trees (Release, sanitizers, fuzz), most of the suite's
+# wall time on 2 cores; ccache makes a rebuild of unchanged sources (another clone, a re-run)
+# nearly free. base_dir and nohashdir let clones in different folders share the cache entries.
+option(UCHOSMA_CCACHE "Compile through ccache when it is installed" ON)
+find_program(UCHOSMA_CCACHE_PROGRAM ccache)
+if(UCHOSMA_CCACHE AND UCHOSMA_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+      CCACHE_NOHASHDIR=1 ${UCHOSMA_CCACHE_PROGRAM})
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
