@@ -54,6 +54,17 @@ if(NOT UCHOSMA_SIMD STREQUAL "OFF")
   find_package(xsimd 8 REQUIRED)  # header-only, private to lib/src/sim/vector/
 endif()
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# MPI (docs/cluster.md): simulate_batch spreads its runs over the ranks of an mpirun/srun job.
+# ON by default when an MPI (Open MPI from Debian: openmpi-bin, libopenmpi-dev) is found; OFF
+# builds the same programs without it. Either way the programs also run without mpirun.
+# Only MPI's C API is used, from C++ (the project enables no C compiler): MPI_CXX without the
+# MPI-2 C++ bindings.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI QUIET COMPONENTS CXX)
+option(UCHOSMA_MPI "Distribute batches of simulations over MPI ranks (docs/cluster.md)" ${MPI_CXX_FOUND})
+if(UCHOSMA_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)  # private to lib/src/sim/distribution.cpp
+endif()
 
 if(UCHOSMA_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

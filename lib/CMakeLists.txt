@@ -39,6 +39,11 @@ uchosma_part(problem DIRS problem                DEPS uchosma_control uchosma_pl
              PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 uchosma_part(sim     DIRS sim                    DEPS uchosma_control uchosma_plants uchosma_problem Threads::Threads
              PRIVATE_DEPS SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared)
+# The batch layer's distribution over MPI ranks (docs/cluster.md); MPI stays out of the headers.
+if(UCHOSMA_MPI)
+  target_link_libraries(uchosma_sim PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(uchosma_sim PRIVATE UCHOSMA_WITH_MPI)
+endif()
 # The vector engine kernels: one file compiled for the SIMD instruction set (UCHOSMA_SIMD), with
 # a·b + c kept as two roundings like the scalar engine; xsimd stays a build-only dependency.
 # -Wno-(maybe-)uninitialized: GCC 12's avx512fintrin.h trips them in _mm512_undefined_*

@@ -16,6 +16,7 @@
 
 #include "uchosma/cli/input_error.hpp"
 #include "uchosma/cli/parse_command_line.hpp"
+#include "uchosma/cli/program.hpp"
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/plants/registry.hpp"
 #include "uchosma/problem/comparison.hpp"
@@ -291,7 +292,7 @@ int run(const Options& opt) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int program_main(int argc, char** argv) {
   Options opt;
   CLI::App app{
       "uchosma-sim: simulate a problem's closed loop (plant + controller of each loop) from one\n"
@@ -344,3 +345,5 @@ int main(int argc, char** argv) {
   }
   return kExitBadInput;
 }
+
+int main(int argc, char** argv) { return uchosma::cli::run_program(argc, argv, program_main); }

@@ -18,6 +18,7 @@
 
 #include "uchosma/cli/input_error.hpp"
 #include "uchosma/cli/parse_command_line.hpp"
+#include "uchosma/cli/program.hpp"
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/plants/registry.hpp"
 #include "uchosma/problem/problem_file.hpp"
@@ -43,7 +44,9 @@ constexpr int kExitNoFeasibleGains = 3;
 constexpr int kExitInterrupted = 130;
 
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
+// under MPI the ranks agree on g_stop at every batch (uchosma/sim/cluster.hpp)
+std::atomic<bool>* g_signal = &g_stop;
+extern "C" void on_signal(int) { g_signal->store(true); }
 
 struct Options {
   std::string problem;
@@ -274,7 +277,7 @@ int run(const Options& opt) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int program_main(int argc, char** argv) {
   Options opt;
   std::string backends;
   for (const auto& n : backend_names()) backends += "\n    " + n;
@@ -336,4 +339,8 @@ int main(int argc, char** argv) {
     if (!message && !dynamic_cast<const std::invalid_argument*>(&e)) return kExitVerificationFails;
   }
   return kExitBadInput;
+}
+
+int main(int argc, char** argv) {
+  return uchosma::cli::run_program(argc, argv, program_main, &g_signal, &g_stop);
 }

@@ -19,6 +19,7 @@
 #include "exit_codes.hpp"
 #include "uchosma/cli/input_error.hpp"
 #include "uchosma/cli/parse_command_line.hpp"
+#include "uchosma/cli/program.hpp"
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/plants/registry.hpp"
 #include "uchosma/problem/comparison.hpp"
@@ -62,7 +63,9 @@ std::optional<std::vector<ComparisonEntry>> comparison_option(const Problem& pro
 
 std::atomic<bool> g_stop{false};
 
-extern "C" void on_signal(int) { g_stop.store(true); }
+// under MPI the ranks agree on g_stop at every batch (uchosma/sim/cluster.hpp)
+std::atomic<bool>* g_signal = &g_stop;
+extern "C" void on_signal(int) { g_signal->store(true); }
 
 int run_full(const Problem& problem, const Options& opt) {
   VerifyOptions vo;
@@ -130,7 +133,7 @@ int run(const Options& opt) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int program_main(int argc, char** argv) {
   Options opt;
   CLI::App app{
       "uchosma-verify: check every Theorem 1 / Lemma 1 condition of a problem's controller\n"
@@ -172,4 +175,8 @@ int main(int argc, char** argv) {
               << "\n";
   }
   return kExitBadInput;
+}
+
+int main(int argc, char** argv) {
+  return uchosma::cli::run_program(argc, argv, program_main, &g_signal, &g_stop);
 }

@@ -10,7 +10,7 @@
 #include "uchosma/controllers/implicit_super_twisting.hpp"
 #include "uchosma/math/signed_power.hpp"
 #include "uchosma/theory/conditions.hpp"
-#include "uchosma/sim/parallel_for.hpp"
+#include "uchosma/sim/cluster.hpp"
 
 namespace uchosma::verify {
 
@@ -182,7 +182,8 @@ Lemma1Result test_lemma1(const SuperTwistingGains& g, const Lemma1Options& opt) 
       }
     }
   };
-  parallel_for(perturbations.size(), opt.threads, run_task);
+  // over the ranks of an MPI run too (docs/cluster.md); Task is plain data, sent as bytes
+  cluster::distributed_for(tasks, opt.threads, run_task);
 
   for (const Task& task : tasks) {
     res.grid_runs += task.grid_runs;

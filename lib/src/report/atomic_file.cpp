@@ -16,9 +16,14 @@ std::runtime_error io_error(const std::filesystem::path& path, const char* what)
   return std::runtime_error(path.string() + ": " + what + ": " + std::strerror(errno));
 }
 
+std::atomic<bool> g_discard{false};
+
 }  // namespace
 
+void discard_file_output() { g_discard.store(true); }
+
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+  if (g_discard.load()) return;
   const auto parent = path.parent_path();
   if (!parent.empty()) {
     std::error_code ec;

@@ -1,5 +1,6 @@
 // simulate(), simulate_batch(), the closed loop of a problem and the options (simulate.hpp).
 #include "uchosma/sim/simulate.hpp"
+#include "uchosma/sim/cluster.hpp"
 #include "uchosma/sim/parallel_for.hpp"
 #include "uchosma/sim/summary.hpp"
 
@@ -12,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "sim/distribution.hpp"
 #include "sim/engine.hpp"
 #include "sim/vector/vector_engine.hpp"
 #include "uchosma/controllers/registry.hpp"
@@ -209,61 +211,78 @@ BatchSummary simulate_batch(const ClosedLoop& loop, const std::vector<BatchJob>&
   }
   sim_detail::BlockShape shape;
   if (fixed_step && !shared_layout_error) shape = sim_detail::preferred_block_shape(shared_layout);
-  std::size_t lanes = fixed_step ? std::clamp<std::size_t>(n / (2 * nt), 1, shape.max_lanes) : 1;
-  if (fixed_step && shape.multiple > 1)  // whole vectors: fewer blocks, the same results
-    lanes = std::min(shape.max_lanes, (lanes + shape.multiple - 1) / shape.multiple * shape.multiple);
-  struct Block {
-    std::size_t begin, end;
-  };
-  std::vector<Block> blocks;
   auto loop_of = [&](std::size_t i) -> const ClosedLoop& { return jobs[i].loop ? *jobs[i].loop : loop; };
-  for (std::size_t i = 0; i < n;) {
-    std::size_t j = i + 1;
-    while (j < n && j - i < lanes && &loop_of(j) == &loop_of(i)) ++j;
-    blocks.push_back({i, j});
-    i = j;
-  }
   std::vector<std::exception_ptr> errors(n);
-  parallel_for(blocks.size(), threads, [&](std::size_t b) {
-    const Block blk = blocks[b];
-    if (blk.end - blk.begin == 1) {
-      try {
-        out.results[blk.begin] = simulate(loop_of(blk.begin), jobs[blk.begin].e0, opt);
-      } catch (...) {
-        errors[blk.begin] = std::current_exception();
+  // Jobs [first, last) on this process's threads: the whole batch, or under MPI the chunks this
+  // rank is handed (sim/distribution.hpp); the blocks are cut inside the range.
+  auto run_range = [&](std::size_t first, std::size_t last) {
+    const std::size_t m = last - first;
+    std::size_t lanes = fixed_step ? std::clamp<std::size_t>(m / (2 * nt), 1, shape.max_lanes) : 1;
+    if (fixed_step && shape.multiple > 1)  // whole vectors: fewer blocks, the same results
+      lanes = std::min(shape.max_lanes, (lanes + shape.multiple - 1) / shape.multiple * shape.multiple);
+    struct Block {
+      std::size_t begin, end;
+    };
+    std::vector<Block> blocks;
+    for (std::size_t i = first; i < last;) {
+      std::size_t j = i + 1;
+      while (j < last && j - i < lanes && &loop_of(j) == &loop_of(i)) ++j;
+      blocks.push_back({i, j});
+      i = j;
+    }
+    parallel_for(blocks.size(), threads, [&](std::size_t b) {
+      const Block blk = blocks[b];
+      if (blk.end - blk.begin == 1) {
+        try {
+          out.results[blk.begin] = simulate(loop_of(blk.begin), jobs[blk.begin].e0, opt);
+        } catch (...) {
+          errors[blk.begin] = std::current_exception();
+        }
+        return;
       }
-      return;
-    }
-    std::vector<const double*> ics;
-    std::vector<SimResult*> slots;
-    std::vector<std::size_t> index;
-    sim_detail::Layout own;
-    const bool shared = &loop_of(blk.begin) == &loop;
-    try {
-      if (shared && shared_layout_error) std::rethrow_exception(shared_layout_error);
-      if (!shared) own = sim_detail::make_layout(loop_of(blk.begin), opt);
-    } catch (...) {
-      for (std::size_t i = blk.begin; i < blk.end; ++i) errors[i] = std::current_exception();
-      return;
-    }
-    const sim_detail::Layout& L = shared ? shared_layout : own;
-    for (std::size_t i = blk.begin; i < blk.end; ++i) {
+      std::vector<const double*> ics;
+      std::vector<SimResult*> slots;
+      std::vector<std::size_t> index;
+      sim_detail::Layout own;
+      const bool shared = &loop_of(blk.begin) == &loop;
       try {
-        check_initial_condition(L, jobs[i].e0);
+        if (shared && shared_layout_error) std::rethrow_exception(shared_layout_error);
+        if (!shared) own = sim_detail::make_layout(loop_of(blk.begin), opt);
       } catch (...) {
-        errors[i] = std::current_exception();
-        continue;
+        for (std::size_t i = blk.begin; i < blk.end; ++i) errors[i] = std::current_exception();
+        return;
       }
-      ics.push_back(jobs[i].e0.data());
-      slots.push_back(&out.results[i]);
-      index.push_back(i);
-    }
-    std::vector<std::exception_ptr> lane_errors(ics.size());
-    sim_detail::run_fixed_step_block(L, ics, opt, opt.settings.method == SimulationMethod::implicit,
-                                     slots.data(), lane_errors.data());
-    for (std::size_t a = 0; a < index.size(); ++a)
-      if (lane_errors[a]) errors[index[a]] = lane_errors[a];
-  });
+      const sim_detail::Layout& L = shared ? shared_layout : own;
+      for (std::size_t i = blk.begin; i < blk.end; ++i) {
+        try {
+          check_initial_condition(L, jobs[i].e0);
+        } catch (...) {
+          errors[i] = std::current_exception();
+          continue;
+        }
+        ics.push_back(jobs[i].e0.data());
+        slots.push_back(&out.results[i]);
+        index.push_back(i);
+      }
+      std::vector<std::exception_ptr> lane_errors(ics.size());
+      sim_detail::run_fixed_step_block(L, ics, opt, opt.settings.method == SimulationMethod::implicit,
+                                       slots.data(), lane_errors.data());
+      for (std::size_t a = 0; a < index.size(); ++a)
+        if (lane_errors[a]) errors[index[a]] = lane_errors[a];
+    });
+  };
+  // Alone: run_range(0, n). Under MPI: chunks of the jobs on every rank, every result to every
+  // rank (uchosma/sim/cluster.hpp, docs/cluster.md).
+  cluster::detail::Loop spread;
+  spread.run = run_range;
+  spread.encode = [&](std::size_t i, std::string& bytes) { sim_detail::append_slot(bytes, out.results[i], errors[i]); };
+  spread.decode = [&](std::size_t i, const char*& p, const char* end) {
+    sim_detail::read_slot(p, end, &out.results[i], &errors[i]);
+  };
+  const int ranks = cluster::detail::world_size();
+  spread.grain = sim_detail::batch_grain(n, ranks);
+  spread.replicate_below = 2 * static_cast<std::size_t>(ranks);  // a rank's share under two jobs: not worth a message
+  cluster::detail::distribute(n, spread);
   // As parallel_for: the error of the lowest job index, after every job has run.
   for (const auto& e : errors)
     if (e) std::rethrow_exception(e);
