@@ -25,3 +25,5 @@ if(UCHOSMA_SLEEF_LIBRARY AND UCHOSMA_SLEEF_INCLUDE_DIR AND UCHOSMA_SIMD STREQUAL
                          $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized -Wno-maybe-uninitialized>)
   target_link_libraries(sleef_lanes PRIVATE ${UCHOSMA_SLEEF_LIBRARY} uchosma_warnings)
 endif()
+# cluster_costs measures the wire format of lib/src/sim/distribution.hpp (a lib-internal header).
+target_include_directories(cluster_costs PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)

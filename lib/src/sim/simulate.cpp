@@ -279,9 +279,7 @@ BatchSummary simulate_batch(const ClosedLoop& loop, const std::vector<BatchJob>&
   spread.decode = [&](std::size_t i, const char*& p, const char* end) {
     sim_detail::read_slot(p, end, &out.results[i], &errors[i]);
   };
-  const int ranks = cluster::detail::world_size();
-  spread.grain = sim_detail::batch_grain(n, ranks);
-  spread.replicate_below = 2 * static_cast<std::size_t>(ranks);  // a rank's share under two jobs: not worth a message
+  spread.grain = sim_detail::batch_grain(n, cluster::detail::world_size());
   cluster::detail::distribute(n, spread);
   // As parallel_for: the error of the lowest job index, after every job has run.
   for (const auto& e : errors)
