@@ -170,7 +170,9 @@ TEST(DistributionChunks, CoverEveryJobOnceShrinkAndGiveEveryRankWork) {
       const std::size_t chunks = b.size() - 1;
       for (std::size_t k = 2; k < b.size(); ++k)
         EXPECT_LE(b[k] - b[k - 1], b[k - 1] - b[k - 2]) << "chunks grow at " << k;
-      if (n >= p) EXPECT_GE(chunks, p) << "a rank without work: n " << n << " ranks " << ranks;
+      if (n >= p) {
+        EXPECT_GE(chunks, p) << "a rank without work: n " << n << " ranks " << ranks;
+      }
       if (n >= 8 * p) {
         EXPECT_EQ(grain, 8u);
         for (std::size_t k = 1; k + 1 < b.size(); ++k) EXPECT_GE(b[k] - b[k - 1], 8u) << "a partial vector";

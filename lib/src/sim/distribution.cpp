@@ -328,15 +328,24 @@ void distribute_over_ranks(std::size_t n, const cluster::detail::Loop& loop) {
     }
     server.join();
   } else {
-    for (;;) {
-      const auto t0 = Clock::now();
-      const std::uint64_t grain = loop.grain;
-      std::uint64_t chunk[2] = {0, 0};
-      check(MPI_Send(&grain, 1, MPI_UINT64_T, 0, kTagRequest, w.comm), "MPI_Send");
-      check(MPI_Recv(chunk, 2, MPI_UINT64_T, 0, kTagChunk, w.comm, MPI_STATUS_IGNORE), "MPI_Recv");
-      w.stats.wait_seconds += seconds_since(t0);
-      if (chunk[0] == chunk[1]) break;
+    // The request for the next chunk goes out before the current one runs, so that its answer
+    // is there when the chunk is done: the round trip to rank 0 is hidden behind the runs.
+    const std::uint64_t grain = loop.grain;
+    std::uint64_t chunk[2] = {0, 0}, next[2] = {0, 0};
+    auto t0 = Clock::now();
+    check(MPI_Send(&grain, 1, MPI_UINT64_T, 0, kTagRequest, w.comm), "MPI_Send");
+    check(MPI_Recv(chunk, 2, MPI_UINT64_T, 0, kTagChunk, w.comm, MPI_STATUS_IGNORE), "MPI_Recv");
+    w.stats.wait_seconds += seconds_since(t0);
+    while (chunk[0] != chunk[1]) {
+      MPI_Request req[2];
+      check(MPI_Irecv(next, 2, MPI_UINT64_T, 0, kTagChunk, w.comm, &req[0]), "MPI_Irecv");
+      check(MPI_Isend(&grain, 1, MPI_UINT64_T, 0, kTagRequest, w.comm, &req[1]), "MPI_Isend");
       run_chunk(static_cast<std::size_t>(chunk[0]), static_cast<std::size_t>(chunk[1]));
+      t0 = Clock::now();
+      check(MPI_Waitall(2, req, MPI_STATUSES_IGNORE), "MPI_Waitall");
+      w.stats.wait_seconds += seconds_since(t0);
+      chunk[0] = next[0];
+      chunk[1] = next[1];
     }
   }
   w.stats.chunks += static_cast<double>(mine.size());
@@ -500,6 +509,11 @@ Session::Session(int* argc, char*** argv) {
 #else
   (void)argc;
   (void)argv;
+  const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
+  if (size == nullptr) size = std::getenv("PMI_SIZE");
+  if (size != nullptr && std::atoi(size) > 1)
+    std::fprintf(stderr, "uchosma: warning: launched as one of %s ranks, but built without MPI "
+                         "(UCHOSMA_MPI=OFF): every rank runs the whole job alone\n", size);
 #endif
 }
 
