@@ -4,7 +4,7 @@ loop of n closed-loop runs (docs/cluster.md's scheme) on P ranks of T threads, f
 costs measured here (build/bench/cluster_costs) and a network's latency and bandwidth.
 
   T_P = n t_run / (P T)                      the runs
-      + g t_run_max / T                      the tail: the last chunks (one grain, g = 8 runs)
+      + ceil(g / T) t_run_max                the tail: the last chunks (one grain, g = 8 runs)
       + ln2(P) alpha                         the agreement (MPI_Allreduce)
       + (K / P) (2 alpha + t_poll)           waiting for chunks; K = 2P (1 + ln(n / (2 P g)))
       + K t_serve / P_concurrent             (rank 0 serves the requests one at a time)
@@ -36,7 +36,7 @@ print(f"n = {a.n:.3g} runs of {a.t_run * 1e3:.3g} ms CPU (longest {t_max * 1e3:.
       f"per rank, {a.bytes:.0f} bytes per outcome, encode {a.enc:.0f} ns, decode {a.dec:.0f} ns")
 for net, (alpha, beta) in networks.items():
     print(f"\n{net}")
-    print(f"{'P':>6} {'runs':>10} {'tail':>8} {'chunks':>8} {'gather':>8} {'decode':>8} {'T_P':>10} {'E_P':>6}")
+    print(f"{'P':>6} {'runs':>10} {'tail':>8} {'chunks':>8} {'gather':>8} {'en/dec':>8} {'T_P':>10} {'E_P':>6}")
     for P in (1, 2, 3, 64, 1024, 8192, 65536):
         T = a.threads
         runs = a.n * a.t_run / (P * T)
@@ -44,7 +44,7 @@ for net, (alpha, beta) in networks.items():
             print(f"{P:>6} {runs:>10.4g} {'-':>8} {'-':>8} {'-':>8} {'-':>8} {runs:>10.4g} {1.0:>6.3f}")
             continue
         K = 2 * P * (1 + max(0.0, math.log(a.n / (2 * P * g))))
-        tail = g * t_max / T
+        tail = math.ceil(g / T) * t_max
         agree = math.log2(P) * alpha
         chunks = K / P * (2 * alpha + a.poll * 1e-6) + K * a.serve * 1e-6 / P
         gather = (P - 1) * alpha + a.n * (a.bytes + 16 * K / a.n) / beta

@@ -102,8 +102,9 @@ if mode == "verify":
     outs = {}
     for label in ("alone", "mpi"):
         d = os.path.join(work, label)
-        cmd = [prog, problem, "--quiet", "--seed", "7", "--threads", "1", "--uniformity-max", "3",
-               "--json", os.path.join(d, "result.json"), "--out", os.path.join(d, "report")]
+        # alone on 2 threads, each rank on 1: neither the ranks nor the threads may change a result
+        cmd = [prog, problem, "--quiet", "--seed", "7", "--threads", "2" if label == "alone" else "1",
+               "--uniformity-max", "3", "--json", os.path.join(d, "result.json"), "--out", os.path.join(d, "report")]
         outs[label] = run(cmd) if label == "alone" else run_mpi(cmd)
         if outs[label][0] not in (0, 1, 3):
             failures.append(f"{label}: exit {outs[label][0]}\n{outs[label][2][-2000:]}")

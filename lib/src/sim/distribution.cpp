@@ -182,7 +182,7 @@ std::vector<std::size_t> chunk_bounds(std::size_t n, int ranks, std::size_t grai
 
 std::size_t batch_grain(std::size_t n, int ranks) {
   const std::size_t p = static_cast<std::size_t>(std::max(ranks, 1));
-  return std::max<std::size_t>(1, std::min<std::size_t>(8, (n + p - 1) / p));
+  return std::max<std::size_t>(1, std::min<std::size_t>(8, n / p));  // n / p: every rank a chunk
 }
 
 // ---- the world ----------------------------------------------------------------------------------
