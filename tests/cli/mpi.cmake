@@ -1,6 +1,6 @@
 # The programs under MPI (docs/cluster.md): mpirun -n 3 against the one-process run, bad input on
 # every rank, an interrupted tune (mpi_check.py). Label "mpi" (ctest -L mpi). Only in an MPI build
-# with an mpirun; each test takes a few seconds.
+# with an mpirun; 3-25 s each (the verify's Lemma 1 search is most of it).
 if(UCHOSMA_MPI AND MPIEXEC_EXECUTABLE)
   set(_mpi ${UCHOSMA_CLI_TEST_DIR}/mpi_check.py)
   set(_mw ${CMAKE_CURRENT_BINARY_DIR}/mpi_work)

@@ -58,7 +58,9 @@ def check_distributed(err):
         return
     ranks, distributed = int(m.group(1)), int(m.group(3))
     jobs = [float(x) for x in re.findall(r"rank \d+: chunks \d+  items (\d+)", err)]
-    if ranks != RANKS or distributed == 0 or len(jobs) != RANKS or min(jobs) <= 0:
+    # Chunks go to whoever asks first: on a busy machine one rank may get none of a small loop;
+    # the outcomes must still come from more than one rank.
+    if ranks != RANKS or distributed == 0 or len(jobs) != RANKS or sum(j > 0 for j in jobs) < 2:
         failures.append(f"the loops were not shared by {RANKS} ranks: {m.group(0)}; items per rank {jobs}")
     else:
         print(f"MPI: {ranks} ranks, {distributed} distributed loops, items per rank {jobs}")
@@ -187,7 +189,10 @@ elif mode == "interrupt":
     os.makedirs(codes)
     wrapper = '"$@" & echo $! > "$CODES/pid$OMPI_COMM_WORLD_RANK"; wait $!; c=$?; echo $c > "$CODES/rank$OMPI_COMM_WORLD_RANK"; exit $c'
     env = dict(os.environ, CODES=codes, UCHOSMA_CLUSTER_STATS="1")
-    p = subprocess.Popen(mpi_cmd(["sh", "-c", wrapper, "sh", prog, problem, "--out", out] + args, ["-x", "CODES"]),
+    # orte_abort_on_non_zero_status 0: mpirun must not kill a rank's shell when another rank has
+    # exited with 130 before it, so that every rank's own code is seen.
+    p = subprocess.Popen(mpi_cmd(["sh", "-c", wrapper, "sh", prog, problem, "--out", out] + args,
+                                 ["--mca", "orte_abort_on_non_zero_status", "0", "-x", "CODES"]),
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and not os.path.exists(os.path.join(out, "checkpoint.json")):

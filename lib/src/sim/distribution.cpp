@@ -1,5 +1,5 @@
-// The distribution of simulate_batch over MPI ranks (distribution.hpp) and the programs' MPI
-// session (uchosma/sim/cluster.hpp); the scheme and its costs are docs/cluster.md.
+// The distribution of simulate_batch and distributed_for over MPI ranks (uchosma/sim/cluster.hpp,
+// distribution.hpp) and the programs' MPI session; the scheme and its costs are docs/cluster.md.
 #include "sim/distribution.hpp"
 
 #include <fcntl.h>
@@ -312,8 +312,10 @@ void distribute_over_ranks(std::size_t n, const cluster::detail::Loop& loop) {
     w.stats.items += static_cast<double>(end - begin);
     mine.emplace_back(begin, end);
   };
-  if (!w.serialized) {  // no server thread: the chunks of chunk_bounds dealt in turn
-    const std::vector<std::size_t> b = chunk_bounds(n, w.size, loop.grain);
+  if (!w.serialized) {  // no server thread: the chunks of chunk_bounds dealt in turn,
+    std::uint64_t grain = loop.grain;  // with one grain for all (a rank's thread count may differ)
+    check(MPI_Allreduce(MPI_IN_PLACE, &grain, 1, MPI_UINT64_T, MPI_MIN, w.comm), "MPI_Allreduce");
+    const std::vector<std::size_t> b = chunk_bounds(n, w.size, static_cast<std::size_t>(grain));
     for (std::size_t k = static_cast<std::size_t>(w.rank); k + 1 < b.size(); k += static_cast<std::size_t>(w.size))
       run_chunk(b[k], b[k + 1]);
   } else if (w.rank == 0) {
@@ -471,7 +473,7 @@ void distribute(std::size_t n, const Loop& loop) {
   const sim_detail::Agreement a = sim_detail::agree({0, w.signal.load() ? 1 : 0, 1});
   if (a.leaving > 0) sim_detail::leave_with(a.leaving - 1);
   if (a.signal && w.agreed_stop != nullptr) w.agreed_stop->store(true);
-  if (n < loop.replicate_below) {  // every rank runs them all: cheaper than sending them
+  if (n < 2) {  // one item: every rank runs it, nothing is sent
     loop.run(0, n);
     return;
   }

@@ -1,9 +1,10 @@
 #pragma once
 // Running the programs under mpirun or srun (docs/cluster.md). Every rank runs the same program
-// with the same deterministic control flow and takes the same decisions; only simulate_batch
-// (simulate.hpp) is distributed: its jobs are handed out in chunks on demand and the results
-// gathered back to every rank. Rank 0 alone prints and writes files. No MPI type appears here:
-// a build without MPI (UCHOSMA_MPI=OFF), or a run without mpirun, is one rank.
+// with the same deterministic control flow and takes the same decisions; only the loops of
+// simulate_batch (simulate.hpp) and distributed_for (below) are distributed: their items are
+// handed out in chunks on demand and the outcomes gathered back to every rank. Rank 0 alone
+// prints and writes files. No MPI type appears here: a build without MPI (UCHOSMA_MPI=OFF), or a
+// run without mpirun, is one rank.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -35,14 +36,14 @@ class Session {
 
   /// The flag the program's SIGINT/SIGTERM handler sets, for a `stop` flag the libraries read
   /// (TuneOptions::stop, VerifyOptions::stop). Alone: `stop` itself. Under MPI: a flag of the
-  /// session's; at the start of every simulate_batch the ranks agree (a logical or) and set
+  /// session's; at the start of every distributed loop the ranks agree (a logical or) and set
   /// `stop` on all of them at once, so that every rank sees the stop at the same point.
   std::atomic<bool>* signal_flag(std::atomic<bool>* stop);
 
   /// Ends the program with exit code `code`: every rank waits for the others (so rank 0 has
-  /// written its files before any rank leaves), then MPI ends. A rank still in a batch when
-  /// another one finishes ends too, with that rank's code (bad input found by one rank only,
-  /// e.g. a file only it cannot read). Returns `code`.
+  /// written its files before any rank leaves), then MPI ends. A rank that reaches its next
+  /// loop after another one has finished ends there, with that rank's code (bad input found by
+  /// some ranks only, e.g. a file only their node cannot read). Returns `code`.
   int finish(int code);
 };
 
@@ -53,12 +54,12 @@ struct Loop {
   std::function<void(std::size_t begin, std::size_t end)> run;  ///< items [begin, end), this rank's threads
   std::function<void(std::size_t i, std::string& out)> encode;   ///< appends item i's outcome
   std::function<void(std::size_t i, const char*& p, const char* end)> decode;  ///< reads it, on every rank
-  std::size_t grain = 1;            ///< smallest chunk this rank asks for
-  std::size_t replicate_below = 2;  ///< fewer items: every rank runs them all and nothing is sent
+  std::size_t grain = 1;  ///< smallest chunk this rank asks for
 };
-/// Alone: loop.run(0, n). Under MPI with more than one rank: chunks of the items handed out on
-/// demand, then every item encoded on the rank that ran it and decoded on every rank (its own
-/// too, so that every rank holds the same bytes). Every rank must call it with the same n.
+/// Alone: loop.run(0, n). Under MPI with more than one rank and n ≥ 2: chunks of the items
+/// handed out on demand, then every item encoded on the rank that ran it and decoded on every
+/// rank (its own too, so that every rank holds the same bytes); one item is run by every rank.
+/// Every rank must call it with the same n.
 void distribute(std::size_t n, const Loop& loop);
 /// The number of ranks (1 without MPI).
 int world_size();
