@@ -5,15 +5,17 @@
                                                    identical to the one-process run ("timing" aside)
   mpi_check.py tune MPIRUN TUNE PROBLEM WORK       gains.json, history.csv, summary.json and
                                                    checkpoint.json identical (times aside)
-  mpi_check.py sim MPIRUN SIM PROBLEM WORK         --json and --csv over the problem's ics identical
+  mpi_check.py sim MPIRUN SIM PROBLEM WORK         --json and --csv over 12 ICs (the problem's, with
+                                                   its ics replaced) identical
   mpi_check.py bad MPIRUN VERIFY PROBLEM WORK      a bad problem file, and a file only rank 1 cannot
                                                    read: every rank exits 2, the message once
   mpi_check.py interrupt MPIRUN TUNE PROBLEM WORK  SIGTERM to every rank of a tune: exit 130, gains
                                                    and checkpoint written; --resume, alone and under
                                                    mpirun, ends with the gains of an uninterrupted run
 
-Every MPI run sets UCHOSMA_CLUSTER_STATS and checks that its batches were shared by all three
-ranks, so that a build or a launch without MPI cannot pass by comparing one process with itself."""
+Every MPI run sets UCHOSMA_CLUSTER_STATS and checks that it ran as 3 ranks and that the items of
+its loops were run by more than one of them, so that a build or a launch without MPI cannot pass
+by comparing one process with itself."""
 import json
 import os
 import re
