@@ -6,7 +6,8 @@ if(UCHOSMA_MPI AND MPIEXEC_EXECUTABLE)
   set(_mw ${CMAKE_CURRENT_BINARY_DIR}/mpi_work)
   set(_small ${UCHOSMA_TESTS_DIR}/reliability/small_chain.toml)
   add_test(NAME cli.mpi.verify_identical
-           COMMAND python3 ${_mpi} verify ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:uchosma-verify> ${_small} ${_mw}/verify)
+           COMMAND python3 ${_mpi} verify ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:uchosma-verify>
+                   ${UCHOSMA_CLI_TEST_DIR}/mpi_chain.toml ${_mw}/verify)
   add_test(NAME cli.mpi.sim_identical
            COMMAND python3 ${_mpi} sim ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:uchosma-sim> ${_small} ${_mw}/sim)
   add_test(NAME cli.mpi.bad_input
