@@ -38,7 +38,7 @@ uchosma_part(plants  DIRS expr plants            DEPS uchosma_control PRIVATE_DE
 uchosma_part(problem DIRS problem                DEPS uchosma_control uchosma_plants
              PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 uchosma_part(sim     DIRS sim                    DEPS uchosma_control uchosma_plants uchosma_problem Threads::Threads
-             PRIVATE_DEPS SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared)
+             PRIVATE_DEPS SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared)
 # The vector engine kernels: one file compiled for the SIMD instruction set (UCHOSMA_SIMD), with
 # a·b + c kept as two roundings like the scalar engine; xsimd stays a build-only dependency.
 # -Wno-(maybe-)uninitialized: GCC 12's avx512fintrin.h trips them in _mm512_undefined_*

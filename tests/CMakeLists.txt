@@ -53,6 +53,9 @@ endif()
 uchosma_test_folder(verify      LINKS uchosma_verify_lib nlohmann_json::nlohmann_json)
 if(TARGET uchosma_tuner_lib)
   uchosma_test_folder(tuner       LINKS uchosma_tuner_lib nlohmann_json::nlohmann_json)
+  # The public API (uchosma/tune.hpp, uchosma/verify.hpp); some tests run the programs too.
+  uchosma_test_folder(api         LINKS uchosma::tune uchosma::verify nlohmann_json::nlohmann_json)
+  add_dependencies(test_api uchosma-tune uchosma-verify)
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)

@@ -30,11 +30,13 @@
 #include "uchosma_verify/conditions_check.hpp"
 #include "uchosma_verify/report_writer.hpp"
 #include "uchosma_verify/verifier.hpp"
+#include "uchosma/tune.hpp"
+#include "uchosma/verify.hpp"
 
 namespace {
 
 using namespace uchosma;
-using namespace uchosma::tune;
+using namespace uchosma::tuner;
 
 constexpr int kExitTunedVerified = 0;
 constexpr int kExitVerificationFails = 1;
@@ -61,6 +63,41 @@ struct Options {
 };
 
 std::string fmt_time(double v) { return std::isfinite(v) ? fmt::format("{:.4g} s", v) : "not settled"; }
+nlohmann::json time_or_null(const std::optional<double>& t) { return t ? nlohmann::json(*t) : nlohmann::json(); }
+
+/// SIGINT/SIGTERM stop the search through the callback (the best gains so far are kept); the
+/// progress line only on a terminal.
+class TuneProgressLine : public TuneCallback {
+ public:
+  explicit TuneProgressLine(bool show) : show_(show) {}
+  CallbackReturn operator()(const TuneProgress& p) override {
+    if (show_) {
+      std::fprintf(stderr, "\r[%s] round %d  evaluations %lld/%lld  best %.4g%s  elapsed %.0f s  remaining %lld   ",
+                   p.stage.c_str(), p.round, p.evaluations, p.budget, p.best,
+                   p.best_feasible ? "" : " (infeasible)", p.elapsed_seconds, p.budget - p.evaluations);
+      std::fflush(stderr);
+    }
+    return g_stop.load() ? CallbackReturn::stop : CallbackReturn::continue_run;
+  }
+
+ private:
+  bool show_;
+};
+
+class VerifyProgressLine : public VerifyCallback {
+ public:
+  explicit VerifyProgressLine(bool show) : show_(show) {}
+  CallbackReturn operator()(const VerifyProgress& p) override {
+    if (show_) {
+      std::fprintf(stderr, "\rverifying: %-30s %3.0f%%   ", p.stage.c_str(), 100.0 * p.fraction);
+      std::fflush(stderr);
+    }
+    return g_stop.load() ? CallbackReturn::stop : CallbackReturn::continue_run;
+  }
+
+ private:
+  bool show_;
+};
 
 int run(const Options& opt) {
   namespace fs = std::filesystem;
@@ -69,14 +106,15 @@ int run(const Options& opt) {
   const fs::path out(opt.out);
   const bool progress = !opt.quiet && isatty(STDERR_FILENO);
 
-  TuneOptions to;
+  uchosma::TuneOptions to;
   to.optimizer = opt.optimizer;
   to.budget = opt.budget;
   to.seed = opt.seed;
   to.threads = opt.threads;
   to.loops = opt.loops;
   to.tune_step = opt.tune_step;
-  to.stop = &g_stop;
+  TuneProgressLine line(progress);
+  to.callbacks.push_back(&line);
   std::string why;
   if (!to.IsValid(&why)) {
     std::cerr << "uchosma-tune: " << why << "\n";
@@ -99,14 +137,6 @@ int run(const Options& opt) {
   to.on_checkpoint = [&](const nlohmann::json& c) {
     write_file_atomically(out / "checkpoint.json", c.dump() + "\n");
   };
-  if (progress) {
-    to.progress = [](const Progress& p) {
-      std::fprintf(stderr, "\r[%s] round %d  evaluations %lld/%lld  best %.4g%s  elapsed %.0f s  remaining %lld   ",
-                   p.stage.c_str(), p.round, p.evaluations, p.budget, p.best,
-                   p.best_feasible ? "" : " (infeasible)", p.elapsed_seconds, p.budget - p.evaluations);
-      std::fflush(stderr);
-    };
-  }
   if (!opt.quiet) {
     std::cerr << fmt::format(
         "uchosma-tune: {}: tuning on a reduced scenario ({} of {} ICs active at first: box corners, "
@@ -118,81 +148,59 @@ int run(const Options& opt) {
   // A law no analytic result covers (Theorem 1, Lemma 1, docs/theory.md §13 for fixed_time) can
   // be tuned (the search is the same), but never ends "verified": say so before the search, not
   // only after it.
-  if (const verify::ConditionsCheck start = verify::check_conditions(problem);
-      start.verdict() == verify::ConditionsVerdict::not_covered) {
+  if (const verifier::ConditionsCheck start = verifier::check_conditions(problem);
+      start.verdict() == verifier::ConditionsVerdict::not_covered) {
     std::cerr << "uchosma-tune: warning: no analytic result covers " << start.uncovered()
               << "; the tuned gains cannot be verified (exit 1 at best)\n";
   }
-  const TuneResult r = uchosma::tune::tune(problem, to);
+  TuneSummary ts;
+  uchosma::tune(to, problem, &ts);
+  const TuneResult& r = ts.details;
   if (progress) std::fputs("\n", stderr);
 
   // Outputs (every file atomically).
   write_file_atomically(out / "history.csv", history_csv(r));
-  if (!r.specs.empty()) write_file_atomically(out / "gains.json", gains_json(problem, r.specs).dump(2) + "\n");
+  if (!ts.gains.empty()) write_file_atomically(out / "gains.json", gains_json(problem, ts.gains).dump(2) + "\n");
   nlohmann::json summary;
   summary["problem"] = problem.name;
   summary["optimizer"] = opt.optimizer;
-  summary["termination"] = std::string(to_string(r.termination));
-  summary["feasible"] = r.feasible;
-  summary["theta"] = r.theta;
+  summary["termination"] = std::string(to_string(ts.termination));
+  summary["feasible"] = ts.feasible;
+  summary["theta"] = ts.theta;
   summary["binding"] = nlohmann::json::array();
-  for (const auto& b : r.binding) summary["binding"].push_back(to_json(b));
-  summary["worst_ic"] = r.worst_ic;
-  // The gap to any controller with the same actuator bound (gap.hpp), beside the tuned worst case.
-  const MinimumTimeGap gap = r.worst_ic.empty()
-                                 ? MinimumTimeGap{}
-                                 : minimum_time_gap(problem, problem.tuning.u_max, full_initial_conditions(problem),
-                                                    r.worst_ic);
-  if (!r.worst_ic.empty()) summary["minimum_time"] = to_json(gap);
-  std::string gap_text;
-  if (gap.computed) {
-    gap_text = fmt::format(
-        "worst case {} from {}; any controller with |u| <= {:.6g} needs >= {:.4g} s from there, and >= {:.4g} s "
-        "from the scenario's hardest start {} (rate bound{} {}: actuator authority plus sup |d|)",
-        fmt_time(r.best_full.worst_settling), nlohmann::json(r.worst_ic).dump(), gap.u_max, gap.at_worst_ic,
-        gap.over_scenario, nlohmann::json(gap.hardest_ic).dump(), gap.rate_bounds.size() > 1 ? "s" : "",
-        nlohmann::json(gap.rate_bounds).dump());
-    // Say how the bound was obtained where it is not the closed form of orders 1 and 2.
-    std::string how;
-    for (const std::string& m : gap.methods)
-      if (m != describe(MinimumTimeMethod::closed_form) && how.find(m) == std::string::npos)
-        how += (how.empty() ? "" : "; ") + m;
-    if (gap.fallbacks > 0)
-      how += fmt::format("{}{} initial condition(s) fell back to the order-2 bound", how.empty() ? "" : "; ",
-                         gap.fallbacks);
-    if (!how.empty()) gap_text += " [" + how + "]";
-  } else if (!r.worst_ic.empty()) {
-    gap_text = "minimum-time bound not computed: " + gap.why;
-  }
-  summary["stages"] = r.stages;
-  summary["evaluations"] = r.evaluations;
-  summary["simulations"] = r.simulations;
-  summary["elapsed_seconds"] = r.elapsed_seconds;
+  for (const auto& b : ts.binding) summary["binding"].push_back(to_json(b));
+  summary["worst_ic"] = ts.worst_ic;
+  if (ts.minimum_time) summary["minimum_time"] = to_json(*ts.minimum_time);
+  const std::string gap_text = ts.MinimumTimeReport();
+  summary["stages"] = ts.stages;
+  summary["evaluations"] = ts.evaluations;
+  summary["simulations"] = ts.simulations;
+  summary["elapsed_seconds"] = ts.elapsed_seconds;
   summary["tune_step"] = r.tune_step;    // the objective's simulations and start_full
   summary["check_step"] = r.check_step;  // the acceptance scan and tuned_full: the problem's step
   summary["peak_corrections"] = r.peak_corrections;  // ρ per round (u_max constraint)
-  summary["start_full"] = {{"objective", r.start_full.value}, {"peak_u", r.start_full.peak_u},
-                           {"worst_settling_time", std::isfinite(r.start_full.worst_settling) ? nlohmann::json(r.start_full.worst_settling) : nlohmann::json()}};
-  summary["tuned_full"] = {{"objective", r.best_full.value}, {"peak_u", r.best_full.peak_u},
-                           {"worst_settling_time", std::isfinite(r.best_full.worst_settling) ? nlohmann::json(r.best_full.worst_settling) : nlohmann::json()}};
-  if (!opt.quiet) std::cout << "uchosma-tune: " << r.BriefReport() << "\n";
-  for (const auto& s : r.stages)
+  summary["start_full"] = {{"objective", r.start_full.value}, {"peak_u", ts.start_peak_u},
+                           {"worst_settling_time", time_or_null(ts.start_worst_settling_time)}};
+  summary["tuned_full"] = {{"objective", r.best_full.value}, {"peak_u", ts.tuned_peak_u},
+                           {"worst_settling_time", time_or_null(ts.tuned_worst_settling_time)}};
+  if (!opt.quiet) std::cout << "uchosma-tune: " << ts.BriefReport() << "\n";
+  for (const auto& s : ts.stages)
     if (!opt.quiet) std::cout << "  " << s << "\n";
   // What binds at the result, so that a user knows whether more search or a wider box can help.
   if (!opt.quiet) {
-    for (const auto& b : r.binding) std::cerr << "uchosma-tune: binds: " << b.text << "\n";
-    if (!r.worst_ic.empty())
-      std::cerr << "uchosma-tune: worst case over the full grid from " << nlohmann::json(r.worst_ic).dump() << "\n";
+    for (const auto& b : ts.binding) std::cerr << "uchosma-tune: binds: " << b.text << "\n";
+    if (!ts.worst_ic.empty())
+      std::cerr << "uchosma-tune: worst case over the full grid from " << nlohmann::json(ts.worst_ic).dump() << "\n";
     if (!gap_text.empty()) std::cerr << "uchosma-tune: " << gap_text << "\n";
   }
 
-  if (r.termination == Termination::interrupted) {
+  if (ts.termination == Termination::interrupted) {
     write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
     std::cerr << "uchosma-tune: interrupted: best gains so far in " << (out / "gains.json").string()
               << ", checkpoint in " << (out / "checkpoint.json").string() << "; --resume continues\n";
     return kExitInterrupted;
   }
-  if (!r.feasible) {
+  if (!ts.feasible) {
     write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
     std::cerr << "uchosma-tune: no feasible gains found within the budget (constraints: ";
     for (std::size_t i = 0; i < r.constraint_names.size(); ++i) std::cerr << (i ? ", " : "") << r.constraint_names[i];
@@ -202,66 +210,66 @@ int run(const Options& opt) {
 
   // Verification of the tuned gains on the problem's own scenario and step.
   Problem tuned = problem;
-  tuned.controllers = r.specs;
-  const verify::ConditionsCheck cc = verify::check_conditions(tuned);
-  bool ok = cc.verdict() == verify::ConditionsVerdict::holds;
+  tuned.controllers = ts.gains;
+  uchosma::VerifyOptions vo;
+  vo.conditions_only = opt.verify != "full";
+  vo.threads = opt.threads;
+  vo.seed = opt.seed;
+  // A lighter verification than uchosma-verify's default (the grid itself is complete): two
+  // adversarial starts of 30 evaluations and the uniformity study up to R = 10^3.
+  vo.adversarial_starts = 2;
+  vo.adversarial_evaluations = 30;
+  vo.uniformity_max_exponent = 3;
+  VerifyProgressLine verify_line(progress);
+  vo.callbacks.push_back(&verify_line);
+  VerifySummary vs;
+  uchosma::verify(vo, tuned, &vs);
+  const verifier::ConditionsCheck& cc = vs.details.conditions;
+  bool ok = vs.conditions == verifier::ConditionsVerdict::holds;
   std::vector<std::string> reasons;
-  if (cc.verdict() == verify::ConditionsVerdict::fails) reasons.push_back("an analytic condition fails: " + cc.failing());
-  if (cc.verdict() == verify::ConditionsVerdict::not_covered)
+  if (vs.conditions == verifier::ConditionsVerdict::fails) reasons.push_back("an analytic condition fails: " + cc.failing());
+  if (vs.conditions == verifier::ConditionsVerdict::not_covered)
     reasons.push_back("no analytic result covers " + cc.uncovered() + ": the gains are not verified");
   if (opt.verify == "full") {
-    verify::VerifyOptions vo;
-    vo.threads = opt.threads;
-    vo.seed = opt.seed;
-    vo.stop = &g_stop;
-    // A lighter verification than uchosma-verify's default (the grid itself is complete): two
-    // adversarial starts of 30 evaluations and the uniformity study up to R = 10^3.
-    vo.adversarial_starts = 2;
-    vo.adversarial_evaluations = 30;
-    vo.uniformity_max_exponent = 3;
-    if (progress) vo.progress = [](const std::string& stage, double f) {
-      std::fprintf(stderr, "\rverifying: %-30s %3.0f%%   ", stage.c_str(), 100.0 * f);
-      std::fflush(stderr);
-    };
-    const verify::VerificationResult vr = verify::verify_problem(tuned, vo);
+    const verifier::VerificationResult& vr = vs.details;
     if (progress) std::fputs("\n", stderr);
-    verify::ReportSection binds{"Tuning: what binds",
+    verifier::ReportSection binds{"Tuning: what binds",
                                 "Free parameters within 1 % of a bound of tuning.bounds and constraints within 1 % "
                                 "of their limit at the tuned gains (README.md, \"What binds\").",
                                 {}};
-    for (const auto& b : r.binding) binds.items.push_back(b.text);
-    if (r.binding.empty()) binds.items.push_back("nothing: every free parameter and constraint has room");
-    if (!r.worst_ic.empty())
-      binds.items.push_back("worst initial condition of the tuning scan: " + nlohmann::json(r.worst_ic).dump());
-    verify::ReportSection any{"Tuning: the gap to any controller",
+    for (const auto& b : ts.binding) binds.items.push_back(b.text);
+    if (ts.binding.empty()) binds.items.push_back("nothing: every free parameter and constraint has room");
+    if (!ts.worst_ic.empty())
+      binds.items.push_back("worst initial condition of the tuning scan: " + nlohmann::json(ts.worst_ic).dump());
+    verifier::ReportSection any{"Tuning: the gap to any controller",
                               "A lower bound on the settling time of every controller whose inputs obey the same bound "
                               "(README.md, \"The gap to any controller\").",
                               {gap_text}};
-    verify::write_report(tuned, vr, out / "report", {binds, any});
-    summary["verification"] = {{"verdict", vr.verdict}, {"reasons", vr.reasons}};
-    if (vr.verdict != "verified") {
+    verifier::write_report(tuned, vr, out / "report", {binds, any});
+    const std::string verdict(to_string(vs.verdict));
+    summary["verification"] = {{"verdict", verdict}, {"reasons", vs.reasons}};
+    if (vs.verdict != Verdict::verified) {
       ok = false;
-      for (const auto& x : vr.reasons) reasons.push_back(x);
+      for (const auto& x : vs.reasons) reasons.push_back(x);
     }
     const auto& wc = vr.worst_case;
-    if (problem.tuning.u_max > 0 && wc.peak_u > problem.tuning.u_max) {
+    if (problem.tuning.u_max > 0 && vs.peak_u > problem.tuning.u_max) {
       ok = false;
-      reasons.push_back(fmt::format("peak |u| = {:.6g} > u_max = {:.6g} at the problem's step", wc.peak_u,
+      reasons.push_back(fmt::format("peak |u| = {:.6g} > u_max = {:.6g} at the problem's step", vs.peak_u,
                                     problem.tuning.u_max));
     }
-    summary["verification"]["peak_u"] = wc.peak_u;
-    if (wc.worst.result.settling_time)
-      summary["verification"]["worst_settling_time"] = *wc.worst.result.settling_time;
+    summary["verification"]["peak_u"] = vs.peak_u;
+    if (vs.worst_settling_time) summary["verification"]["worst_settling_time"] = *vs.worst_settling_time;
     if (!opt.quiet) {
       std::cout << fmt::format("verification ({} ICs at step {:g} s, adversarial search): {}; worst-case "
                                "settling time {}; peak |u| {:.4g}; report in {}\n",
-                               wc.grid.size() + wc.explicit_ics.size(), problem.simulation.step, vr.verdict,
-                               wc.worst.result.settling_time ? fmt_time(*wc.worst.result.settling_time) : "not settled",
-                               wc.peak_u, (out / "report").string());
+                               wc.grid.size() + wc.explicit_ics.size(), problem.simulation.step, verdict,
+                               vs.worst_settling_time ? fmt_time(*vs.worst_settling_time) : "not settled",
+                               vs.peak_u, (out / "report").string());
     }
   } else {
-    write_file_atomically(out / "report" / "conditions.json", verify::to_json(cc).dump(2) + "\n");
-    if (!opt.quiet) std::cout << verify::format_table(cc) << std::flush;
+    write_file_atomically(out / "report" / "conditions.json", verifier::to_json(cc).dump(2) + "\n");
+    if (!opt.quiet) std::cout << vs.FullReport() << std::flush;
   }
   summary["verified"] = ok;
   write_file_atomically(out / "summary.json", summary.dump(2) + "\n");

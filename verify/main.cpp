@@ -8,7 +8,6 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <mutex>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -27,11 +26,12 @@
 #include "uchosma_verify/conditions_check.hpp"
 #include "uchosma_verify/report_writer.hpp"
 #include "uchosma_verify/verifier.hpp"
+#include "uchosma/verify.hpp"
 
 namespace {
 
 using namespace uchosma;
-using namespace uchosma::verify;
+using namespace uchosma::verifier;
 
 struct Options {
   std::string problem;
@@ -64,68 +64,74 @@ std::atomic<bool> g_stop{false};
 
 extern "C" void on_signal(int) { g_stop.store(true); }
 
-int run_full(const Problem& problem, const Options& opt) {
-  VerifyOptions vo;
-  vo.threads = opt.threads;
-  vo.seed = opt.seed;
-  vo.stop = &g_stop;
-  vo.comparison = comparison_option(problem, opt);
-  vo.uniformity_max_exponent = opt.uniformity_max;
-  const bool show_progress = !opt.quiet && ::isatty(STDERR_FILENO);
-  if (show_progress) {
-    vo.progress = [](const std::string& stage, double fraction) {
-      static std::mutex m;
-      static std::string last_stage;
-      static double last_fraction = 0.0;
-      std::lock_guard<std::mutex> lock(m);
-      // Worker threads report "d of N done" after counting but before this lock, so updates can
-      // arrive out of order: never show a stage's percentage going back.
-      if (stage == last_stage && fraction < last_fraction) return;
-      last_stage = stage;
-      last_fraction = fraction;
-      std::fprintf(stderr, "\r\033[Kuchosma-verify: %s %3.0f%%", stage.c_str(), 100.0 * fraction);
-      if (stage == "done") std::fprintf(stderr, "\n");
-      std::fflush(stderr);
-    };
+/// The exit code of a verdict (README.md "Exit codes"): the program's, not the library's.
+int exit_code(Verdict v) {
+  switch (v) {
+    case Verdict::verified: return kExitVerified;
+    case Verdict::violated: return kExitViolated;
+    case Verdict::inconclusive: break;
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  const VerificationResult result = verify_problem(problem, vo);
-  if (!opt.out.empty()) {
-    const ReportFiles files = write_report(problem, result, opt.out);
-    if (!opt.quiet) std::cout << "report: " << files.html.string() << "\n";
-  }
-  if (!opt.json.empty()) write_file_atomically(opt.json, to_json(result).dump(2) + "\n");
-  if (!opt.quiet) std::cout << format_summary(result) << std::flush;
-  for (const auto& w : result.conditions.warnings) std::cerr << "uchosma-verify: warning: " << w << "\n";
-  if (result.verdict != "verified") {
-    for (const auto& reason : result.reasons) std::cerr << "uchosma-verify: " << reason << "\n";
-  }
-  return result.exit_code();
+  return kExitInconclusive;
 }
+
+/// SIGINT/SIGTERM stop the run through the callback; the progress line only on a terminal.
+class ProgressLine : public VerifyCallback {
+ public:
+  explicit ProgressLine(bool show) : show_(show) {}
+  CallbackReturn operator()(const VerifyProgress& p) override {
+    if (show_) {
+      std::fprintf(stderr, "\r\033[Kuchosma-verify: %s %3.0f%%", p.stage.c_str(), 100.0 * p.fraction);
+      if (p.stage == "done") std::fprintf(stderr, "\n");
+      std::fflush(stderr);
+    }
+    return g_stop.load() ? CallbackReturn::stop : CallbackReturn::continue_run;
+  }
+
+ private:
+  bool show_;
+};
 
 int run(const Options& opt) {
   Problem problem = load_problem(opt.problem);
   if (!opt.gains.empty()) apply_gains_file(problem, opt.gains);
 
-  if (opt.conditions_only) (void)comparison_option(problem, opt);  // --compare is bad input here
-  if (!opt.conditions_only) return run_full(problem, opt);
-  const ConditionsCheck check = check_conditions(problem);
-  if (!opt.json.empty()) write_file_atomically(opt.json, to_json(check).dump(2) + "\n");
-  if (!opt.quiet) std::cout << format_table(check) << std::flush;
-  for (const auto& w : check.warnings) std::cerr << "uchosma-verify: warning: " << w << "\n";
-  switch (check.verdict()) {
-    case ConditionsVerdict::holds:
-      return kExitVerified;
-    case ConditionsVerdict::not_covered:
-      std::cerr << "uchosma-verify: not covered: no analytic result covers " << check.uncovered()
-                << "; its conditions are shown for reference only\n";
-      return kExitInconclusive;
-    case ConditionsVerdict::fails:
-      break;
+  uchosma::VerifyOptions vo;
+  vo.conditions_only = opt.conditions_only;
+  vo.comparison = comparison_option(problem, opt);  // --compare is bad input with --conditions-only
+  vo.threads = opt.threads;
+  vo.seed = opt.seed;
+  vo.uniformity_max_exponent = opt.uniformity_max;
+  ProgressLine line(!opt.quiet && ::isatty(STDERR_FILENO));
+  vo.callbacks.push_back(&line);
+  if (!opt.conditions_only) {
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
   }
-  std::cerr << "uchosma-verify: conditions fail: " << check.failing() << "\n";
-  return kExitViolated;
+  VerifySummary summary;
+  uchosma::verify(vo, problem, &summary);
+  const int code = exit_code(summary.verdict);
+  if (opt.conditions_only) {
+    const ConditionsCheck& check = summary.details.conditions;
+    if (!opt.json.empty()) write_file_atomically(opt.json, to_json(check).dump(2) + "\n");
+    if (!opt.quiet) std::cout << summary.FullReport() << std::flush;
+    for (const auto& w : summary.warnings) std::cerr << "uchosma-verify: warning: " << w << "\n";
+    if (summary.conditions == ConditionsVerdict::not_covered)
+      std::cerr << "uchosma-verify: not covered: " << summary.reasons.at(0) << "\n";
+    else if (summary.conditions == ConditionsVerdict::fails)
+      std::cerr << "uchosma-verify: " << summary.reasons.at(0) << "\n";
+    return code;
+  }
+  if (!opt.out.empty()) {
+    const ReportFiles files = write_report(problem, summary.details, opt.out);
+    if (!opt.quiet) std::cout << "report: " << files.html.string() << "\n";
+  }
+  if (!opt.json.empty()) write_file_atomically(opt.json, to_json(summary.details).dump(2) + "\n");
+  if (!opt.quiet) std::cout << summary.FullReport() << std::flush;
+  for (const auto& w : summary.warnings) std::cerr << "uchosma-verify: warning: " << w << "\n";
+  if (summary.verdict != Verdict::verified) {
+    for (const auto& reason : summary.reasons) std::cerr << "uchosma-verify: " << reason << "\n";
+  }
+  return code;
 }
 
 }  // namespace

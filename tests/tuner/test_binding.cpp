@@ -12,7 +12,7 @@
 #include "uchosma_tuner/binding.hpp"
 #include "uchosma_tuner/tuner.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 namespace {
 
 using ::testing::HasSubstr;
@@ -133,4 +133,4 @@ TEST(WhatBinds, TotalVariationPerSecondWithinOnePercentOfTheBound) {
 }
 
 }  // namespace
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

@@ -9,7 +9,7 @@
 #include "uchosma/theory/minimum_time.hpp"
 #include "uchosma_tuner/gap.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 namespace {
 
 TEST(MinimumTimeGap, OrderThreeIsComputedWithTheSwitchingTimeBound) {
@@ -38,4 +38,4 @@ TEST(MinimumTimeGap, OrderThreeIsComputedWithTheSwitchingTimeBound) {
 }
 
 }  // namespace
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

@@ -12,7 +12,7 @@
 #include "uchosma_tuner/backends.hpp"
 #include "uchosma_tuner/tuner.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 namespace {
 
 using testing::tiny_problem;
@@ -235,4 +235,4 @@ TEST(Backends, UnknownNameIsRejected) {
 }
 
 }  // namespace
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

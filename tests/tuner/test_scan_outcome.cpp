@@ -12,7 +12,7 @@
 #include "uchosma_tuner/objective.hpp"
 #include "uchosma_tuner/tuner.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 namespace {
 
 TEST(ScanOutcome, WorstIcIsTheFirstOfTheMostSevereStatus) {
@@ -45,4 +45,4 @@ TEST(ScanOutcome, WorstIcIsTheFirstOfTheMostSevereStatus) {
 }
 
 }  // namespace
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

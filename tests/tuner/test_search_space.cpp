@@ -11,7 +11,7 @@
 #include "uchosma/theory/alpha.hpp"
 #include "uchosma_tuner/search_space.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 namespace {
 
 using testing::tiny_problem;
@@ -280,4 +280,4 @@ TEST(SearchSpaceFixedTime, BadTuningOfTheVariantIsRejectedWithTheKey) {
 }
 
 }  // namespace
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

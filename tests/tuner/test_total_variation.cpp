@@ -12,7 +12,7 @@
 #include "uchosma_tuner/objective.hpp"
 #include "uchosma_tuner/tuner.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 namespace {
 
 TEST(TotalVariationBound, IsPerSecondOfSimulatedTimeInTheObjectiveAndTheScan) {
@@ -46,4 +46,4 @@ TEST(TotalVariationBound, IsPerSecondOfSimulatedTimeInTheObjectiveAndTheScan) {
 }
 
 }  // namespace
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

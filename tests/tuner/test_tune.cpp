@@ -13,7 +13,7 @@
 #include "uchosma/sim/simulate.hpp"
 #include "uchosma_tuner/tuner.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 namespace {
 
 using testing::tiny_problem;
@@ -239,9 +239,9 @@ TEST(Tune, ReducedScenarioIsCornersCentreAndIcs) {
 }
 
 }  // namespace
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 namespace {
 
 // Each NLopt stage says why it stopped (tuner/README.md "Why a stage stopped"): COBYLA given
@@ -265,4 +265,4 @@ TEST(Tune, AStageThatRanOutOfEvaluationsSaysSo) {
 }
 
 }  // namespace
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

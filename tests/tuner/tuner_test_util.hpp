@@ -6,7 +6,7 @@
 
 #include "uchosma/problem/problem_file.hpp"
 
-namespace uchosma::tune::testing {
+namespace uchosma::tuner::testing {
 
 inline std::string read_text(const std::string& path) {
   std::ifstream in(path);
@@ -25,4 +25,4 @@ inline std::string tiny_with_tuning(const std::string& tuning) {
 
 inline Problem tiny_problem() { return load_problem(tiny_path()); }
 
-}  // namespace uchosma::tune::testing
+}  // namespace uchosma::tuner::testing

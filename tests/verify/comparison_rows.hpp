@@ -7,7 +7,7 @@
 
 #include "uchosma_verify/comparison.hpp"
 
-namespace uchosma::verify::fixture {
+namespace uchosma::verifier::fixture {
 
 /// The row labelled `label`; a test failure (and the first row) when there is none.
 inline const ComparisonRow& row_of(const Comparison& c, const std::string& label) {
@@ -17,4 +17,4 @@ inline const ComparisonRow& row_of(const Comparison& c, const std::string& label
   return c.rows.front();
 }
 
-}  // namespace uchosma::verify::fixture
+}  // namespace uchosma::verifier::fixture

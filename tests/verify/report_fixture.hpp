@@ -16,7 +16,7 @@
 #include "uchosma/theory/conditions.hpp"
 #include "uchosma_verify/verifier.hpp"
 
-namespace uchosma::verify::fixture {
+namespace uchosma::verifier::fixture {
 
 inline Problem problem() {
   Problem p;
@@ -198,7 +198,7 @@ inline VerificationResult result(std::vector<int> shape = {3, 4}) {
   u.law = "T ≈ 2.15 + 0.56 log10 R";
   r.uniformity = u;
 
-  r.verdict = "violated";
+  r.verdict = Verdict::violated;
   r.reasons = {"sta_gain_1 fails on loop pitch", "Lemma 1: T = 4.1 s > T_max = 0.476 s from (1e6, -1e6)"};
   r.elapsed_seconds = 1.5;
   return r;
@@ -214,4 +214,4 @@ inline std::filesystem::path report_dir(const std::string& test) {
   return dir;
 }
 
-}  // namespace uchosma::verify::fixture
+}  // namespace uchosma::verifier::fixture

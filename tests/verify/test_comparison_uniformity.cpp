@@ -22,7 +22,7 @@
 #include "verify/report_fixture.hpp"
 #include "verify/comparison_rows.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 namespace {
 
 // The double integrator x1' = x2, x2' = u + sin t (|d/dt sin t| ≤ Δ = 0.5) under UCHOSMA's
@@ -247,7 +247,7 @@ TEST(ComparisonUniformity, AStopDuringARowsStudyInterruptsIt) {
   };
   const VerificationResult r = verify_problem(p, o);
   EXPECT_TRUE(r.interrupted);
-  EXPECT_EQ(r.verdict, "inconclusive");
+  EXPECT_EQ(r.verdict, Verdict::inconclusive);
   ASSERT_TRUE(r.comparison);
   const ComparisonRow& th = row_of(*r.comparison, "theorem");
   ASSERT_TRUE(th.uniformity);
@@ -305,4 +305,4 @@ TEST(ComparisonUniformity, TheReportDrawsEveryRowsTRInOneFigureAndTabulatesTheVe
 }
 
 }  // namespace
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

@@ -13,7 +13,7 @@
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma_verify/conditions_check.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 namespace {
 
 Problem with_sta(std::vector<double> lambda, std::vector<double> mu) {
@@ -160,4 +160,4 @@ TEST(ConditionsCheck, FixedTimeVariantIsCoveredForOrderTwoOnly) {
 }
 
 }  // namespace
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

@@ -8,7 +8,7 @@
 #include "uchosma/theory/conditions.hpp"
 #include "uchosma_verify/lemma1_test.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 namespace {
 
 Lemma1Options quick(double Delta) {
@@ -81,4 +81,4 @@ TEST(Lemma1Test, ConvergesExactlyAndStaysUnderConstantPerturbationBelowTheBand) 
 }
 
 }  // namespace
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

@@ -16,7 +16,7 @@
 #include "uchosma_verify/conditions_check.hpp"
 #include "verify/comparison_rows.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 namespace {
 
 /// A paper problem at reduced size: `ics` replaces the scenario's (no grid), shorter horizon,
@@ -324,4 +324,4 @@ TEST(Paper44, RigSamplingMultipliesChatteringButNotSettlingTime) {
 }
 
 }  // namespace
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

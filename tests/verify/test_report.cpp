@@ -21,7 +21,7 @@
 #include "uchosma_verify/report_writer.hpp"
 #include "verify/report_fixture.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 namespace {
 
 namespace fs = std::filesystem;
@@ -270,4 +270,4 @@ TEST_F(ReportTest, GnuplotFailureNamesTheScriptAndWritesNothing) {
 }
 
 }  // namespace
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

@@ -10,7 +10,7 @@
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma_verify/verifier.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 namespace {
 
 Problem double_integrator(const std::string& grid = "[3, 4]") {
@@ -218,8 +218,7 @@ TEST(Verifier, VerdictsAndExitCodes) {
   const VerificationResult di = verify_problem(double_integrator(), no_lemma);
   ASSERT_EQ(di.conditions.verdict(), ConditionsVerdict::holds);
   ASSERT_EQ(di.worst_case.worst.result.status, SimStatus::settled);
-  EXPECT_EQ(di.verdict, "verified");
-  EXPECT_EQ(di.exit_code(), 0);
+  EXPECT_EQ(di.verdict, Verdict::verified);
   // Lemma 1 claims one T_max for every initial condition. With μ2 = 0 (the standard algorithm)
   // the σ-subsystem is homogeneous, T(c² σ, c Ξ) = c T(σ, Ξ): from radius 10^4 (quick()'s largest)
   // it takes about 100 times as long as from radius 1, so no fixed T_max holds, whatever the
@@ -232,8 +231,7 @@ TEST(Verifier, VerdictsAndExitCodes) {
   ASSERT_EQ(st.conditions.verdict(), ConditionsVerdict::holds);
   ASSERT_EQ(st.lemma1.size(), 1u);
   EXPECT_EQ(st.lemma1[0].verdict, "violated");
-  EXPECT_EQ(st.verdict, "violated");
-  EXPECT_EQ(st.exit_code(), 1);
+  EXPECT_EQ(st.verdict, Verdict::violated);
   // A horizon too short to settle: inconclusive unless something is violated.
   Problem shortp = double_integrator();
   shortp.scenario.horizon = 0.5;
@@ -241,8 +239,7 @@ TEST(Verifier, VerdictsAndExitCodes) {
   o.lemma1 = false;
   o.uniformity = false;
   const VerificationResult s = verify_problem(shortp, o);
-  EXPECT_EQ(s.verdict, "inconclusive");
-  EXPECT_EQ(s.exit_code(), 3);
+  EXPECT_EQ(s.verdict, Verdict::inconclusive);
   EXPECT_NE(s.worst_case.worst.result.status, SimStatus::settled);
 }
 
@@ -256,14 +253,13 @@ TEST(Verifier, ALawTheoremOneDoesNotCoverIsNeverVerified) {
   o.adversarial_starts = 0;
   const VerificationResult theorem = verify_problem(double_integrator(), o);
   ASSERT_EQ(theorem.worst_case.worst.result.status, SimStatus::settled);
-  EXPECT_EQ(theorem.verdict, "verified");
+  EXPECT_EQ(theorem.verdict, Verdict::verified);
 
   Problem printed = double_integrator();
   printed.controllers.at(0).variant = "printed_4_1";
   const VerificationResult r = verify_problem(printed, o);
   ASSERT_EQ(r.worst_case.worst.result.status, SimStatus::settled) << "the printed law settles here too";
-  EXPECT_EQ(r.verdict, "inconclusive");
-  EXPECT_EQ(r.exit_code(), 3);
+  EXPECT_EQ(r.verdict, Verdict::inconclusive);
   bool named = false;
   for (const auto& reason : r.reasons) named = named || reason.find("no analytic result covers loop x") != std::string::npos;
   EXPECT_TRUE(named) << to_json(r)["reasons"].dump();
@@ -284,7 +280,7 @@ TEST(Verifier, LemmaOnesTestOnALawItDoesNotCoverDecidesNothing) {
   ASSERT_EQ(r.lemma1[0].verdict, "violated") << "the premise: the printed law fails Lemma 1's test";
   EXPECT_NE(r.lemma1_not_covered.at(0).find("as_printed"), std::string::npos);
   for (const auto& reason : r.reasons) EXPECT_EQ(reason.find("Lemma 1's T_max"), std::string::npos) << reason;
-  EXPECT_NE(r.verdict, "violated");
+  EXPECT_NE(r.verdict, Verdict::violated);
   EXPECT_EQ(to_json(r)["lemma1_tests"][0]["not_covered"].get<std::string>(), r.lemma1_not_covered[0]);
 }
 
@@ -300,4 +296,4 @@ TEST(Verifier, SameJsonForAnyThreadCount) {
 }
 
 }  // namespace
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

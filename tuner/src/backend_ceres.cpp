@@ -11,7 +11,7 @@
 
 #include "backends_internal.hpp"
 
-namespace uchosma::tune::detail {
+namespace uchosma::tuner::detail {
 namespace {
 
 struct Residuals {
@@ -89,4 +89,4 @@ std::string run_ceres(Evaluator& ev, const std::vector<double>& u0, long long bu
   return "ceres: " + summary.message;
 }
 
-}  // namespace uchosma::tune::detail
+}  // namespace uchosma::tuner::detail

@@ -18,7 +18,7 @@
 
 #include "backends_internal.hpp"
 
-namespace uchosma::tune::detail {
+namespace uchosma::tuner::detail {
 namespace {
 
 using Ipopt::Index;
@@ -149,4 +149,4 @@ std::string run_ipopt(Evaluator& ev, const std::vector<double>& u0, long long bu
   return fmt::format("ipopt: status {}", static_cast<int>(status));
 }
 
-}  // namespace uchosma::tune::detail
+}  // namespace uchosma::tuner::detail

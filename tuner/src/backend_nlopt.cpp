@@ -11,7 +11,7 @@
 
 #include "backends_internal.hpp"
 
-namespace uchosma::tune::detail {
+namespace uchosma::tuner::detail {
 namespace {
 
 struct Context {
@@ -140,4 +140,4 @@ std::string run_nlopt(const std::string& algorithm, Evaluator& ev, const std::ve
   return fmt::format("{}{}: {}", algorithm, auglag ? " (in AUGLAG)" : "", outcome);
 }
 
-}  // namespace uchosma::tune::detail
+}  // namespace uchosma::tuner::detail

@@ -5,7 +5,7 @@
 
 #include "backends_internal.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 
 const std::vector<std::string>& backend_names() {
   static const std::vector<std::string> names = [] {
@@ -42,4 +42,4 @@ std::string run_backend(const std::string& name, Evaluator& evaluator, const std
   return outcome;
 }
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

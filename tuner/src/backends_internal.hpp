@@ -6,7 +6,7 @@
 
 #include "uchosma_tuner/objective.hpp"
 
-namespace uchosma::tune::detail {
+namespace uchosma::tuner::detail {
 
 std::vector<std::string> nlopt_names();
 std::string run_nlopt(const std::string& algorithm, Evaluator& ev, const std::vector<double>& u0,
@@ -14,4 +14,4 @@ std::string run_nlopt(const std::string& algorithm, Evaluator& ev, const std::ve
 std::string run_ipopt(Evaluator& ev, const std::vector<double>& u0, long long budget);
 std::string run_ceres(Evaluator& ev, const std::vector<double>& u0, long long budget);
 
-}  // namespace uchosma::tune::detail
+}  // namespace uchosma::tuner::detail

@@ -7,7 +7,7 @@
 
 #include "uchosma_tuner/tuner.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 namespace {
 
 // How to search further past a bound of this coordinate.
@@ -124,4 +124,4 @@ nlohmann::json to_json(const Binding& b) {
           {"text", b.text}};
 }
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

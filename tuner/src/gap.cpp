@@ -8,7 +8,7 @@
 #include "uchosma/sim/simulate.hpp"
 #include "uchosma/theory/minimum_time.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 
 MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std::vector<std::vector<double>>& ics,
                                 const std::vector<double>& worst_ic) {
@@ -84,4 +84,4 @@ nlohmann::json to_json(const MinimumTimeGap& g) {
           {"over_scenario", g.over_scenario}};
 }
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

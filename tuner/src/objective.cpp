@@ -10,7 +10,7 @@
 #include "uchosma/sim/summary.hpp"
 #include "uchosma/theory/hurwitz.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 namespace {
 
 constexpr double kCap = 1e12;  // finite stand-in for inf/NaN (checkpoints are JSON)
@@ -249,4 +249,4 @@ const Evaluation& Evaluator::evaluate(const std::vector<double>& u, bool want_re
   return last_eval_;
 }
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

@@ -12,7 +12,7 @@
 #include "uchosma/theory/alpha.hpp"
 #include "uchosma/theory/fixed_time.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 namespace {
 
 const std::vector<std::string>& known_free() {
@@ -337,4 +337,4 @@ std::vector<double> SearchSpace::theta_from_gains(const std::vector<UchosmaGains
   return theta;
 }
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

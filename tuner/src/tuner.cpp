@@ -14,7 +14,7 @@
 #include "uchosma/sim/summary.hpp"
 #include "uchosma_tuner/backends.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 namespace {
 
 // Factors of the u_max restoration (below), nearest first: the violations it is for are small.
@@ -56,6 +56,10 @@ bool same_ic(const std::vector<double>& a, const std::vector<double>& b) { retur
 
 }  // namespace
 
+}  // namespace uchosma::tuner
+
+namespace uchosma {
+
 std::string_view to_string(Termination t) {
   switch (t) {
     case Termination::converged: return "converged";
@@ -64,6 +68,12 @@ std::string_view to_string(Termination t) {
     case Termination::infeasible: return "infeasible";
   }
   return "?";
+}
+
+std::optional<Termination> termination_from_string(std::string_view s) {
+  for (Termination t : {Termination::converged, Termination::budget, Termination::interrupted, Termination::infeasible})
+    if (to_string(t) == s) return t;
+  return std::nullopt;
 }
 
 std::vector<std::string> TuneOptions::stages() const {
@@ -84,13 +94,13 @@ bool TuneOptions::IsValid(std::string* why) const {
   if (st.empty() || st.size() > 2)
     return fail(fmt::format("optimizer = '{}': expected 'default', a back end or GLOBAL+LOCAL", optimizer));
   for (const auto& s : st) {
-    if (!is_backend(s)) {
+    if (!tuner::is_backend(s)) {
       std::string names;
-      for (const auto& n : backend_names()) names += (names.empty() ? "" : ", ") + n;
+      for (const auto& n : tuner::backend_names()) names += (names.empty() ? "" : ", ") + n;
       return fail(fmt::format("optimizer = '{}': unknown back end '{}' (known: default, {})", optimizer, s, names));
     }
   }
-  if (st.size() == 2 && is_global_backend(st[1]))
+  if (st.size() == 2 && tuner::is_global_backend(st[1]))
     return fail(fmt::format("optimizer = '{}': the second stage must be a local method", optimizer));
   if (budget < 5) return fail(fmt::format("budget = {}: must be >= 5 evaluations", budget));
   if (threads < 0) return fail(fmt::format("threads = {}: must be >= 0", threads));
@@ -103,6 +113,10 @@ bool TuneOptions::IsValid(std::string* why) const {
   if (checkpoint_every < 1) return fail(fmt::format("checkpoint_every = {}: must be >= 1", checkpoint_every));
   return true;
 }
+
+}  // namespace uchosma
+
+namespace uchosma::tuner {
 
 std::vector<std::vector<double>> full_initial_conditions(const Problem& problem) {
   std::vector<std::vector<double>> out = problem.scenario.initial_conditions();
@@ -567,4 +581,4 @@ nlohmann::json gains_json(const Problem& problem, const std::vector<ControllerSp
   return j;
 }
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

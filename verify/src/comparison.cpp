@@ -11,7 +11,7 @@
 #include "uchosma_verify/verifier.hpp"
 #include "sim_json.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 namespace {
 
 bool same_controllers(const std::vector<ControllerSpec>& a, const std::vector<ControllerSpec>& b) {
@@ -194,4 +194,4 @@ std::string format_comparison(const Comparison& c) {
   return out;
 }
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

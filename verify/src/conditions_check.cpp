@@ -10,7 +10,7 @@
 #include "uchosma/controllers/uchosma.hpp"
 #include "uchosma/problem/gains_json.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 
 std::string_view to_string(ConditionsVerdict v) {
   switch (v) {
@@ -275,4 +275,4 @@ std::string format_table(const ConditionsCheck& check) {
   return out.str();
 }
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

@@ -12,7 +12,7 @@
 #include "uchosma/theory/conditions.hpp"
 #include "uchosma/sim/parallel_for.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 
 std::string_view to_string(Perturbation p) {
   switch (p) {
@@ -236,4 +236,4 @@ Lemma1Result test_lemma1(const SuperTwistingGains& g, const Lemma1Options& opt) 
   return res;
 }
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

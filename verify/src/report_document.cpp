@@ -5,7 +5,7 @@
 
 #include "uchosma/report/gnuplot.hpp"
 
-namespace uchosma::verify::report {
+namespace uchosma::verifier::report {
 
 void Document::heading(int level, std::string text) {
   Block b;
@@ -233,4 +233,4 @@ std::string Document::html(const std::string& title) const {
   return s;
 }
 
-}  // namespace uchosma::verify::report
+}  // namespace uchosma::verifier::report

@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-namespace uchosma::verify::report {
+namespace uchosma::verifier::report {
 
 struct Cell {
   Cell(std::string t = {}, bool c = false, std::string k = {}) // NOLINT(google-explicit-constructor)
@@ -59,4 +59,4 @@ class Document {
 std::string escape_html(const std::string& text);
 std::string escape_markdown(const std::string& text);
 
-}  // namespace uchosma::verify::report
+}  // namespace uchosma::verifier::report

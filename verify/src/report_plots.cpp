@@ -11,7 +11,7 @@
 
 #include "uchosma/report/gnuplot.hpp"
 
-namespace uchosma::verify::report {
+namespace uchosma::verifier::report {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -484,4 +484,4 @@ void render(Plot& plot) {
   plot.svg = run_gnuplot(job);
 }
 
-}  // namespace uchosma::verify::report
+}  // namespace uchosma::verifier::report

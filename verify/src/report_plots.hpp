@@ -7,7 +7,7 @@
 #include "uchosma/problem/problem.hpp"
 #include "uchosma_verify/verifier.hpp"
 
-namespace uchosma::verify::report {
+namespace uchosma::verifier::report {
 
 struct Plot {
   std::string name;       ///< file stem: NAME.svg, NAME.dat
@@ -44,4 +44,4 @@ Plot comparison_plot(const Comparison& c, const std::vector<std::string>& names)
 /// Runs gnuplot on the plot and stores the SVG in plot.svg.
 void render(Plot& plot);
 
-}  // namespace uchosma::verify::report
+}  // namespace uchosma::verifier::report

@@ -14,7 +14,7 @@
 #include "report_plots.hpp"
 #include "uchosma/report/atomic_file.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 namespace {
 
 using report::Cell;
@@ -59,7 +59,8 @@ std::vector<Cell> kv(std::string key, std::string value, std::string cls = {}) {
 
 void verdict_section(Document& doc, const Problem& problem, const VerificationResult& r) {
   doc.heading(1, "Verification report: " + r.conditions.problem);
-  doc.paragraph("Verdict: " + r.verdict, "verdict-" + r.verdict);
+  const std::string verdict(to_string(r.verdict));
+  doc.paragraph("Verdict: " + verdict, "verdict-" + verdict);
   doc.list(r.reasons);
   std::string about;
   if (!problem.file.empty()) about += "Problem file " + problem.file.string() + ". ";
@@ -421,4 +422,4 @@ ReportFiles write_report(const Problem& problem, const VerificationResult& resul
   return files;
 }
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

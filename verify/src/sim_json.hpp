@@ -7,7 +7,7 @@
 
 #include "uchosma/sim/result.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 
 /// The number, or null when empty.
 inline nlohmann::json value_or_null(const std::optional<double>& v) {
@@ -20,4 +20,4 @@ inline nlohmann::json settling_json(const SimResult& r) { return value_or_null(r
 /// entered_at: the last entry into the ε-ball of a run that did not settle in time, or null.
 inline nlohmann::json entered_json(const SimResult& r) { return value_or_null(r.entered_at); }
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

@@ -17,13 +17,8 @@
 #include "uchosma/theory/hurwitz.hpp"
 #include "sim_json.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 
-int VerificationResult::exit_code() const {
-  if (verdict == "verified") return 0;
-  if (verdict == "violated") return 1;
-  return 3;
-}
 
 namespace {
 
@@ -588,8 +583,8 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
                           ": the simulations stand alone, nothing is certified");
   }
   if (res.interrupted) res.reasons.push_back("interrupted before every stage ran");
-  res.verdict = violated ? "violated"
-                         : (unsettled || res.interrupted || uncovered ? "inconclusive" : "verified");
+  res.verdict = violated ? Verdict::violated
+                         : (unsettled || res.interrupted || uncovered ? Verdict::inconclusive : Verdict::verified);
   res.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report_progress(o, "done", 1.0);
   return res;
@@ -631,7 +626,7 @@ nlohmann::json to_json(const VerificationResult& r) {
                      {"settling_map", map}};
   j["uniformity"] = r.uniformity ? to_json(*r.uniformity) : nlohmann::json(nullptr);
   j["comparison"] = r.comparison ? to_json(*r.comparison) : nlohmann::json(nullptr);
-  j["verdict"] = r.verdict;
+  j["verdict"] = std::string(to_string(r.verdict));
   j["reasons"] = r.reasons;
   j["interrupted"] = r.interrupted;
   j["timing"] = {{"elapsed_seconds", r.elapsed_seconds}, {"stages", r.stage_seconds}};
@@ -671,8 +666,27 @@ std::string format_summary(const VerificationResult& r) {
                      wc.peak_u, nlohmann::json(wc.peak_u_ic).dump(), wc.max_total_variation_rate);
   if (r.uniformity) out += fmt::format("  uniformity: {} — {}\n", r.uniformity->verdict, r.uniformity->law);
   if (r.comparison) out += format_comparison(*r.comparison);
-  out += fmt::format("verdict: {} ({:.1f} s)\n", r.verdict, r.elapsed_seconds);
+  out += fmt::format("verdict: {} ({:.1f} s)\n", to_string(r.verdict), r.elapsed_seconds);
   return out;
 }
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier
+
+namespace uchosma {
+
+std::string_view to_string(Verdict v) {
+  switch (v) {
+    case Verdict::verified: return "verified";
+    case Verdict::violated: return "violated";
+    case Verdict::inconclusive: return "inconclusive";
+  }
+  return "?";
+}
+
+std::optional<Verdict> verdict_from_string(std::string_view s) {
+  for (Verdict v : {Verdict::verified, Verdict::violated, Verdict::inconclusive})
+    if (to_string(v) == s) return v;
+  return std::nullopt;
+}
+
+}  // namespace uchosma

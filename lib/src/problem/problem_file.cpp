@@ -32,7 +32,7 @@ std::string format_message(const std::filesystem::path& file, int line, int colu
     m += ":" + std::to_string(line);
     if (column > 0) m += ":" + std::to_string(column);
   }
-  m += ": ";
+  if (!m.empty()) m += ": ";  // a problem built in code has no file
   if (!key.empty()) m += key + ": ";
   m += reason;
   return m;
@@ -128,6 +128,9 @@ class ProblemReader {
     read_scenario();
     read_simulation();
     read_tuning();
+    // The checks every producer of a Problem passes (problem.hpp); the reader's own, above, have
+    // already said where in the file a value is wrong.
+    complete_problem(p_);
     return std::move(p_);
   }
 

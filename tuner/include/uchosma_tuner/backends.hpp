@@ -26,7 +26,7 @@
 
 #include "uchosma_tuner/objective.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 
 /// Every back end name accepted by run_backend.
 const std::vector<std::string>& backend_names();
@@ -40,4 +40,4 @@ bool is_global_backend(const std::string& name);
 std::string run_backend(const std::string& name, Evaluator& evaluator, const std::vector<double>& u0,
                         long long budget, std::uint64_t seed);
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

@@ -18,7 +18,7 @@
 #include "uchosma_tuner/objective.hpp"
 #include "uchosma_tuner/search_space.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 
 struct ScanResult;
 
@@ -43,4 +43,4 @@ std::vector<Binding> what_binds(const Problem& problem, const SearchSpace& space
 
 nlohmann::json to_json(const Binding& b);
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

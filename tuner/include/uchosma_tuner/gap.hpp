@@ -15,7 +15,7 @@
 
 #include "uchosma/problem/problem.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 
 struct MinimumTimeGap {
   bool computed = false;
@@ -37,4 +37,4 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
 
 nlohmann::json to_json(const MinimumTimeGap& g);
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

@@ -49,7 +49,7 @@
 #include "uchosma/sim/simulate.hpp"
 #include "uchosma_tuner/search_space.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 
 struct Evaluation {
   double value = 0.0;
@@ -195,4 +195,4 @@ class Evaluator {
   Evaluation last_eval_;
 };
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

@@ -36,7 +36,7 @@
 #include "uchosma/controllers/uchosma.hpp"
 #include "uchosma/problem/problem.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 
 /// No gains in the search box can satisfy Theorem 1 (e.g. λ's upper bound below 2Δ, or a fixed
 /// λ that violates it): exit code 3 of uchosma-tune. what() names the key and the numbers.
@@ -115,4 +115,4 @@ class SearchSpace {
   double Delta_ = 0.0;
 };
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

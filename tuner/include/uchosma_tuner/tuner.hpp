@@ -42,54 +42,24 @@
 #include <nlohmann/json.hpp>
 
 #include "uchosma/problem/problem.hpp"
+#include "uchosma/tune_options.hpp"
 #include "uchosma_tuner/binding.hpp"
 #include "uchosma_tuner/objective.hpp"
 #include "uchosma_tuner/search_space.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 
-struct Progress {
-  long long evaluations = 0, budget = 0;
-  int round = 0;
-  double best = 0.0;        ///< incumbent of the round (active set), objective value
-  bool best_feasible = false;
-  double elapsed_seconds = 0.0;
-  std::string stage;
-};
+using Progress = TuneProgress;
+using uchosma::Termination;
 
-struct TuneOptions {
-  /// "default" (nlopt:GN_ISRES then nlopt:LN_COBYLA), one back end name, or "GLOBAL+LOCAL".
-  std::string optimizer = "default";
-  long long budget = 300;          ///< objective evaluations in total (all rounds)
-  std::uint64_t seed = 1;
-  int threads = 0;                 ///< simulation threads (0 = all cores); results do not depend on it
-  std::vector<std::string> loops;  ///< loops to tune (empty: every uchosma loop)
-  double tune_step = 0.0;          ///< simulation step while tuning; 0 = automatic (above)
-  int max_rounds = 4;              ///< exchange rounds
-  double exchange_tolerance = 0.02;
-  int add_per_round = 3;
-  const std::atomic<bool>* stop = nullptr;     ///< set by SIGINT/SIGTERM: stop, keep the best
-  std::function<void(const Progress&)> progress;                 ///< after every evaluation
-  /// Called with the checkpoint every `checkpoint_every` evaluations and at the end.
-  std::function<void(const nlohmann::json&)> on_checkpoint;
-  int checkpoint_every = 10;
-  std::optional<nlohmann::json> resume;        ///< a checkpoint of an earlier run of the same set-up
+/// The public options (uchosma/tune_options.hpp) plus how a run is driven from inside:
+/// uchosma::tune fills `stop` and `progress` from the options' callbacks; tests set them directly.
+struct TuneOptions : uchosma::TuneOptions {
+  const std::atomic<bool>* stop = nullptr;        ///< set: stop at the next evaluation, keep the best
+  std::function<void(const Progress&)> progress;  ///< after every evaluation
   /// Test hook: called after every evaluation with the count (e.g. to set the stop flag).
   std::function<void(long long)> after_evaluation;
-
-  bool IsValid(std::string* why) const;  ///< names the field, its value and the rule
-  /// The back ends of the pipeline, in order ("default" expanded).
-  std::vector<std::string> stages() const;
 };
-
-/// How a run ended. Every value says whether the gains are usable.
-enum class Termination {
-  converged,    ///< the exchange method converged: full-grid worst = active worst; gains usable
-  budget,       ///< budget or round limit reached before convergence; best gains so far, usable
-  interrupted,  ///< stop flag set: best gains so far (usable if feasible) and a checkpoint
-  infeasible,   ///< no evaluated gains satisfied the constraints: not usable
-};
-std::string_view to_string(Termination t);
 
 struct ScanResult {
   double value = 0.0;           ///< aggregate as the objective: max c_j + T · unsettled fraction
@@ -146,4 +116,4 @@ std::string history_csv(const TuneResult& result);
 /// gains.json: the `controller` object (one loop) or {"controllers": [...]} (several loops).
 nlohmann::json gains_json(const Problem& problem, const std::vector<ControllerSpec>& specs);
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner

@@ -18,7 +18,7 @@
 #include "uchosma/sim/simulate.hpp"
 #include "uchosma_verify/uniformity.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 
 struct CaseResult;
 struct WorstCase;
@@ -81,4 +81,4 @@ nlohmann::json to_json(const Comparison& comparison);
 /// One line per row for the terminal.
 std::string format_comparison(const Comparison& comparison);
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

@@ -13,7 +13,7 @@
 #include "uchosma/problem/problem.hpp"
 #include "uchosma/theory/conditions.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 
 /// The lumped-disturbance rate observed on the reference trajectory (chain coordinates e = 0),
 /// where the loop sits once it has converged: max over a grid of t ∈ [0, horizon] of |dF_l/dt|,
@@ -77,4 +77,4 @@ nlohmann::json to_json(const ConditionsCheck& check);
 /// Human-readable table of every condition, with a verdict line.
 std::string format_table(const ConditionsCheck& check);
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

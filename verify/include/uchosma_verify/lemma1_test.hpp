@@ -20,7 +20,7 @@
 
 #include "uchosma/controllers/super_twisting_law.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 
 /// The perturbation δ(t) of a run, a function of the current state.
 enum class Perturbation {
@@ -96,4 +96,4 @@ struct Lemma1Result {
 /// Tests Lemma 1 for super-twisting gains g (μ1 > 0) and perturbation bound Δ.
 Lemma1Result test_lemma1(const SuperTwistingGains& g, const Lemma1Options& opt);
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

@@ -11,7 +11,7 @@
 #include "uchosma/problem/problem.hpp"
 #include "uchosma_verify/verifier.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 
 struct ReportFiles {
   std::filesystem::path json, markdown, html;
@@ -29,4 +29,4 @@ struct ReportSection {
 ReportFiles write_report(const Problem& problem, const VerificationResult& result,
                          const std::filesystem::path& dir, const std::vector<ReportSection>& extra = {});
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

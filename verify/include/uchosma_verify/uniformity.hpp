@@ -13,7 +13,7 @@
 #include "uchosma/problem/problem.hpp"
 #include "uchosma/sim/simulate.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 
 struct UniformityStudy {
   std::vector<double> radii;                ///< R = 10^k actually run
@@ -55,4 +55,4 @@ UniformityStudy uniformity_study(const Problem& problem, const std::vector<Contr
 /// the same object.
 nlohmann::json to_json(const UniformityStudy& study);
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

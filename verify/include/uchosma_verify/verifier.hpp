@@ -15,30 +15,24 @@
 
 #include "uchosma/problem/problem.hpp"
 #include "uchosma/sim/result.hpp"
+#include "uchosma/verdict.hpp"
+#include "uchosma/verify_options.hpp"
 #include "uchosma_verify/comparison.hpp"
 #include "uchosma_verify/conditions_check.hpp"
 #include "uchosma_verify/lemma1_test.hpp"
 #include "uchosma_verify/uniformity.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 
-struct VerifyOptions {
-  int threads = 0;                  ///< 0 = all cores; results are the same for any count
-  std::uint64_t seed = 1;           ///< seeds every randomised search
-  bool lemma1 = true;               ///< run the Lemma 1 test on each super-twisting loop
-  bool adversarial = true;          ///< adversarial refinement of the closed-loop worst case (a pattern search, batched)
-  int adversarial_starts = 3;       ///< multi-start: the worst grid cells refined
-  int adversarial_evaluations = 60; ///< simulations per start
-  bool uniformity = true;           ///< run the T(R) study
-  int uniformity_max_exponent = 6;  ///< R = 10^k for k = −2 … this (stops earlier if needed)
-  Lemma1Options lemma1_options;     ///< Δ is taken from the problem
-  /// Comparison rows beside the problem's controller (README.md "Comparing controllers"): set (e.g.
-  /// from --compare) to run these; unset to run the problem's [compare] entries when it has a
-  /// [compare] section.
-  std::optional<std::vector<ComparisonEntry>> comparison;
-  /// Progress callback (stage name, fraction done in [0, 1]); may be empty.
+/// The public options (uchosma/verify_options.hpp) plus how a run is driven from inside:
+/// uchosma::verify fills `progress` and `stop` from the options' callbacks; tests and the tuner's
+/// scans may set them directly.
+struct VerifyOptions : uchosma::VerifyOptions {
+  /// Progress callback (stage name, fraction done in [0, 1]); may be empty. Called from worker
+  /// threads too, possibly out of order.
   std::function<void(const std::string&, double)> progress;
-  /// Set to true from outside (e.g. a signal handler) to stop early with what is done so far.
+  /// Set to true from outside (a callback's stop, a signal handler) to stop early with what is
+  /// done so far.
   const std::atomic<bool>* stop = nullptr;
 };
 
@@ -78,12 +72,11 @@ struct VerificationResult {
   WorstCase worst_case;
   std::optional<UniformityStudy> uniformity;
   std::optional<Comparison> comparison;  ///< when a comparison was asked for (not in the verdict)
-  std::string verdict;                ///< "verified", "violated" or "inconclusive"
+  Verdict verdict = Verdict::inconclusive;
   std::vector<std::string> reasons;   ///< why, one line each
   bool interrupted = false;           ///< stopped early through VerifyOptions::stop
   double elapsed_seconds = 0.0;
   std::map<std::string, double> stage_seconds;  ///< wall time per stage (reported under "timing")
-  int exit_code() const;              ///< 0 verified, 1 violated, 3 inconclusive
 };
 
 /// Runs the whole verification of a loaded problem. Throws for misuse only; numerical outcomes
@@ -98,4 +91,4 @@ nlohmann::json to_json(const VerificationResult& result);
 /// A few lines for the terminal: conditions, Lemma 1, worst case, uniformity, verdict.
 std::string format_summary(const VerificationResult& result);
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

@@ -1,10 +1,13 @@
 #pragma once
-// A problem: plant, disturbance, controller(s), scenario, simulation and tuning settings, as read
-// from a problem file (problems/README.md documents the schema; problem_file.hpp reads it).
+// A problem: plant, disturbance, controller(s), scenario, simulation and tuning settings. Two
+// producers: a problem file (problems/README.md documents the schema; problem_file.hpp reads it)
+// and code (README.md "Library": fill the fields, whose defaults are the file's, then call
+// complete_problem()).
 #include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +16,25 @@
 #include "uchosma/plants/registry.hpp"
 
 namespace uchosma {
+
+/// Bad input: a problem or gains file that cannot be used. what() is
+/// "FILE:LINE:COL: KEY: REASON" (line/column omitted when unknown; file too, for a problem
+/// built in code).
+class ProblemError : public std::runtime_error {
+ public:
+  ProblemError(std::filesystem::path file, int line, int column, std::string key,
+               std::string reason);
+  const std::filesystem::path& file() const { return file_; }
+  int line() const { return line_; }
+  int column() const { return column_; }
+  const std::string& key() const { return key_; }
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::filesystem::path file_;
+  int line_, column_;
+  std::string key_, reason_;
+};
 
 struct DisturbanceSettings {
   std::string d = "0";            ///< matched disturbance d(t, x) (expression)
@@ -90,5 +112,26 @@ struct Problem {
   SimulationSettings simulation;
   TuningSettings tuning;
 };
+
+/// A chain of integrators of order n, x_n' = f + g (u + d) (lib/src/plants/KEYS.md "chain"):
+/// f and g are expressions in t and x1..xn.
+PlantSpec chain_plant(int order, std::string f = "0", std::string g = "1");
+
+/// UCHOSMA's law of eq. (9) (variant "theorem", corrected φ2) for a loop of order n = k.size():
+/// α = α_n (the α_i follow eq. (13)), gains k, η, the super-twisting λ = (λ1, λ2) and μ = (μ1,
+/// μ2), and Δ0 (problems/README.md, [controller]).
+ControllerSpec uchosma_controller(double alpha, std::vector<double> k, std::vector<double> eta,
+                                  std::vector<double> lambda, std::vector<double> mu = {1.0, 1.0},
+                                  double delta0 = 1.0);
+
+/// Completes a problem built in code, and checks what the types alone cannot: builds `plant` from
+/// `plant_spec` (with `disturbance.d` as its disturbance) when it is not set; one controller per
+/// plant loop, each one a law the registry builds for its loop's order; `file_controllers` set to
+/// `controllers` when empty; scenario lengths (ic_box rows, grid, ics) equal to the number of
+/// chain coordinates, at least one initial condition, positive horizon, ε and step; `tuning.present`
+/// when `tuning.free` is given. Throws ProblemError naming the key as a problem file would
+/// ("scenario.ic_box", "controller.k", …); file, line and column are those of `file` or empty.
+/// load_problem's problems pass it unchanged.
+void complete_problem(Problem& problem);
 
 }  // namespace uchosma

@@ -1,8 +1,9 @@
 #pragma once
 // Reading problem files (TOML, toml++) and gains files (JSON, the `controller` object of
 // `uchosma-verify --json`). Every key is checked: unknown keys, wrong types, missing keys,
-// wrong-length vectors and expressions that do not parse are errors naming the file,
-// line:column, key and reason (problems/README.md).
+// wrong-length vectors and expressions that do not parse are errors (ProblemError, problem.hpp)
+// naming the file, line:column, key and reason (problems/README.md). The reader is one producer of
+// the types of problem.hpp; a problem built in code goes through complete_problem() instead.
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -11,23 +12,6 @@
 
 namespace uchosma {
 
-/// Bad input: a problem or gains file that cannot be used. what() is
-/// "FILE:LINE:COL: KEY: REASON" (line/column omitted when unknown).
-class ProblemError : public std::runtime_error {
- public:
-  ProblemError(std::filesystem::path file, int line, int column, std::string key,
-               std::string reason);
-  const std::filesystem::path& file() const { return file_; }
-  int line() const { return line_; }
-  int column() const { return column_; }
-  const std::string& key() const { return key_; }
-  const std::string& reason() const { return reason_; }
-
- private:
-  std::filesystem::path file_;
-  int line_, column_;
-  std::string key_, reason_;
-};
 
 /// Reads and validates a problem file; builds the plant and checks the controller specs against
 /// the registries. Throws ProblemError.

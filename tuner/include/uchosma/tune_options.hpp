@@ -1,0 +1,72 @@
+#pragma once
+// The options of uchosma::tune (uchosma/tune.hpp), its progress callback and how a tune ends.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "uchosma/callback.hpp"
+
+namespace uchosma {
+
+/// What a tune knows when it calls its callbacks: after every objective evaluation.
+struct TuneProgress {
+  long long evaluations = 0, budget = 0;
+  int round = 0;            ///< exchange round (tuner/README.md)
+  double best = 0.0;        ///< incumbent of the round (active set), objective value
+  bool best_feasible = false;
+  double elapsed_seconds = 0.0;
+  std::string stage;        ///< the back end running, e.g. "nlopt:GN_ISRES"
+};
+
+/// Called after every evaluation, on the calling thread. Returning CallbackReturn::stop ends the
+/// tune before the next evaluation, exactly as SIGINT does to uchosma-tune: the summary's
+/// termination is `interrupted` and it holds the best gains so far and a checkpoint.
+class TuneCallback {
+ public:
+  virtual ~TuneCallback() = default;
+  virtual CallbackReturn operator()(const TuneProgress& progress) = 0;
+};
+
+/// How a tune ended. Every value says whether the gains are usable.
+enum class Termination {
+  converged,    ///< the exchange method converged: full-grid worst = active worst; gains usable
+  budget,       ///< budget or round limit reached before convergence; best gains so far, usable
+  interrupted,  ///< a callback (or SIGINT) stopped it: best gains so far (usable if feasible) and a checkpoint
+  infeasible,   ///< no evaluated gains satisfied the constraints: not usable
+};
+/// "converged", "budget", "interrupted", "infeasible": the words of summary.json.
+std::string_view to_string(Termination t);
+/// The inverse of to_string; nullopt for any other word.
+std::optional<Termination> termination_from_string(std::string_view s);
+
+/// README.md "Tuning gains" says what each does; the defaults are uchosma-tune's.
+struct TuneOptions {
+  /// "default" (nlopt:GN_ISRES then nlopt:LN_COBYLA), one back end name, or "GLOBAL+LOCAL".
+  std::string optimizer = "default";
+  long long budget = 300;          ///< objective evaluations in total (all rounds)
+  std::uint64_t seed = 1;
+  int threads = 0;                 ///< simulation threads (0 = all cores); results do not depend on it
+  std::vector<std::string> loops;  ///< loops to tune (empty: every uchosma loop)
+  double tune_step = 0.0;          ///< simulation step while tuning; 0 = automatic (tuner/README.md)
+  int max_rounds = 4;              ///< exchange rounds
+  double exchange_tolerance = 0.02;
+  int add_per_round = 3;
+  /// Called with the checkpoint every `checkpoint_every` evaluations and at the end (uchosma-tune
+  /// writes it to DIR/checkpoint.json).
+  std::function<void(const nlohmann::json&)> on_checkpoint;
+  int checkpoint_every = 10;
+  std::optional<nlohmann::json> resume;  ///< a checkpoint of an earlier run of the same set-up
+  /// Called in order; not owned. A stop from any of them stops the run.
+  std::vector<TuneCallback*> callbacks;
+
+  bool IsValid(std::string* why) const;  ///< names the field, its value and the rule
+  /// The back ends of the pipeline, in order ("default" expanded).
+  std::vector<std::string> stages() const;
+};
+
+}  // namespace uchosma

@@ -1,0 +1,91 @@
+// uchosma::tune (uchosma/tune.hpp): the public entry point over the tuning pipeline (tuner.hpp).
+#include "uchosma/tune.hpp"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+
+#include "uchosma/theory/minimum_time.hpp"
+
+namespace uchosma {
+namespace {
+
+std::optional<double> settled(double t) { return std::isfinite(t) ? std::optional<double>(t) : std::nullopt; }
+std::string fmt_time(double v) { return std::isfinite(v) ? fmt::format("{:.4g} s", v) : "not settled"; }
+
+}  // namespace
+
+void tune(const TuneOptions& options, const Problem& problem, TuneSummary* summary) {
+  if (summary == nullptr) throw std::invalid_argument("uchosma::tune: summary is null");
+  *summary = TuneSummary{};
+  tuner::TuneOptions run;
+  static_cast<TuneOptions&>(run) = options;
+  // A callback's stop sets the flag the evaluator checks before every evaluation: the one SIGINT
+  // sets in uchosma-tune, so a stopped tune ends like an interrupted one (best gains, checkpoint).
+  std::atomic<bool> stop{false};
+  run.stop = &stop;
+  if (!options.callbacks.empty())
+    run.progress = [&](const TuneProgress& p) {
+      for (TuneCallback* c : options.callbacks)
+        if (c != nullptr && (*c)(p) == CallbackReturn::stop) stop.store(true);
+    };
+  TuneSummary& s = *summary;
+  s.details = tuner::tune(problem, run);
+  const tuner::TuneResult& r = s.details;
+  s.termination = r.termination;
+  s.feasible = r.feasible;
+  s.gains = r.specs;
+  s.theta = r.theta;
+  s.start_worst_settling_time = settled(r.start_full.worst_settling);
+  s.tuned_worst_settling_time = settled(r.best_full.worst_settling);
+  s.start_peak_u = r.start_full.peak_u;
+  s.tuned_peak_u = r.best_full.peak_u;
+  s.worst_ic = r.worst_ic;
+  s.binding = r.binding;
+  // The gap to any controller with the same actuator bound (gap.hpp), beside the tuned worst case.
+  if (!r.worst_ic.empty())
+    s.minimum_time = tuner::minimum_time_gap(problem, problem.tuning.u_max, tuner::full_initial_conditions(problem),
+                                             r.worst_ic);
+  s.stages = r.stages;
+  s.evaluations = r.evaluations;
+  s.simulations = r.simulations;
+  s.rounds = r.rounds;
+  s.elapsed_seconds = r.elapsed_seconds;
+}
+
+std::string TuneSummary::BriefReport() const { return details.BriefReport(); }
+
+std::string TuneSummary::MinimumTimeReport() const {
+  if (!minimum_time) return "";
+  const tuner::MinimumTimeGap& gap = *minimum_time;
+  if (!gap.computed) return "minimum-time bound not computed: " + gap.why;
+  std::string text = fmt::format(
+      "worst case {} from {}; any controller with |u| <= {:.6g} needs >= {:.4g} s from there, and >= {:.4g} s "
+      "from the scenario's hardest start {} (rate bound{} {}: actuator authority plus sup |d|)",
+      fmt_time(details.best_full.worst_settling), nlohmann::json(worst_ic).dump(), gap.u_max, gap.at_worst_ic,
+      gap.over_scenario, nlohmann::json(gap.hardest_ic).dump(), gap.rate_bounds.size() > 1 ? "s" : "",
+      nlohmann::json(gap.rate_bounds).dump());
+  // Say how the bound was obtained where it is not the closed form of orders 1 and 2.
+  std::string how;
+  for (const std::string& m : gap.methods)
+    if (m != describe(MinimumTimeMethod::closed_form) && how.find(m) == std::string::npos)
+      how += (how.empty() ? "" : "; ") + m;
+  if (gap.fallbacks > 0)
+    how += fmt::format("{}{} initial condition(s) fell back to the order-2 bound", how.empty() ? "" : "; ",
+                       gap.fallbacks);
+  if (!how.empty()) text += " [" + how + "]";
+  return text;
+}
+
+std::string TuneSummary::FullReport() const {
+  std::string out = BriefReport() + "\n";
+  for (const auto& st : stages) out += "  " + st + "\n";
+  for (const auto& b : binding) out += "binds: " + b.text + "\n";
+  if (!worst_ic.empty()) out += "worst case over the full grid from " + nlohmann::json(worst_ic).dump() + "\n";
+  if (const std::string gap = MinimumTimeReport(); !gap.empty()) out += gap + "\n";
+  return out;
+}
+
+}  // namespace uchosma
