@@ -55,10 +55,14 @@ void complete_problem(Problem& p) {
   if (p.controllers.size() != loops.size())
     fail("controller", "expected one controller per plant loop (" + std::to_string(loops.size()) + "), got " +
                            std::to_string(p.controllers.size()));
+  // An initial condition has the chain coordinates of every loop and the law's own states (e.g.
+  // z2 of a first-order super-twisting loop), as in a problem file (problems/README.md).
+  std::size_t dim = 0;
   for (std::size_t l = 0; l < loops.size(); ++l) {
     const std::string key = loops.size() == 1 ? "controller" : "controller." + loops[l].name;
     try {
-      (void)make_controller(p.controllers[l], loops[l].order);
+      const auto law = make_controller(p.controllers[l], loops[l].order);
+      dim += static_cast<std::size_t>(loops[l].order + law->augmented_dim());
     } catch (const ControllerSpecError& e) {
       fail(key + (e.key().empty() ? "" : "." + e.key()), e.what());
     } catch (const std::exception& e) {
@@ -68,7 +72,6 @@ void complete_problem(Problem& p) {
   if (p.file_controllers.empty()) p.file_controllers = p.controllers;
 
   ScenarioSettings& s = p.scenario;
-  const std::size_t dim = static_cast<std::size_t>(p.plant->chain_dim());
   if (!s.ic_box.empty() && s.ic_box.size() != dim)
     fail("scenario.ic_box", "expected " + std::to_string(dim) + " rows [lo, hi], got " + std::to_string(s.ic_box.size()));
   for (const auto& [lo, hi] : s.ic_box)
@@ -80,10 +83,10 @@ void complete_problem(Problem& p) {
     if (g < 1) fail("scenario.grid", "every count must be >= 1");
   for (const auto& ic : s.ics)
     if (ic.size() != dim) fail("scenario.ics", "every initial condition needs " + std::to_string(dim) + " coordinates");
-  if (s.ic_box.empty() && s.ics.empty()) fail("scenario", "no initial conditions (give ic_box and grid, or ics)");
   positive("scenario.horizon", s.horizon);
   positive("scenario.eps", s.eps);
   positive("simulation.step", p.simulation.step);
+  if (!(s.divergence_limit > s.eps)) fail("scenario.divergence_limit", "must be larger than eps");
   if (!(p.simulation.step < s.horizon)) fail("simulation.step", "must be smaller than the horizon");
   if (!p.tuning.free.empty()) p.tuning.present = true;
 }

@@ -128,7 +128,8 @@ ControllerSpec uchosma_controller(double alpha, std::vector<double> k, std::vect
 /// `plant_spec` (with `disturbance.d` as its disturbance) when it is not set; one controller per
 /// plant loop, each one a law the registry builds for its loop's order; `file_controllers` set to
 /// `controllers` when empty; scenario lengths (ic_box rows, grid, ics) equal to the number of
-/// chain coordinates, at least one initial condition, positive horizon, ε and step; `tuning.present`
+/// coordinates of an initial condition (chain coordinates plus the laws' own states); positive
+/// horizon, ε and step; `tuning.present`
 /// when `tuning.free` is given. Throws ProblemError naming the key as a problem file would
 /// ("scenario.ic_box", "controller.k", …); file, line and column are those of `file` or empty.
 /// load_problem's problems pass it unchanged.
