@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -199,272 +200,393 @@ double subset_value(const ScanResult& s, const std::vector<std::vector<double>>&
   return settling_value(worst, unsettled, static_cast<std::size_t>(counted), T);
 }
 
-}  // namespace
-
-TuneResult tune(const Problem& problem, const TuneOptions& options) {
-  std::string why;
-  if (!options.IsValid(&why)) throw std::invalid_argument(why);
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
-  const SearchSpace space = SearchSpace::from_problem(problem, options.loops);
-  const std::vector<std::string> stages = options.stages();
-
+/// The objective's simulation options: the tuning step, the problem step's dwell.
+SimOptions tuning_sim(const Problem& problem, double tune_step) {
   SimOptions sim = sim_options_from_problem(problem);
-  TuneResult result;
-  result.tune_step = options.tune_step > 0 ? options.tune_step : automatic_tune_step(problem);
   sim.dwell = sim.effective_dwell();  // the problem step's dwell, also at the coarser tuning step
-  sim.settings.step = result.tune_step;
+  sim.settings.step = tune_step;
   sim.disturbance_metrics = false;  // the objective needs none of them (first-order STA loops
                                     // switch them on themselves)
-  // The full-grid scans run at the problem's step, as uchosma-verify does (tuner.hpp).
-  SimOptions check_sim = sim;
-  check_sim.settings.step = problem.simulation.step;
-  result.check_step = check_sim.settings.step;
-  const bool two_steps = check_sim.settings.step != sim.settings.step;
-  const std::vector<std::vector<double>> full = full_initial_conditions(problem);
-  std::vector<std::vector<double>> active = reduced_initial_conditions(problem);
-  if (full.empty()) throw std::invalid_argument("scenario: no initial conditions (give ic_box or ics)");
-  if (active.empty()) active = full;
-  result.full_size = full.size();
-  const double T = sim.horizon;
+  return sim;
+}
 
-  nlohmann::json header;
-  header["version"] = kCheckpointVersion;
-  header["problem"] = problem.name;
-  header["optimizer"] = options.optimizer;
-  header["seed"] = options.seed;
-  header["budget"] = options.budget;
-  header["loops"] = options.loops;
-  header["tune_step"] = result.tune_step;
-  header["check_step"] = result.check_step;
-  header["dimension"] = space.dimension();
-  header["max_rounds"] = options.max_rounds;
-  header["start"] = gains_json(problem, problem.controllers);  // [controller] or uchosma-tune --start
+/// The full-grid scans' options: the same at the problem's step, as uchosma-verify runs (tuner.hpp).
+SimOptions check_sim_of(const SimOptions& sim, const Problem& problem) {
+  SimOptions check = sim;
+  check.settings.step = problem.simulation.step;
+  return check;
+}
 
-  std::vector<LogEntry> replay;
-  if (options.resume) {
-    const nlohmann::json& c = *options.resume;
+/// An incumbent the exchange scan agreed with.
+struct Candidate {
+  std::vector<double> theta;
+  double active_value = 0.0;
+  double full_value = 0.0;  ///< the exchange scan's full-grid value (tuning step)
+};
+
+/// The acceptance scan's verdict on θ.
+struct Acceptance {
+  bool ok = false, peak_ok = true;
+  ScanResult scan;
+};
+
+/// What one round's search ended with.
+struct RoundSearch {
+  bool interrupted = false;
+  double start_value = 0.0;  ///< the objective at the round's start gains
+};
+
+/// One run of the pipeline (tuner.hpp). The state the steps share is here; each step is a
+/// member function: a round's search (search_round), the exchange step (exchange_step), the
+/// acceptance scan (accept), the rescans of earlier candidates (rescan_candidates) and the u_max
+/// restoration (restore_u_max); run() is the round loop that calls them.
+class Pipeline {
+ public:
+  Pipeline(const Problem& problem, const TuneOptions& options)
+      : problem_(problem),
+        options_(options),
+        space_(SearchSpace::from_problem(problem, options.loops)),
+        stages_(options.stages()),
+        sim_(tuning_sim(problem, options.tune_step > 0 ? options.tune_step : automatic_tune_step(problem))),
+        check_sim_(check_sim_of(sim_, problem)),
+        two_steps_(check_sim_.settings.step != sim_.settings.step),
+        full_(full_initial_conditions(problem)),
+        active_(reduced_initial_conditions(problem)),
+        ev_(EvaluatorOptions{}),
+        t0_(std::chrono::steady_clock::now()) {
+    result_.tune_step = sim_.settings.step;
+    result_.check_step = check_sim_.settings.step;
+    if (full_.empty()) throw std::invalid_argument("scenario: no initial conditions (give ic_box or ics)");
+    if (active_.empty()) active_ = full_;
+    result_.full_size = full_.size();
+    header_ = checkpoint_header();
+    check_resume();
+    EvaluatorOptions eo;
+    eo.budget = options.budget;
+    eo.stop = options.stop;
+    // Progress and checkpoints after each evaluation.
+    eo.on_evaluation = [this](long long count, const Evaluation&) { after_evaluation(count); };
+    ev_ = Evaluator(eo);
+    if (options.resume) {
+      std::vector<LogEntry> r;
+      for (const auto& e : options.resume->at("evaluations")) r.push_back(eval_from_json(e));
+      ev_.set_replay(std::move(r));
+    }
+  }
+
+  TuneResult run();
+
+ private:
+  double elapsed() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+  double horizon() const { return sim_.horizon; }
+
+  nlohmann::json checkpoint_header() const {
+    nlohmann::json header;
+    header["version"] = kCheckpointVersion;
+    header["problem"] = problem_.name;
+    header["optimizer"] = options_.optimizer;
+    header["seed"] = options_.seed;
+    header["budget"] = options_.budget;
+    header["loops"] = options_.loops;
+    header["tune_step"] = result_.tune_step;
+    header["check_step"] = result_.check_step;
+    header["dimension"] = space_.dimension();
+    header["max_rounds"] = options_.max_rounds;
+    header["start"] = gains_json(problem_, problem_.controllers);  // [controller] or uchosma-tune --start
+    return header;
+  }
+
+  /// A checkpoint of another set-up is bad input; its evaluations must parse.
+  void check_resume() const {
+    if (!options_.resume) return;
+    const nlohmann::json& c = *options_.resume;
     for (const char* key : {"version", "problem", "optimizer", "seed", "budget", "loops", "tune_step",
                             "check_step", "dimension", "max_rounds", "start"}) {
-      if (c.contains(key) && c.at(key) == header.at(key)) continue;
+      if (c.contains(key) && c.at(key) == header_.at(key)) continue;
       if (std::string_view(key) == "start" && c.contains(key))
         throw std::invalid_argument(
             "checkpoint: the start gains differ from this run's (the problem's [controller], or the gains "
             "file of --start): resume with the same problem file and --start");
       throw std::invalid_argument(fmt::format(
-            "checkpoint: '{}' is {} in the checkpoint but {} in this run: resume with the same "
-            "problem and options", key, c.contains(key) ? c.at(key).dump() : "missing", header.at(key).dump()));
+          "checkpoint: '{}' is {} in the checkpoint but {} in this run: resume with the same "
+          "problem and options", key, c.contains(key) ? c.at(key).dump() : "missing", header_.at(key).dump()));
     }
-    for (const auto& e : c.at("evaluations")) replay.push_back(eval_from_json(e));
+    for (const auto& e : c.at("evaluations")) (void)eval_from_json(e);
   }
 
-  EvaluatorOptions eo;
-  eo.budget = options.budget;
-  eo.stop = options.stop;
-  Evaluator ev(eo);
-  ev.set_replay(std::move(replay));
-
-  int round = 0;
-  std::string stage_name;
-  auto make_checkpoint = [&](bool complete) {
-    nlohmann::json c = header;
+  nlohmann::json make_checkpoint(bool complete) const {
+    nlohmann::json c = header_;
     c["complete"] = complete;
     c["evaluations"] = nlohmann::json::array();
-    for (const auto& e : ev.log()) c["evaluations"].push_back(eval_to_json(e));
+    for (const auto& e : ev_.log()) c["evaluations"].push_back(eval_to_json(e));
     return c;
-  };
-  // Progress and checkpoints after each evaluation.
-  EvaluatorOptions with_cb = eo;
-  with_cb.on_evaluation = [&](long long count, const Evaluation&) {
-    if (options.progress) {
-      Progress p;
-      p.evaluations = count;
-      p.budget = options.budget;
-      p.round = round;
-      p.best = ev.best().value;
-      p.best_feasible = ev.best_feasible();
-      p.elapsed_seconds = elapsed();
-      p.stage = stage_name;
-      options.progress(p);
-    }
-    if (options.on_checkpoint && count % options.checkpoint_every == 0 && count > ev.replayed())
-      options.on_checkpoint(make_checkpoint(false));
-    if (options.after_evaluation) options.after_evaluation(count);
-  };
-  ev = Evaluator(with_cb);
-  if (options.resume) {
-    std::vector<LogEntry> r;
-    for (const auto& e : options.resume->at("evaluations")) r.push_back(eval_from_json(e));
-    ev.set_replay(std::move(r));
   }
 
-  // The start gains on the full grid (at the tuning step: for the summary only).
-  SettlingObjective start_obj(problem, space, active, sim, options.threads);
-  result.constraint_names = start_obj.constraint_names();
-  const std::vector<double> theta0 = space.start_theta();
-  result.start_full = scan(start_obj, theta0, full);
-  long long scan_sims = result.start_full.simulations;
+  void after_evaluation(long long count) {
+    if (options_.progress) {
+      Progress p;
+      p.evaluations = count;
+      p.budget = options_.budget;
+      p.round = round_;
+      p.best = ev_.best().value;
+      p.best_feasible = ev_.best_feasible();
+      p.elapsed_seconds = elapsed();
+      p.stage = stage_name_;
+      options_.progress(p);
+    }
+    if (options_.on_checkpoint && count % options_.checkpoint_every == 0 && count > ev_.replayed())
+      options_.on_checkpoint(make_checkpoint(false));
+    if (options_.after_evaluation) options_.after_evaluation(count);
+  }
 
-  std::vector<double> u_cur = space.to_unit(theta0);
-  bool have_best = false;
-  bool best_feasible = false;
-  bool interrupted = false, converged = false;
-  const double tol = ev.feasibility_tolerance();
-
-  struct Candidate {
-    std::vector<double> theta;
-    double active_value = 0.0;
-    double full_value = 0.0;  ///< the exchange scan's full-grid value (tuning step)
-  };
-  std::vector<Candidate> pending;          // incumbents the exchange scan agreed with, in order
-  std::vector<std::vector<double>> checked;  // θ scanned at the problem's step, in order
-  struct Acceptance {
-    bool ok = false, peak_ok = true;
-    ScanResult scan;
-  };
-  // The acceptance scan of θ: the full grid at the problem's step; keeps the best gains (feasible
-  // first, then by the full-grid value).
-  SettlingObjective check_all(problem, space, full, check_sim, options.threads);
-  const auto& tv_max = problem.tuning.max_total_variation;
-  auto analytic_ok = [&](const std::vector<double>& theta) {  // Theorem 1's coupled conditions
-    for (double g : check_all.analytic_constraints(theta))
-      if (!(g <= tol)) return false;
+  /// Theorem 1's coupled conditions at θ.
+  bool analytic_ok(const std::vector<double>& theta) const {
+    for (double g : check_all_->analytic_constraints(theta))
+      if (!(g <= ev_.feasibility_tolerance())) return false;
     return true;
-  };
-  auto accept = [&](const std::vector<double>& theta) {
+  }
+
+  /// Multi-fidelity u_max (tuner.hpp): ρ = peak at the problem's step / peak at the tuning step,
+  /// on the active set at the round's start gains.
+  double peak_correction(SettlingObjective& obj, const SettlingObjective& check_obj) {
+    const std::vector<double> theta_cur = space_.from_unit(u_cur_);
+    const double fine = check_obj.simulate_at(theta_cur, active_).peak_u;
+    const double coarse = obj.simulate_at(theta_cur, active_).peak_u;
+    scan_sims_ += 2 * static_cast<long long>(active_.size());
+    double rho = 1.0;
+    if (std::isfinite(fine) && std::isfinite(coarse) && fine > 0.0 && coarse > 0.0) rho = fine / coarse;
+    obj.set_peak_correction(rho);
+    result_.stages.push_back(fmt::format("round {}: u_max constraint on peak |u| x {:.5g} (peak {:.6g} at step {:g} / "
+                                         "{:.6g} at step {:g} on the active set)",
+                                         round_, rho, fine, check_sim_.settings.step, coarse, sim_.settings.step));
+    return rho;
+  }
+
+  /// The back ends of one round from u_cur_, within `round_budget` evaluations (the first is the
+  /// round's start, always a candidate).
+  RoundSearch search_round(long long round_budget) {
+    RoundSearch out;
+    try {
+      out.start_value = ev_.evaluate(u_cur_).value;
+      std::vector<std::string> run = stages_;
+      if (round_ > 0 && run.size() == 2) run.erase(run.begin());  // later rounds: local only
+      if (round_ > 0 && run.size() == 1 && is_global_backend(run[0])) run = {"nlopt:LN_COBYLA"};
+      long long left = round_budget - 1;
+      for (std::size_t s = 0; s < run.size() && left > 0; ++s) {
+        const long long b = s + 1 == run.size() ? left : std::max<long long>(1, (left * 7) / 10);
+        stage_name_ = run[s];
+        const long long before = ev_.evaluations();
+        const std::vector<double> from = ev_.best_u();
+        const std::string msg = run_backend(run[s], ev_, from, b, options_.seed + static_cast<std::uint64_t>(round_));
+        left -= ev_.evaluations() - before;
+        result_.stages.push_back(fmt::format("round {}: {} ({} evaluations)", round_, msg, ev_.evaluations() - before));
+      }
+    } catch (const EvaluationStop& s) {
+      if (s.reason == EvaluationStop::Reason::interrupted) out.interrupted = true;
+    }
+    return out;
+  }
+
+  /// Adds to `to_add` the IC full_[i] unless it is active or already there; false once
+  /// `add_per_round` are chosen.
+  bool add_ic(std::vector<std::vector<double>>& to_add, std::size_t i) const {
+    if (static_cast<int>(to_add.size()) >= options_.add_per_round) return false;
+    for (const auto& a : active_)
+      if (same_ic(a, full_[i])) return true;
+    for (const auto& a : to_add)
+      if (same_ic(a, full_[i])) return true;
+    to_add.push_back(full_[i]);
+    return true;
+  }
+
+  /// The new ICs above u_max in a scan (its peaks times `factor`), largest first.
+  void add_by_peak(std::vector<std::vector<double>>& to_add, const ScanResult& sr, double factor) const {
+    std::vector<std::size_t> by_u(full_.size());
+    for (std::size_t i = 0; i < by_u.size(); ++i) by_u[i] = i;
+    std::stable_sort(by_u.begin(), by_u.end(), [&](std::size_t a, std::size_t c) { return sr.peaks[a] > sr.peaks[c]; });
+    for (std::size_t i : by_u)
+      if (factor * sr.peaks[i] <= problem_.tuning.u_max || !add_ic(to_add, i)) break;
+  }
+
+  /// The exchange step: the ICs of the full-grid scan `cs` (tuning step) that join the active set
+  /// — the worst new ones by cost when the full worst exceeds the active one by more than the
+  /// tolerance, and those above u_max (peak × ρ).
+  std::vector<std::vector<double>> exchange_step(const ScanResult& cs, double active_value, double rho) const {
+    std::vector<std::size_t> order(full_.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cs.costs[a] > cs.costs[b]; });
+    std::vector<std::vector<double>> to_add;
+    for (std::size_t i : order) {  // the worst new ICs by cost
+      if (cs.costs[i] <= active_value * (1.0 + options_.exchange_tolerance) + 1e-12 || !add_ic(to_add, i)) break;
+    }
+    const double u_max = problem_.tuning.u_max;
+    const bool coarse_peak_ok = u_max <= 0 || rho * cs.peak_u <= u_max;
+    if (!coarse_peak_ok) add_by_peak(to_add, cs, rho);
+    return to_add;
+  }
+
+  /// The acceptance scan of θ: the full grid at the problem's step; keeps the best gains (feasible
+  /// first, then by the full-grid value).
+  Acceptance accept(const std::vector<double>& theta) {
     Acceptance a;
-    a.scan = scan(check_all, theta, full);
-    scan_sims += a.scan.simulations;
-    checked.push_back(theta);
-    const double u_max = problem.tuning.u_max;
+    a.scan = scan(*check_all_, theta, full_);
+    scan_sims_ += a.scan.simulations;
+    checked_.push_back(theta);
+    const double u_max = problem_.tuning.u_max;
+    const auto& tv_max = problem_.tuning.max_total_variation;
     a.peak_ok = u_max <= 0 || a.scan.peak_u <= u_max;
     const bool tv_ok = !tv_max || a.scan.max_total_variation_rate <= *tv_max;
     a.ok = analytic_ok(theta) && a.peak_ok && tv_ok;
     double active_value = 0.0;
-    for (const auto& c : pending)
+    for (const auto& c : pending_)
       if (c.theta == theta) active_value = c.active_value;
-    if (!have_best || (a.ok && !best_feasible) || (a.ok == best_feasible && a.scan.value < result.best_full.value)) {
-      result.theta = theta;
-      result.best_full = a.scan;
-      result.best_active = active_value;
-      best_feasible = a.ok;
-      have_best = true;
+    if (!have_best_ || (a.ok && !best_feasible_) || (a.ok == best_feasible_ && a.scan.value < result_.best_full.value)) {
+      result_.theta = theta;
+      result_.best_full = a.scan;
+      result_.best_active = active_value;
+      best_feasible_ = a.ok;
+      have_best_ = true;
     }
-    result.stages.push_back(fmt::format("acceptance: full grid at step {:g}: worst {}, peak |u| {:.6g}{}",
-                                        check_sim.settings.step,
-                                        std::isfinite(a.scan.worst_settling) ? fmt::format("{:.4g} s", a.scan.worst_settling)
-                                                                             : std::string("not settled"),
-                                        a.scan.peak_u,
-                                        a.ok ? ": accepted" : (a.peak_ok ? ": fails a constraint" : ": above u_max")));
+    result_.stages.push_back(fmt::format("acceptance: full grid at step {:g}: worst {}, peak |u| {:.6g}{}",
+                                         check_sim_.settings.step,
+                                         std::isfinite(a.scan.worst_settling) ? fmt::format("{:.4g} s", a.scan.worst_settling)
+                                                                              : std::string("not settled"),
+                                         a.scan.peak_u,
+                                         a.ok ? ": accepted" : (a.peak_ok ? ": fails a constraint" : ": above u_max")));
     return a;
-  };
+  }
 
-  for (round = 0; round < options.max_rounds; ++round) {
-    if (ev.remaining() <= 0) break;
-    SettlingObjective obj(problem, space, active, sim, options.threads);
-    const SettlingObjective check_obj(problem, space, active, check_sim, options.threads);
-    double rho = 1.0;
-    if (problem.tuning.u_max > 0 && two_steps) {
-      // Multi-fidelity u_max (tuner.hpp): ρ = peak at the problem's step / peak at the tuning
-      // step, on the active set at the round's start gains.
-      const std::vector<double> theta_cur = space.from_unit(u_cur);
-      const double fine = check_obj.simulate_at(theta_cur, active).peak_u;
-      const double coarse = obj.simulate_at(theta_cur, active).peak_u;
-      scan_sims += 2 * static_cast<long long>(active.size());
-      if (std::isfinite(fine) && std::isfinite(coarse) && fine > 0.0 && coarse > 0.0) rho = fine / coarse;
-      obj.set_peak_correction(rho);
-      result.stages.push_back(fmt::format("round {}: u_max constraint on peak |u| x {:.5g} (peak {:.6g} at step {:g} / "
-                                          "{:.6g} at step {:g} on the active set)",
-                                          round, rho, fine, check_sim.settings.step, coarse, sim.settings.step));
+  bool was_checked(const std::vector<double>& theta) const {
+    return std::find(checked_.begin(), checked_.end(), theta) != checked_.end();
+  }
+
+  /// After the rounds: no accepted gains yet, the earlier candidates, latest first (the search
+  /// stopped on one that fails at the problem's step). Then never worse than where the search
+  /// started or passed: a min–max over a growing active set can end on gains whose full-grid
+  /// worst case is above an earlier incumbent's or the start's. The start and the earlier
+  /// incumbents whose full-grid value (tuning step) beats the accepted one are scanned at the
+  /// problem's step, best first; accept() keeps the best feasible.
+  void rescan_candidates(const std::vector<double>& theta0) {
+    for (std::size_t k = pending_.size(); k-- > 0 && !best_feasible_;) {
+      if (was_checked(pending_[k].theta)) continue;
+      (void)accept(pending_[k].theta);
     }
-    result.peak_corrections.push_back(rho);
-    ev.set_objective(&obj, round);
-    const long long remaining = ev.remaining();
-    const bool last = round + 1 == options.max_rounds;
+    std::vector<Candidate> better;
+    better.push_back({theta0, 0.0, result_.start_full.value});
+    for (const auto& c : pending_) better.push_back(c);
+    std::stable_sort(better.begin(), better.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.full_value < b.full_value; });
+    for (const auto& c : better) {
+      if (have_best_ && best_feasible_ && !(c.full_value < result_.best_full.value)) break;
+      if (was_checked(c.theta)) continue;
+      (void)accept(c.theta);
+    }
+  }
+
+  /// u_max restoration: no accepted gains, and the best fails only u_max at the problem's step
+  /// (found on the disturbance-free helicopter pitch loop: a default run of 1500 evaluations ended
+  /// 0.01 % above u_max, its last rounds unable to regain feasibility on the grown active set).
+  /// u0 is linear in the k_i (SearchSpace::scale_nominal_part), so the nominal part is scaled
+  /// down by the first factor of kRestoreScales whose full-grid scan at the problem's step is
+  /// feasible; accept() keeps it.
+  void restore_u_max() {
+    const auto& tv_max = problem_.tuning.max_total_variation;
+    if (!have_best_ || best_feasible_ || !(problem_.tuning.u_max > 0) ||
+        !(result_.best_full.peak_u > problem_.tuning.u_max) ||
+        (tv_max && !(result_.best_full.max_total_variation_rate <= *tv_max)) || !analytic_ok(result_.theta))
+      return;
+    const std::vector<double> base = result_.theta;
+    for (double factor : kRestoreScales) {
+      const auto theta = space_.scale_nominal_part(base, factor);
+      // Smaller factors only lower the Hurwitz coefficients further.
+      if (!theta || !analytic_ok(*theta)) break;
+      result_.stages.push_back(fmt::format("u_max restoration: nominal gains k x {:g}", factor));
+      if (accept(*theta).ok) break;
+    }
+  }
+
+  const Problem& problem_;
+  const TuneOptions& options_;
+  const SearchSpace space_;
+  const std::vector<std::string> stages_;
+  const SimOptions sim_, check_sim_;  ///< the objective's (tuning step), the full-grid scans' (problem step)
+  const bool two_steps_;
+  const std::vector<std::vector<double>> full_;
+  std::vector<std::vector<double>> active_;
+  nlohmann::json header_;
+  Evaluator ev_;
+  const std::chrono::steady_clock::time_point t0_;
+  int round_ = 0;
+  std::string stage_name_;
+  TuneResult result_;
+  std::optional<SettlingObjective> check_all_;  ///< the acceptance scans' objective (full grid, problem step)
+  std::vector<double> u_cur_;                    ///< where the next round starts (unit cube)
+  long long scan_sims_ = 0;
+  bool have_best_ = false, best_feasible_ = false;
+  std::vector<Candidate> pending_;               ///< incumbents the exchange scan agreed with, in order
+  std::vector<std::vector<double>> checked_;     ///< θ scanned at the problem's step, in order
+};
+
+TuneResult Pipeline::run() {
+  // The start gains on the full grid (at the tuning step: for the summary only).
+  SettlingObjective start_obj(problem_, space_, active_, sim_, options_.threads);
+  result_.constraint_names = start_obj.constraint_names();
+  const std::vector<double> theta0 = space_.start_theta();
+  result_.start_full = scan(start_obj, theta0, full_);
+  scan_sims_ = result_.start_full.simulations;
+  u_cur_ = space_.to_unit(theta0);
+  check_all_.emplace(problem_, space_, full_, check_sim_, options_.threads);
+  bool interrupted = false, converged = false;
+
+  for (round_ = 0; round_ < options_.max_rounds; ++round_) {
+    if (ev_.remaining() <= 0) break;
+    SettlingObjective obj(problem_, space_, active_, sim_, options_.threads);
+    const SettlingObjective check_obj(problem_, space_, active_, check_sim_, options_.threads);
+    const double rho = problem_.tuning.u_max > 0 && two_steps_ ? peak_correction(obj, check_obj) : 1.0;
+    result_.peak_corrections.push_back(rho);
+    ev_.set_objective(&obj, round_);
+    const long long remaining = ev_.remaining();
+    const bool last = round_ + 1 == options_.max_rounds;
     const long long round_budget =
-        last ? remaining : (round == 0 ? std::max<long long>(5, (options.budget * 3) / 5)
-                                       : std::max<long long>(std::min<long long>(remaining, 10), remaining / 2));
-    double round_start_value = 0.0;
-    try {
-      round_start_value = ev.evaluate(u_cur).value;  // the start of the round is always a candidate
-      std::vector<std::string> run = stages;
-      if (round > 0 && run.size() == 2) run.erase(run.begin());  // later rounds: local only
-      if (round > 0 && run.size() == 1 && is_global_backend(run[0])) run = {"nlopt:LN_COBYLA"};
-      long long left = round_budget - 1;
-      for (std::size_t s = 0; s < run.size() && left > 0; ++s) {
-        const long long b = s + 1 == run.size() ? left : std::max<long long>(1, (left * 7) / 10);
-        stage_name = run[s];
-        const long long before = ev.evaluations();
-        const std::vector<double> from = ev.best_u();
-        const std::string msg = run_backend(run[s], ev, from, b, options.seed + static_cast<std::uint64_t>(round));
-        left -= ev.evaluations() - before;
-        result.stages.push_back(fmt::format("round {}: {} ({} evaluations)", round, msg, ev.evaluations() - before));
-      }
-    } catch (const EvaluationStop& s) {
-      if (s.reason == EvaluationStop::Reason::interrupted) interrupted = true;
-    }
-    if (!ev.has_incumbent()) break;
-    const std::vector<double> u_best = ev.best_u();
-    const std::vector<double> theta = space.from_unit(u_best);
-    const Evaluation active_best = ev.best();
-    u_cur = u_best;
+        last ? remaining : (round_ == 0 ? std::max<long long>(5, (options_.budget * 3) / 5)
+                                        : std::max<long long>(std::min<long long>(remaining, 10), remaining / 2));
+    const RoundSearch rs = search_round(round_budget);
+    interrupted = rs.interrupted;
+    if (!ev_.has_incumbent()) break;
+    const std::vector<double> u_best = ev_.best_u();
+    const std::vector<double> theta = space_.from_unit(u_best);
+    const Evaluation active_best = ev_.best();
+    u_cur_ = u_best;
     if (interrupted) {
       // Keep the round's incumbent if it beats what the scans found (judged on the active set).
-      if (!have_best || (ev.best_feasible() && !best_feasible)) {
-        result.theta = theta;
-        result.best_active = active_best.value;
-        best_feasible = ev.best_feasible();
-        have_best = true;
+      if (!have_best_ || (ev_.best_feasible() && !best_feasible_)) {
+        result_.theta = theta;
+        result_.best_active = active_best.value;
+        best_feasible_ = ev_.best_feasible();
+        have_best_ = true;
       }
       break;
     }
-    result.rounds = round + 1;
-    const double u_max = problem.tuning.u_max;
+    result_.rounds = round_ + 1;
 
     // 1. The exchange method's scan: the full grid at the tuning step, compared with the active
     //    set in the same scan; the peak |u| with the round's correction ρ.
-    const ScanResult cs = scan(obj, theta, full);
-    scan_sims += cs.simulations;
-    const double active_value = subset_value(cs, full, active, T);
-    const bool coarse_peak_ok = u_max <= 0 || rho * cs.peak_u <= u_max;
-    std::vector<std::size_t> order(full.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cs.costs[a] > cs.costs[b]; });
-    std::vector<std::vector<double>> to_add;
-    auto add_ic = [&](std::size_t i) {
-      if (static_cast<int>(to_add.size()) >= options.add_per_round) return false;
-      for (const auto& a : active)
-        if (same_ic(a, full[i])) return true;
-      for (const auto& a : to_add)
-        if (same_ic(a, full[i])) return true;
-      to_add.push_back(full[i]);
-      return true;
-    };
-    for (std::size_t i : order) {  // the worst new ICs by cost
-      if (cs.costs[i] <= active_value * (1.0 + options.exchange_tolerance) + 1e-12 || !add_ic(i)) break;
-    }
-    auto add_by_peak = [&](const ScanResult& sr, double factor) {  // the new ICs above u_max, largest first
-      std::vector<std::size_t> by_u(full.size());
-      for (std::size_t i = 0; i < by_u.size(); ++i) by_u[i] = i;
-      std::stable_sort(by_u.begin(), by_u.end(), [&](std::size_t a, std::size_t c) { return sr.peaks[a] > sr.peaks[c]; });
-      for (std::size_t i : by_u)
-        if (factor * sr.peaks[i] <= u_max || !add_ic(i)) break;
-    };
-    if (!coarse_peak_ok) add_by_peak(cs, rho);
-    const bool final_round = last || ev.remaining() <= 0;
+    const ScanResult cs = scan(obj, theta, full_);
+    scan_sims_ += cs.simulations;
+    const double active_value = subset_value(cs, full_, active_, horizon());
+    std::vector<std::vector<double>> to_add = exchange_step(cs, active_value, rho);
+    const bool final_round = last || ev_.remaining() <= 0;
     if (!to_add.empty() && !final_round) {
       converged = false;
-      for (auto& x : to_add) active.push_back(std::move(x));
+      for (auto& x : to_add) active_.push_back(std::move(x));
       continue;
     }
-    pending.push_back({theta, active_best.value, cs.value});
+    pending_.push_back({theta, active_best.value, cs.value});
     const bool agrees = to_add.empty();
     // The full grid agrees with the active set. Spend what is left of the budget on another
     // local round from the incumbent while rounds still improve by more than 1 % (the
     // acceptance scan waits until the search stops: it costs h_tune/h full-grid scans).
-    const bool improving = round == 0 || active_best.value < round_start_value * 0.99;
+    const bool improving = round_ == 0 || active_best.value < rs.start_value * 0.99;
     if (agrees && improving && !final_round) {
       converged = true;
       continue;
@@ -472,82 +594,52 @@ TuneResult tune(const Problem& problem, const TuneOptions& options) {
 
     // 2. Acceptance: the full grid at the problem's step, where uchosma-verify checks u_max and
     //    the total variation (the active set's values were estimates at the tuning step).
-    const Acceptance a = accept(pending.back().theta);
-    if (!a.ok && !a.peak_ok && two_steps && !final_round) {
+    const Acceptance a = accept(pending_.back().theta);
+    if (!a.ok && !a.peak_ok && two_steps_ && !final_round) {
       // u_max fails at the problem's step: the ICs above it join the active set (those not yet
       // in it), and the next round measures ρ on this incumbent.
       converged = false;
-      add_by_peak(a.scan, 1.0);
-      for (auto& x : to_add) active.push_back(std::move(x));
+      add_by_peak(to_add, a.scan, 1.0);
+      for (auto& x : to_add) active_.push_back(std::move(x));
       continue;
     }
     converged = a.ok && agrees;
     break;
   }
-  // No accepted gains yet: the earlier candidates, latest first (the search stopped on one that
-  // fails at the problem's step).
-  for (std::size_t k = pending.size(); k-- > 0 && !best_feasible && !interrupted;) {
-    if (std::find(checked.begin(), checked.end(), pending[k].theta) != checked.end()) continue;
-    (void)accept(pending[k].theta);
-  }
-  // Never worse than where the search started or passed: a min–max over a growing active set can
-  // end on gains whose full-grid worst case is above an earlier incumbent's or the start's. The
-  // start and the earlier incumbents whose full-grid value (tuning step) beats the accepted one
-  // are scanned at the problem's step, best first; accept() keeps the best feasible.
   if (!interrupted) {
-    std::vector<Candidate> better;
-    better.push_back({theta0, 0.0, result.start_full.value});
-    for (const auto& c : pending) better.push_back(c);
-    std::stable_sort(better.begin(), better.end(),
-                     [](const Candidate& a, const Candidate& b) { return a.full_value < b.full_value; });
-    for (const auto& c : better) {
-      if (have_best && best_feasible && !(c.full_value < result.best_full.value)) break;
-      if (std::find(checked.begin(), checked.end(), c.theta) != checked.end()) continue;
-      (void)accept(c.theta);
-    }
+    rescan_candidates(theta0);
+    restore_u_max();
   }
 
-  // u_max restoration: no accepted gains, and the best fails only u_max at the problem's step
-  // (found on the disturbance-free helicopter pitch loop: a default run of 1500 evaluations ended
-  // 0.01 % above u_max, its last rounds unable to regain feasibility on the grown active set).
-  // u0 is linear in the k_i (SearchSpace::scale_nominal_part), so the nominal part is scaled
-  // down by the first factor of kRestoreScales whose full-grid scan at the problem's step is
-  // feasible; accept() keeps it.
-  if (!interrupted && have_best && !best_feasible && problem.tuning.u_max > 0 &&
-      result.best_full.peak_u > problem.tuning.u_max &&
-      (!tv_max || result.best_full.max_total_variation_rate <= *tv_max) && analytic_ok(result.theta)) {
-    const std::vector<double> base = result.theta;
-    for (double factor : kRestoreScales) {
-      const auto theta = space.scale_nominal_part(base, factor);
-      // Smaller factors only lower the Hurwitz coefficients further.
-      if (!theta || !analytic_ok(*theta)) break;
-      result.stages.push_back(fmt::format("u_max restoration: nominal gains k x {:g}", factor));
-      if (accept(*theta).ok) break;
-    }
+  result_.active_size = active_.size();
+  result_.evaluations = ev_.evaluations();
+  result_.replayed = ev_.replayed();
+  result_.simulations = scan_sims_;
+  for (const auto& e : ev_.log()) result_.simulations += e.eval.simulations;
+  result_.log = ev_.log();
+  result_.feasible = have_best_ && best_feasible_;
+  if (have_best_) {
+    result_.specs = space_.specs(result_.theta);
+    result_.binding = what_binds(problem_, space_, start_obj, result_.theta, result_.best_full);
+    const int w = result_.best_full.worst_index;
+    if (w >= 0 && static_cast<std::size_t>(w) < full_.size()) result_.worst_ic = full_[static_cast<std::size_t>(w)];
   }
+  result_.termination = interrupted ? Termination::interrupted
+                        : !result_.feasible ? Termination::infeasible
+                        : converged ? Termination::converged
+                                    : Termination::budget;
+  result_.checkpoint = make_checkpoint(!interrupted);
+  if (options_.on_checkpoint) options_.on_checkpoint(result_.checkpoint);
+  result_.elapsed_seconds = elapsed();
+  return std::move(result_);
+}
 
-  result.active_size = active.size();
-  result.evaluations = ev.evaluations();
-  result.replayed = ev.replayed();
-  result.simulations = scan_sims;
-  for (const auto& e : ev.log()) result.simulations += e.eval.simulations;
-  result.log = ev.log();
-  result.feasible = have_best && best_feasible;
-  if (have_best) {
-    result.specs = space.specs(result.theta);
-    result.binding = what_binds(problem, space, start_obj, result.theta, result.best_full);
-    const int w = result.best_full.worst_index;
-    if (w >= 0 && static_cast<std::size_t>(w) < full.size()) result.worst_ic = full[static_cast<std::size_t>(w)];
-  }
-  result.termination = interrupted ? Termination::interrupted
-                       : !result.feasible ? Termination::infeasible
-                       : converged ? Termination::converged
-                                   : Termination::budget;
-  result.checkpoint = make_checkpoint(!interrupted);
-  if (options.on_checkpoint) options.on_checkpoint(result.checkpoint);
-  result.elapsed_seconds = elapsed();
-  (void)T;
-  return result;
+}  // namespace
+
+TuneResult tune(const Problem& problem, const TuneOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument(why);
+  return Pipeline(problem, options).run();
 }
 
 std::string TuneResult::BriefReport() const {
