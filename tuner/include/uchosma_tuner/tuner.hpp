@@ -53,7 +53,8 @@ using Progress = TuneProgress;
 using uchosma::Termination;
 
 /// The public options (uchosma/tune_options.hpp) plus how a run is driven from inside:
-/// uchosma::tune fills `stop` and `progress` from the options' callbacks; tests set them directly.
+/// uchosma::tune fills `stop` and `progress` from the options' callbacks (tune() below ignores
+/// `callbacks`, which uchosma::tune handles); tests set them directly.
 struct TuneOptions : uchosma::TuneOptions {
   const std::atomic<bool>* stop = nullptr;        ///< set: stop at the next evaluation, keep the best
   std::function<void(const Progress&)> progress;  ///< after every evaluation

@@ -25,8 +25,9 @@
 namespace uchosma::verifier {
 
 /// The public options (uchosma/verify_options.hpp) plus how a run is driven from inside:
-/// uchosma::verify fills `progress` and `stop` from the options' callbacks; tests and the tuner's
-/// scans may set them directly.
+/// uchosma::verify fills `progress` and `stop` from the options' callbacks (verify_problem itself
+/// ignores `callbacks` and `conditions_only`, which uchosma::verify handles); tests set them
+/// directly.
 struct VerifyOptions : uchosma::VerifyOptions {
   /// Progress callback (stage name, fraction done in [0, 1]); may be empty. Called from worker
   /// threads too, possibly out of order.
