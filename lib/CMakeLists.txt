@@ -38,7 +38,7 @@ uchosma_part(plants  DIRS expr plants            DEPS uchosma_control PRIVATE_DE
 uchosma_part(problem DIRS problem                DEPS uchosma_control uchosma_plants
              PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 uchosma_part(sim     DIRS sim                    DEPS uchosma_control uchosma_plants uchosma_problem Threads::Threads
-             PRIVATE_DEPS SUNDIALS::cvode_shared SUNDIALS::arkode_shared SUNDIALS::nvecserial_shared)
+             PRIVATE_DEPS SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared)
 # The batch layer's distribution over MPI ranks (docs/cluster.md); MPI stays out of the headers.
 if(UCHOSMA_MPI)
   target_link_libraries(uchosma_sim PRIVATE MPI::MPI_CXX)

@@ -12,7 +12,7 @@
 #include "uchosma/theory/conditions.hpp"
 #include "uchosma/sim/cluster.hpp"
 
-namespace uchosma::verify {
+namespace uchosma::verifier {
 
 std::string_view to_string(Perturbation p) {
   switch (p) {
@@ -237,4 +237,4 @@ Lemma1Result test_lemma1(const SuperTwistingGains& g, const Lemma1Options& opt) 
   return res;
 }
 
-}  // namespace uchosma::verify
+}  // namespace uchosma::verifier

@@ -26,7 +26,7 @@
 
 #include "uchosma_tuner/objective.hpp"
 
-namespace uchosma::tune {
+namespace uchosma::tuner {
 
 /// Every back end name accepted by run_backend.
 const std::vector<std::string>& backend_names();
@@ -45,4 +45,4 @@ struct BackendSettings {
 std::string run_backend(const std::string& name, Evaluator& evaluator, const std::vector<double>& u0,
                         long long budget, std::uint64_t seed, const BackendSettings& settings = {});
 
-}  // namespace uchosma::tune
+}  // namespace uchosma::tuner
