@@ -13,9 +13,10 @@
                                                    and checkpoint written; --resume, alone and under
                                                    mpirun, ends with the gains of an uninterrupted run
 
-Every MPI run sets UCHOSMA_CLUSTER_STATS and checks that it ran as 3 ranks and that the items of
-its loops were run by more than one of them, so that a build or a launch without MPI cannot pass
-by comparing one process with itself."""
+Every MPI run sets UCHOSMA_CLUSTER_STATS and checks that it ran as one session of 3 ranks, each
+reporting its share, with at least one loop distributed, so that a build or a launch without MPI
+cannot pass by comparing one process with itself. Which ranks run a loop's chunks depends on who
+asks first, so on a busy machine rank 0 may run every item of a small loop: that is not checked."""
 import json
 import os
 import re
@@ -60,9 +61,10 @@ def check_distributed(err):
         return
     ranks, distributed = int(m.group(1)), int(m.group(3))
     jobs = [float(x) for x in re.findall(r"rank \d+: chunks \d+  items (\d+)", err)]
-    # Chunks go to whoever asks first: on a busy machine one rank may get none of a small loop;
-    # the outcomes must still come from more than one rank.
-    if ranks != RANKS or distributed == 0 or len(jobs) != RANKS or sum(j > 0 for j in jobs) < 2:
+    # Chunks go to whoever asks first: on a busy machine (ctest -j2) rank 0 ran all 12 items of
+    # uchosma-sim's one loop, so only the session (3 ranks, each reporting) and a distributed loop
+    # are required.
+    if ranks != RANKS or distributed == 0 or len(jobs) != RANKS:
         failures.append(f"the loops were not shared by {RANKS} ranks: {m.group(0)}; items per rank {jobs}")
     else:
         print(f"MPI: {ranks} ranks, {distributed} distributed loops, items per rank {jobs}")

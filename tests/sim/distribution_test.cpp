@@ -158,6 +158,30 @@ TEST(DistributionWire, TruncatedBytesAreAnErrorNotARead) {
   }
 }
 
+// A corrupt count whose byte size wraps (2^61 doubles = 2^64 bytes = 0) must be an error, not a
+// read or an allocation of 2^61 doubles: every 8-byte window of a slot is overwritten with it.
+TEST(DistributionWire, ACountWhoseByteSizeWrapsIsAnErrorNotAnAllocation) {
+  SimResult r;
+  r.message = "diverged at t = 1";
+  std::string bytes;
+  append_slot(bytes, r, nullptr);
+  const std::uint64_t huge = std::uint64_t{1} << 61;
+  for (std::size_t at = 0; at + sizeof(huge) <= bytes.size(); ++at) {
+    std::string corrupt = bytes;
+    std::memcpy(corrupt.data() + at, &huge, sizeof(huge));
+    const char* p = corrupt.data();
+    SimResult out;
+    std::exception_ptr e;
+    try {
+      read_slot(p, corrupt.data() + corrupt.size(), &out, &e);
+    } catch (const std::runtime_error&) {
+      // the expected refusal
+    } catch (const std::exception& other) {
+      ADD_FAILURE() << "at byte " << at << ": " << other.what();
+    }
+  }
+}
+
 TEST(DistributionChunks, CoverEveryJobOnceShrinkAndGiveEveryRankWork) {
   for (int ranks : {1, 2, 3, 64, 1024})
     for (std::size_t n : {0u, 1u, 2u, 5u, 9u, 24u, 100u, 4096u, 1000000u}) {

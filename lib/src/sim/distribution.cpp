@@ -55,7 +55,7 @@ void put_optional(std::string& out, const std::optional<double>& v) {
 
 void put_doubles(std::string& out, const std::vector<double>& v) {
   put<std::uint64_t>(out, v.size());
-  out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+  if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
 }
 
 void put_rows(std::string& out, const std::vector<std::vector<double>>& rows) {
@@ -92,9 +92,11 @@ struct Bytes {
   }
   std::vector<double> doubles() {
     const auto n = get<std::uint64_t>();
-    need(n * sizeof(double));
+    // Compared as a count, not as bytes: n · 8 could wrap for a corrupt n.
+    if (n > static_cast<std::uint64_t>(end - p) / sizeof(double))
+      throw std::runtime_error("distributed batch: the results of a rank end early (corrupt message)");
     std::vector<double> v(n);
-    std::memcpy(v.data(), p, n * sizeof(double));
+    if (n > 0) std::memcpy(v.data(), p, n * sizeof(double));  // an empty vector's data() may be null
     p += n * sizeof(double);
     return v;
   }
@@ -190,10 +192,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 /// What a rank did, printed per rank at the end when UCHOSMA_CLUSTER_STATS is set (the
 /// imbalance figures of bench/README.md).
 struct Stats {
@@ -225,6 +223,10 @@ World& world() {
 }
 
 #ifdef UCHOSMA_WITH_MPI
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
 constexpr int kTagRequest = 7101;
 constexpr int kTagChunk = 7102;
 
