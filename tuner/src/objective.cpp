@@ -201,9 +201,8 @@ void Evaluator::set_objective(Objective* objective, int round) {
   last_u_.clear();
 }
 
-bool Evaluator::better(const Evaluation& a, const Evaluation& b) const {
-  const double tol = options_.feasibility_tolerance;
-  const bool fa = a.violation() <= tol, fb = b.violation() <= tol;
+bool better(const Evaluation& a, const Evaluation& b, double feasibility_tolerance) {
+  const bool fa = a.violation() <= feasibility_tolerance, fb = b.violation() <= feasibility_tolerance;
   if (fa != fb) return fa;
   if (!fa) return a.violation() < b.violation();
   return a.value < b.value;
@@ -231,7 +230,7 @@ const Evaluation& Evaluator::evaluate(const std::vector<double>& u, bool want_re
     ev = objective_->evaluate(u, want_residuals);
     simulations_ += ev.simulations;
   }
-  if (!has_best_ || better(ev, best_eval_)) {
+  if (!has_best_ || better(ev, best_eval_, options_.feasibility_tolerance)) {
     has_best_ = true;
     best_u_ = u;
     best_eval_ = ev;

@@ -201,13 +201,8 @@ std::vector<std::vector<double>> distinct_starts(const std::vector<LogEntry>& lo
                                                  double min_distance, double feasibility_tolerance) {
   std::vector<std::size_t> order;
   for (std::size_t i = first; i < log.size(); ++i) order.push_back(i);
-  // The evaluator's order: feasible first, then by value; infeasible by violation.
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    const double va = log[a].eval.violation(), vb = log[b].eval.violation();
-    const bool fa = va <= feasibility_tolerance, fb = vb <= feasibility_tolerance;
-    if (fa != fb) return fa;
-    if (!fa) return va < vb;
-    return log[a].eval.value < log[b].eval.value;
+    return better(log[a].eval, log[b].eval, feasibility_tolerance);
   });
   std::vector<std::vector<double>> starts;
   for (std::size_t i : order) {
@@ -527,12 +522,12 @@ class Pipeline {
       if (was_checked(pending_[k].theta)) continue;
       (void)accept(pending_[k].theta);
     }
-    std::vector<Candidate> better;
-    better.push_back({theta0, 0.0, result_.start_full.value});
-    for (const auto& c : pending_) better.push_back(c);
-    std::stable_sort(better.begin(), better.end(),
+    std::vector<Candidate> by_full_value;
+    by_full_value.push_back({theta0, 0.0, result_.start_full.value});
+    for (const auto& c : pending_) by_full_value.push_back(c);
+    std::stable_sort(by_full_value.begin(), by_full_value.end(),
                      [](const Candidate& a, const Candidate& b) { return a.full_value < b.full_value; });
-    for (const auto& c : better) {
+    for (const auto& c : by_full_value) {
       if (have_best_ && best_feasible_ && !(c.full_value < result_.best_full.value)) break;
       if (was_checked(c.theta)) continue;
       (void)accept(c.theta);

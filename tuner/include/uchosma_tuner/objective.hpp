@@ -132,6 +132,10 @@ struct EvaluatorOptions {
   std::function<void(long long, const Evaluation&)> on_evaluation;
 };
 
+/// The incumbent's order: a feasible evaluation (violation ≤ `feasibility_tolerance`) beats an
+/// infeasible one; two feasible ones rank by value, two infeasible ones by violation.
+bool better(const Evaluation& a, const Evaluation& b, double feasibility_tolerance);
+
 /// One logged evaluation (history.csv, checkpoint.json; also the replay log of --resume).
 struct LogEntry {
   int round = 0;
@@ -177,7 +181,6 @@ class Evaluator {
   bool stop_requested() const { return options_.stop && options_.stop->load(); }
 
  private:
-  bool better(const Evaluation& a, const Evaluation& b) const;
   EvaluatorOptions options_;
   Objective* objective_ = nullptr;
   int round_ = 0;
