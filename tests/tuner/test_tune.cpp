@@ -156,28 +156,41 @@ TEST(Tune, AcceptedGainsMeetUmaxAtTheProblemsStepNotOnlyAtTheTuningStep) {
 }
 
 TEST(Tune, NeverEndsWorseThanTheStartOnTheFullGrid) {
-  // The invariant: the accepted gains are never worse over the full grid at the problem's step
-  // than the start (simulated directly here). A min-max over a growing active set can end on
-  // worse gains (helicopter, default pipeline: start 1.467 s, result 1.608 s before the
-  // safeguard; tuner/README.md); these short runs on the tiny problem do not end worse even
-  // without it (checked), so this holds the invariant rather than reproducing that case.
+  // The search judges gains on its active set at the tuning step; the result must still never be
+  // worse on the full grid at the problem's step than the start (worse: slower, or above u_max).
+  // Here one round of ISRES at a tuning step of 10 h ends on an incumbent whose peak |u| the
+  // coarse step under-estimates: above u_max at the problem's step (simulated directly below, so
+  // the safeguard is needed; on the helicopter the same safeguard catches a slower result:
+  // tuner/README.md). The tuner must then return the start, which meets u_max.
   const Problem p = tiny_problem();
+  TuneOptions o = small_options();
+  o.optimizer = "nlopt:GN_ISRES";
+  o.budget = 40;
+  o.max_rounds = 1;
+  o.tune_step = 10.0 * p.simulation.step;
+  const TuneResult r = tune(p, o);
+  const SearchSpace space = SearchSpace::from_problem(p);
+  const std::vector<double> theta0 = space.start_theta();
+  const auto ics = full_initial_conditions(p);
+  const double h = p.simulation.step;
+
+  ASSERT_FALSE(r.log.empty());
+  std::size_t incumbent = 0;
+  for (std::size_t i = 1; i < r.log.size(); ++i)
+    if (better(r.log[i].eval, r.log[incumbent].eval, 1e-9)) incumbent = i;
+  const std::vector<double> theta_inc = space.from_unit(r.log[incumbent].u);
+  ASSERT_NE(theta_inc, theta0);
+  ASSERT_GT(direct_peak(p, space.specs(theta_inc), ics, h), p.tuning.u_max)
+      << "the search's incumbent meets u_max: this case no longer needs the safeguard";
+  ASSERT_LE(direct_peak(p, space.specs(theta0), ics, h), p.tuning.u_max);
+
+  ASSERT_TRUE(r.feasible);
+  EXPECT_EQ(r.theta, theta0);
   Problem q = p;
-  SimOptions so = sim_options_from_problem(q);
   std::vector<BatchJob> jobs;
-  for (const auto& e0 : p.scenario.initial_conditions()) jobs.push_back(BatchJob{e0, nullptr});
-  const double start_worst = simulate_batch(make_closed_loop(q), jobs, so, 1).worst_settling_time;
-  ASSERT_TRUE(std::isfinite(start_worst));
-  for (const char* optimizer : {"nlopt:GN_ISRES", "nlopt:GN_CRS2_LM"}) {
-    for (long long budget : {5, 8, 12, 20}) {
-      TuneOptions o = small_options();
-      o.optimizer = optimizer;
-      o.budget = budget;
-      const TuneResult r = tune(p, o);
-      ASSERT_TRUE(r.feasible) << optimizer << " " << budget;
-      EXPECT_LE(r.best_full.worst_settling, start_worst) << optimizer << " budget " << budget;
-    }
-  }
+  for (const auto& e0 : ics) jobs.push_back(BatchJob{e0, nullptr});
+  EXPECT_DOUBLE_EQ(r.best_full.worst_settling,
+                   simulate_batch(make_closed_loop(q), jobs, sim_options_from_problem(q), 1).worst_settling_time);
 }
 
 TEST(Tune, GainsJustAboveUmaxAreRestoredByScalingTheNominalPart) {
@@ -356,6 +369,7 @@ TEST(Tune, StalledEvaluationsCountTheLastRoundsEvaluationsWithoutImprovement) {
   EXPECT_EQ(r.stalled_evaluations, expected);
   EXPECT_LT(r.stalled_evaluations, r.evaluations);
 }
+
 
 }  // namespace
 }  // namespace uchosma::tuner
