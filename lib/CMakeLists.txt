@@ -5,7 +5,8 @@
 #   problem : problem/                        (problem files, gains files)
 #   sim     : sim/                            (engines, metrics, batch evaluation)
 #   report  : report/                         (JSON/Markdown/HTML output helpers)
-# Sources are picked up per folder, so adding a controller or a plant is adding a file.
+# Sources are picked up per folder, so adding a controller or a plant is adding a file (and its
+# line in the registry table: lib/src/controllers/kinds.hpp, lib/src/plants/registry.cpp).
 
 function(uchosma_part name)
   cmake_parse_arguments(P "" "" "DIRS;DEPS;PRIVATE_DEPS" ${ARGN})

@@ -8,6 +8,7 @@
 
 #include "controllers/spec_reader.hpp"
 #include "uchosma/controllers/uchosma.hpp"
+#include "controllers/kinds.hpp"
 
 namespace uchosma {
 
@@ -75,6 +76,26 @@ LaneLaw BhatBernsteinController::lane_law() const {
 std::string BhatBernsteinController::describe() const {
   return "bhat_bernstein (n = " + std::to_string(gains_.n()) + "): u = −Σ k_i ⌈x_i⌋^α_i, k = " +
          detail::format_vector(gains_.k) + ", α = " + detail::format_vector(gains_.alpha);
+}
+
+/// The registry's entry for kind "bhat_bernstein" (registry.cpp lists every entry).
+ControllerKindInfo bhat_bernstein_kind() {
+  ControllerKindInfo k;
+  k.kind = "bhat_bernstein";
+  k.description = "Bhat–Bernstein finite-time law: u = −Σ k_i ⌈x_i⌋^α_i (paper eq. 23; MCSS 2005)";
+  k.parameters = {{"alpha", "α = α_n ∈ (0,1); the rest from eq. (13) (or give alphas)", false},
+                  {"alphas", "α_1..α_n given explicitly", false},
+                  {"k", "k_1..k_n > 0", true}};
+  k.min_order = 1;
+  k.max_order = -1;
+  k.make = [](const ControllerSpec& s, int n) -> std::unique_ptr<Controller> {
+    return std::make_unique<BhatBernsteinController>(bhat_bernstein_gains_from_spec(s, n));
+  };
+  k.example = [](int n) {
+    if (n < 1) return ControllerSpec{"", "", "", {}};
+    return ControllerSpec{"bhat_bernstein", "", "", {{"alpha", {0.75}}, {"k", detail::binomial_coefficients(n, 2.0)}}};
+  };
+  return k;
 }
 
 }  // namespace uchosma

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "controllers/spec_reader.hpp"
+#include "controllers/kinds.hpp"
 
 namespace uchosma {
 
@@ -56,6 +57,28 @@ std::string CtsmcController::describe() const {
          " ⌈x2⌋^(3/2), u = −" + format_number(gains_.k1) + "·" + format_number(gains_.L) +
          "^(2/3) ⌈φ_L⌋^(1/3) + w, w' = −" + format_number(gains_.k2) + "·" + format_number(gains_.L) +
          " sign φ_L";
+}
+
+/// The registry's entry for kind "ctsmc" (registry.cpp lists every entry).
+ControllerKindInfo ctsmc_kind() {
+  ControllerKindInfo k;
+  k.kind = "ctsmc";
+  k.description =
+      "continuous terminal sliding mode (Kamal et al., Automatica 2016): φ_L = x1 + α L^(−1/2) ⌈x2⌋^(3/2), "
+      "u = −k1 L^(2/3) ⌈φ_L⌋^(1/3) + w, w' = −k2 L sign φ_L";
+  k.parameters = {{"k", "[k1, k2] > 0", true},
+                  {"L", "L > 0, Lipschitz constant of the disturbance (scales the gains)", true},
+                  {"alpha", "α > 0, coefficient of the terminal surface", true}};
+  k.min_order = k.max_order = 2;
+  k.make = [](const ControllerSpec& s, int n) -> std::unique_ptr<Controller> {
+    return std::make_unique<CtsmcController>(ctsmc_gains_from_spec(s, n));
+  };
+  k.example = [](int n) {
+    if (n != 2) return ControllerSpec{"", "", "", {}};
+    // The paper's Sec. 4.1 gains.
+    return ControllerSpec{"ctsmc", "", "", {{"k", {10.0, 5.0}}, {"L", {5.0}}, {"alpha", {1.0}}}};
+  };
+  return k;
 }
 
 }  // namespace uchosma

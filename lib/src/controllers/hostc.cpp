@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "controllers/spec_reader.hpp"
+#include "controllers/kinds.hpp"
 
 namespace uchosma {
 
@@ -62,6 +63,29 @@ std::string HostcController::describe() const {
     s += "−" + detail::format_number(gains_.k[static_cast<std::size_t>(i)]) + " ⌈x" +
          std::to_string(i + 1) + "⌋^(1/" + std::to_string(n + 1 - i) + ") ";
   return s + "+ w, w' = −" + detail::format_number(gains_.k[static_cast<std::size_t>(n)]) + " sign x1";
+}
+
+/// The registry's entry for kind "hostc" (registry.cpp lists every entry).
+ControllerKindInfo hostc_kind() {
+  ControllerKindInfo k;
+  k.kind = "hostc";
+  k.description =
+      "higher-order super-twisting (Kamal et al., VSS 2014): u = −Σ k_i ⌈x_i⌋^(1/(n+2−i)) + w, "
+      "w' = −k_{n+1} sign x1";
+  k.parameters = {{"k", "k_1..k_n, then the integral gain k_{n+1}; all > 0 (n + 1 values)", true}};
+  k.min_order = 2;
+  k.max_order = 3;  // see hostc.hpp: no stabilising gains are known to us for n >= 4
+  k.make = [](const ControllerSpec& s, int n) -> std::unique_ptr<Controller> {
+    return std::make_unique<HostcController>(hostc_gains_from_spec(s, n));
+  };
+  k.example = [](int n) {
+    if (n < 2 || n > 3) return ControllerSpec{"", "", "", {}};
+    // n = 2: continuous-twisting-like gains for |ρ'| ≤ 1; n = 3: (s + 2)^3 and k4 = 1. Both
+    // were checked to converge in simulation (undisturbed and with ρ = 0.5 sin t).
+    std::vector<double> kk = n == 2 ? std::vector<double>{25.0, 15.0, 2.3} : std::vector<double>{8.0, 12.0, 6.0, 1.0};
+    return ControllerSpec{"hostc", "", "", {{"k", kk}}};
+  };
+  return k;
 }
 
 }  // namespace uchosma

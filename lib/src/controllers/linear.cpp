@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "controllers/spec_reader.hpp"
+#include "controllers/kinds.hpp"
 
 namespace uchosma {
 
@@ -52,6 +53,24 @@ LinearController::LinearController(LinearGains gains) : gains_(std::move(gains))
 
 std::string LinearController::describe() const {
   return "linear: u = −Σ k_i x_i, k = " + detail::format_vector(gains_.k);
+}
+
+/// The registry's entry for kind "linear" (registry.cpp lists every entry).
+ControllerKindInfo linear_kind() {
+  ControllerKindInfo k;
+  k.kind = "linear";
+  k.description = "linear state feedback: u = −Σ k_i x_i";
+  k.parameters = {{"k", "k_1..k_n > 0 (s^n + k_n s^(n−1) + … + k_1 should be Hurwitz)", true}};
+  k.min_order = 1;
+  k.max_order = -1;
+  k.make = [](const ControllerSpec& s, int n) -> std::unique_ptr<Controller> {
+    return std::make_unique<LinearController>(linear_gains_from_spec(s, n));
+  };
+  k.example = [](int n) {
+    if (n < 1) return ControllerSpec{"", "", "", {}};
+    return ControllerSpec{"linear", "", "", {{"k", detail::binomial_coefficients(n, 2.0)}}};
+  };
+  return k;
 }
 
 }  // namespace uchosma

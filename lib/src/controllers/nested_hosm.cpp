@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "controllers/spec_reader.hpp"
+#include "controllers/kinds.hpp"
 
 namespace uchosma {
 
@@ -100,6 +101,34 @@ std::string NestedHosmController::describe() const {
   return "nested_hosm (Levant 2003, r = " + std::to_string(gains_.r) + ", p = " +
          std::to_string(nested_hosm_p(gains_.r)) + "): u = −" + detail::format_number(gains_.alpha) + " " + psi +
          (gains_.r > 1 ? ", N_i = (Σ_{j<i} |x_{j+1}|^(p/(r−j)))^((r−i)/p)" : "");
+}
+
+/// The registry's entry for kind "nested_hosm" (registry.cpp lists every entry).
+ControllerKindInfo nested_hosm_kind() {
+  ControllerKindInfo k;
+  k.kind = "nested_hosm";
+  k.description =
+      "Levant's nested r-sliding controller (the paper's HODSMC, its ref. [2]: IJC 76(9/10), 2003): "
+      "u = −α Ψ_{r−1,r}, Ψ_0 = sign x1, Ψ_i = sign(x_{i+1} + β_i N_{i,r} Ψ_{i−1}), "
+      "N_{i,r} = (Σ_{j<i} |x_{j+1}|^(p/(r−j)))^((r−i)/p), p = lcm(1..r)";
+  k.parameters = {{"alpha", "α > 0, the control magnitude (must dominate the lumped disturbance)", true},
+                  {"beta", "β_1..β_{n−1} > 0 (n − 1 values; default Levant's: (1), (1, 2), (0.5, 1, 3))", false}};
+  k.min_order = 1;
+  k.max_order = kNestedHosmMaxOrder;
+  k.make = [](const ControllerSpec& s, int n) -> std::unique_ptr<Controller> {
+    return std::make_unique<NestedHosmController>(nested_hosm_gains_from_spec(s, n));
+  };
+  k.example = [](int n) {
+    if (n < 1 || n > kNestedHosmMaxOrder) return ControllerSpec{"", "", "", {}};
+    // α above the threshold measured on the unperturbed chain σ^(n) = u with Levant's β (step
+    // 1e-4, 100 random starts: about 0.4, 3.8 and 10 for n = 2, 3, 4), with room for a
+    // disturbance of a few units (tests/controllers/nested_hosm_test.cpp).
+    const double alpha[] = {2.0, 5.0, 8.0, 20.0};
+    ControllerSpec s{"nested_hosm", "", "", {{"alpha", {alpha[n - 1]}}}};
+    if (n > 1) s.params["beta"] = nested_hosm_default_beta(n);
+    return s;
+  };
+  return k;
 }
 
 }  // namespace uchosma

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "controllers/spec_reader.hpp"
+#include "controllers/kinds.hpp"
 
 namespace uchosma {
 
@@ -58,6 +59,44 @@ std::string SuperTwistingController::describe() const {
   return "uniform_sta: λ = (" + detail::format_number(g.lambda1) + ", " + detail::format_number(g.lambda2) +
          "), μ = (" + detail::format_number(g.mu1) + ", " + detail::format_number(g.mu2) + "), φ2 " +
          std::string(to_string(g.phi2));
+}
+
+/// The registry's entry for kind "uniform_sta" (registry.cpp lists every entry).
+ControllerKindInfo uniform_sta_kind() {
+  ControllerKindInfo k;
+  k.kind = "uniform_sta";
+  k.description =
+      "uniform super-twisting on a first-order loop: u = −λ1 φ1(e1) + v, v' = −λ2 φ2(e1) (paper eqs. "
+      "2–3, Lemma 1; φ2 corrected)";
+  k.parameters = {{"lambda", "[λ1, λ2] > 0", true},
+                  {"mu", "[μ1 > 0, μ2 ≥ 0] of φ1(z) = μ1⌈z⌋^(1/2) + μ2⌈z⌋^(3/2)", true}};
+  k.min_order = k.max_order = 1;
+  k.make = [](const ControllerSpec& s, int n) -> std::unique_ptr<Controller> {
+    return std::make_unique<SuperTwistingController>(uniform_sta_gains_from_spec(s, n), false);
+  };
+  k.example = [](int n) {
+    if (n != 1) return ControllerSpec{"", "", "", {}};
+    return ControllerSpec{"uniform_sta", "", "", {{"lambda", {4.4, 3.0}}, {"mu", {1.0, 1.0}}}};
+  };
+  return k;
+}
+
+/// The registry's entry for kind "sta" (registry.cpp lists every entry).
+ControllerKindInfo sta_kind() {
+  ControllerKindInfo k;
+  k.kind = "sta";
+  k.description =
+      "standard super-twisting (Levant 1993): u = −λ1 ⌈e1⌋^(1/2) + v, v' = −λ2 · ½ sign e1";
+  k.parameters = {{"lambda", "[λ1, λ2] > 0 (the k1, k2 of the standard algorithm)", true}};
+  k.min_order = k.max_order = 1;
+  k.make = [](const ControllerSpec& s, int n) -> std::unique_ptr<Controller> {
+    return std::make_unique<SuperTwistingController>(sta_gains_from_spec(s, n), true);
+  };
+  k.example = [](int n) {
+    if (n != 1) return ControllerSpec{"", "", "", {}};
+    return ControllerSpec{"sta", "", "", {{"lambda", {3.0, 4.0}}}};
+  };
+  return k;
 }
 
 }  // namespace uchosma

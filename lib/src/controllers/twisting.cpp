@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "controllers/spec_reader.hpp"
+#include "controllers/kinds.hpp"
 
 namespace uchosma {
 
@@ -37,6 +38,23 @@ TwistingController::TwistingController(TwistingGains gains) : gains_(gains) {
 std::string TwistingController::describe() const {
   return "twisting: u = −" + detail::format_number(gains_.K1) + " sign x1 − " +
          detail::format_number(gains_.K2) + " sign x2";
+}
+
+/// The registry's entry for kind "twisting" (registry.cpp lists every entry).
+ControllerKindInfo twisting_kind() {
+  ControllerKindInfo k;
+  k.kind = "twisting";
+  k.description = "twisting (the paper's HODSMC): u = −K1 sign x1 − K2 sign x2, K1 > K2 > 0";
+  k.parameters = {{"K", "[K1, K2] with K1 > K2 > 0", true}};
+  k.min_order = k.max_order = 2;
+  k.make = [](const ControllerSpec& s, int n) -> std::unique_ptr<Controller> {
+    return std::make_unique<TwistingController>(twisting_gains_from_spec(s, n));
+  };
+  k.example = [](int n) {
+    if (n != 2) return ControllerSpec{"", "", "", {}};
+    return ControllerSpec{"twisting", "", "", {{"K", {10.0, 5.0}}}};  // the paper's Sec. 4.1 gains
+  };
+  return k;
 }
 
 }  // namespace uchosma

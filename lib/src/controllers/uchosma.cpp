@@ -8,6 +8,7 @@
 #include "controllers/spec_reader.hpp"
 #include "uchosma/theory/alpha.hpp"
 #include "uchosma/theory/fixed_time.hpp"
+#include "controllers/kinds.hpp"
 
 namespace uchosma {
 
@@ -252,6 +253,63 @@ std::string UchosmaController::describe() const {
          ", φ2 " +
          std::string(to_string(gains_.sta.phi2)) +
          (gains_.integral_start != 0.0 ? ", I(0) = " + detail::format_number(gains_.integral_start) + " x_n(0)" : "");
+}
+
+/// The registry's entry for kind "uchosma" (registry.cpp lists every entry).
+ControllerKindInfo uchosma_kind() {
+  ControllerKindInfo k;
+  k.kind = "uchosma";
+  k.description =
+      "UCHOSMA: u = u0 + u_D, u0 = −Σ k_i ⌈s_i⌋^α_i, s_i = x_i + η_i ⌈x_i⌋^(1/α_i), σ = x_n − ∫u0, "
+      "u_D = −λ1 φ1(σ) + v, v' = −λ2 φ2(σ) (the paper, eqs. 9–13; φ2 corrected); variant fixed_time "
+      "adds −Σ k∞_i ⌈x_i⌋^β_i to u0 (docs/theory.md §13)";
+  k.variants = {"theorem", "printed_4_1", "printed_4_2", "printed_4_4", "fixed_time"};
+  k.parameters = {
+      {"alpha", "α = α_n ∈ (0,1); α_1..α_{n−1} from eq. (13) (or give alphas)", false},
+      {"alphas", "α_1..α_n given explicitly (then the recursion is checked)", false},
+      {"k", "k_1..k_n > 0", true},
+      {"eta", "η_1..η_n ≥ 0 (or give chi; η = χ/k)", false},
+      {"chi", "χ_1..χ_n ≥ 0 (or give eta)", false},
+      {"lambda", "[λ1, λ2] > 0, super-twisting gains", true},
+      {"mu", "[μ1 > 0, μ2 ≥ 0] of φ1(z) = μ1⌈z⌋^(1/2) + μ2⌈z⌋^(3/2)", true},
+      {"delta0", "Δ0 ∈ (0, 1] of Theorem 1 (default 1; enters the conditions, not the law)", false},
+      {"integral_start", "ι ∈ [0, 1]: I(0) = ι x_n(0), so σ(0) = (1 − ι) x_n(0) (default 0, eq. 11; 1: no reaching phase)", false},
+      {"k_inf", "variant fixed_time only (required there): k∞_1..k∞_n ≥ 0, gains of the high-degree part −Σ k∞_i ⌈x_i⌋^β_i", false},
+      {"beta", "variant fixed_time only: β = β_n ∈ (1, 1 + 1/(n − 1)); β_1..β_{n−1} from eq. (13) (or give betas)", false},
+      {"betas", "variant fixed_time only: β_1..β_n > 1 given explicitly (then the recursion is checked)", false},
+  };
+  k.min_order = 1;
+  k.max_order = -1;
+  k.make = [](const ControllerSpec& s, int n) -> std::unique_ptr<Controller> {
+    return std::make_unique<UchosmaController>(uchosma_gains_from_spec(s, n));
+  };
+  k.example = [](int n) {
+    ControllerSpec s;
+    if (n < 1) return ControllerSpec{"", "", "", {}};
+    s.kind = "uchosma";
+    // k_i + χ_i are the coefficients of (s + 3)^n (Hurwitz), with χ_i = k_i / 2 < k_i.
+    auto a = detail::binomial_coefficients(n, 3.0);
+    std::vector<double> kk(a.size()), chi(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      kk[i] = a[i] * 2.0 / 3.0;
+      chi[i] = a[i] / 3.0;
+    }
+    // α closer to 1 for longer chains (Theorem 1 needs α near 1; α = 0.75 oscillates at n = 4).
+    const double alpha = n >= 4 ? 0.85 : 0.75;
+    s.params = {{"alpha", {alpha}}, {"k", kk}, {"chi", chi}, {"lambda", {4.4, 3.0}}, {"mu", {1.0, 1.0}}};
+    return s;
+  };
+  k.variant_example = [example = k.example](int n, const std::string& variant) {
+    if (variant != "fixed_time" || n < 1) return ControllerSpec{"", "", "", {}};
+    // The kind's example plus a high-degree part (docs/theory.md §13): k∞_i the coefficients
+    // of (s + 1)^n (Hurwitz), β halfway into (1, 1 + 1/(n − 1)) (1.5 for n = 1).
+    ControllerSpec s = example(n);
+    s.variant = variant;
+    s.params["k_inf"] = detail::binomial_coefficients(n, 1.0);
+    s.params["beta"] = {n == 1 ? 1.5 : 1.0 + 0.5 / (n - 1)};
+    return s;
+  };
+  return k;
 }
 
 }  // namespace uchosma
