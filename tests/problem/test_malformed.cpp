@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 
@@ -134,6 +136,60 @@ TEST(MalformedProblemTable, ErrorsDifferFromEachOther) {
   for (const auto& c : kCases) {
     EXPECT_TRUE(seen.insert({c.key, c.fragment}).second) << c.file;
   }
+}
+
+// The error of one entry of a vector points at that entry: the factories and the plant registry
+// pass its index as data (ControllerSpecError::index, PlantSpecError::index). The expected
+// line and column are found in the text itself.
+struct Where {
+  int line = 0, column = 0;
+};
+Where find_in(const std::string& text, const std::string& needle) {
+  const std::size_t at = text.find(needle);
+  if (at == std::string::npos) return {};
+  Where w{1, 1};
+  for (std::size_t i = 0; i < at; ++i) {
+    if (text[i] == '\n') {
+      ++w.line;
+      w.column = 1;
+    } else {
+      ++w.column;
+    }
+  }
+  return w;
+}
+
+std::string tiny_text() {
+  std::ifstream in(std::filesystem::path(UCHOSMA_TESTS_DIR) / "tuner" / "tiny.toml");
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void expect_error_at(const std::string& text, const std::string& key, const std::string& fragment,
+                     const std::string& at) {
+  const Where w = find_in(text, at);
+  ASSERT_GT(w.line, 0) << at;
+  try {
+    (void)uchosma::parse_problem(text, "entries.toml");
+    FAIL() << "parsed without error";
+  } catch (const uchosma::ProblemError& e) {
+    EXPECT_EQ(e.key(), key) << e.what();
+    EXPECT_NE(e.reason().find(fragment), std::string::npos) << e.what();
+    EXPECT_EQ(e.line(), w.line) << e.what();
+    EXPECT_EQ(e.column(), w.column) << e.what();
+  }
+}
+
+TEST(ProblemFile, AnEntrysErrorPointsAtTheEntry) {
+  std::string text = tiny_text();
+  const std::string k = "k = [2.0, 3.0]";
+  ASSERT_NE(text.find(k), std::string::npos);
+  expect_error_at(std::string(text).replace(text.find(k), k.size(), "k = [2.0, -3.0]"), "controller.k",
+                  "entry 2 = -3 must be > 0", "-3.0]");
+  // The reference's second expression is not a function of t only (counted from 1, as above).
+  const std::string plant = "[disturbance]";
+  const std::string with_reference =
+      std::string(text).replace(text.find(plant), plant.size(), "[reference]\nr = [\"0\", \"x1\", \"0\"]\n\n[disturbance]");
+  expect_error_at(with_reference, "reference.r", "entry 2: ", "\"x1\"");
 }
 
 TEST(ProblemFile, MissingFileIsAProblemError) {

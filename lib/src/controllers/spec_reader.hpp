@@ -33,7 +33,7 @@ class SpecReader {
       if (!std::isfinite(v[i])) {
         std::ostringstream os;
         os << "entry " << i + 1 << " = " << v[i] << " is not finite";
-        throw ControllerSpecError(key, os.str());
+        throw ControllerSpecError(key, os.str(), i);
       }
     }
     return v;
@@ -58,7 +58,7 @@ class SpecReader {
     if (ok) return;
     std::ostringstream os;
     os << "entry " << i + 1 << " = " << v << " " << rule;
-    throw ControllerSpecError(key, os.str());
+    throw ControllerSpecError(key, os.str(), i);
   }
 
   /// Unknown keys (never read) are errors; so are a variant or φ2 form for kinds without them.

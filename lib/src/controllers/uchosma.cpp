@@ -70,7 +70,7 @@ void read_fixed_time_part(detail::SpecReader& r, int n, UchosmaGains& g) {
        << (n == 1 ? std::string("inf)") : detail::format_number(bmax) + ") = (1, 1 + 1/(n - 1)) for n = " +
                                               std::to_string(n) + ": beyond it eq. (13) gives no beta_1")
        << " (docs/theory.md §13)";
-    throw ControllerSpecError("beta", os.str());
+    throw ControllerSpecError("beta", os.str(), 0);
   }
   g.beta = b;
   g.nominal.beta = beta_recursion(n, b);

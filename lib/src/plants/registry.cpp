@@ -108,8 +108,8 @@ std::vector<Expression> reference(const PlantSpec& spec, int order) {
       r.emplace_back(spec.reference[i], 0);
     } catch (const ExpressionError& e) {
       throw PlantSpecError("reference", "r",
-                           "entry " + std::to_string(i) + ": " + e.what() +
-                               " (a reference is a function of t only)");
+                           "entry " + std::to_string(i + 1) + ": " + e.what() + " (a reference is a function of t only)",
+                           i);
     }
   }
   return r;

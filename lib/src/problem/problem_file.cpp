@@ -66,17 +66,6 @@ std::string strip_prefix(const std::string& what, const std::string& prefix) {
   return what;
 }
 
-/// "r[1]" → ("r", 1); "k" → ("k", npos).
-std::pair<std::string, std::size_t> split_index(const std::string& key) {
-  const auto open = key.find('[');
-  if (open == std::string::npos || key.back() != ']') return {key, std::string::npos};
-  try {
-    return {key.substr(0, open), std::stoul(key.substr(open + 1, key.size() - open - 2))};
-  } catch (const std::exception&) {
-    return {key, std::string::npos};
-  }
-}
-
 std::vector<std::string> controller_kind_names() {
   std::vector<std::string> out;
   for (const auto& k : controller_registry()) out.push_back(k.kind);
@@ -100,17 +89,6 @@ struct KeyOrigin {
   const TomlTable* table = nullptr;  ///< the table it was read from
   std::string key;                   ///< the key within that table
 };
-
-/// N of a leading "entry N" in a registry message (1-based), or 0.
-std::size_t entry_number(const std::string& reason) {
-  if (reason.rfind("entry ", 0) != 0) return 0;
-  std::size_t n = 0, i = 6;
-  while (i < reason.size() && std::isdigit(static_cast<unsigned char>(reason[i]))) {
-    n = n * 10 + static_cast<std::size_t>(reason[i] - '0');
-    ++i;
-  }
-  return i > 6 ? n : 0;
-}
 
 class ProblemReader {
  public:
@@ -206,7 +184,7 @@ class ProblemReader {
     try {
       p_.plant = make_plant(spec);
     } catch (const PlantSpecError& e) {
-      fail_plant_key(e.section(), e.key(), strip_prefix(e.what(), e.section() + "." + e.key()));
+      fail_plant_key(e.section(), e.key(), strip_prefix(e.what(), e.section() + "." + e.key()), e.index());
     } catch (const ExpressionError& e) {
       t.fail("kind", std::string("expression error: ") + e.what());
     } catch (const std::exception& e) {
@@ -254,33 +232,16 @@ class ProblemReader {
     if (disturbance_t_ && disturbance_t_->has("d")) check(*disturbance_t_, "d", p_.disturbance.d);
   }
 
-  [[noreturn]] void fail_plant_key(const std::string& section, const std::string& key,
-                                   const std::string& reason) const {
+  /// A plant-registry error at its key, or at the entry `index` of that key's list.
+  [[noreturn]] void fail_plant_key(const std::string& section, const std::string& key, const std::string& reason,
+                                   const std::optional<std::size_t>& index) const {
     const std::optional<TomlTable>* table = section == "disturbance" ? &disturbance_t_
                                             : section == "reference" ? &reference_t_
                                                                      : &plant_t_;
-    const auto [base, index] = split_index(key);
-    const std::string path = key.empty() ? section : section + "." + base;
+    const std::string path = key.empty() ? section : section + "." + key;
     Pos p;
-    if (*table) {
-      const TomlTable& t = **table;
-      p = index == std::string::npos ? t.pos(base) : t.element_pos(base, index);
-      // The reference reader says "entry i: ..." (0-based) for the i-th expression.
-      if (section == "reference" && reason.rfind("entry ", 0) == 0 && reason.size() > 6 &&
-          std::isdigit(static_cast<unsigned char>(reason[6]))) {
-        p = t.element_pos(base, std::stoul(reason.substr(6)));
-      }
-    }
-    std::string why = reason;
-    // Messages count vector entries from 1 (problems/README.md); the reference reader counts from 0.
-    if (section == "reference" && why.rfind("entry ", 0) == 0 && why.size() > 6 &&
-        std::isdigit(static_cast<unsigned char>(why[6]))) {
-      std::size_t end = 6;
-      while (end < why.size() && std::isdigit(static_cast<unsigned char>(why[end]))) ++end;
-      if (end - 6 < 9) why = "entry " + std::to_string(std::stoul(why.substr(6, end - 6)) + 1) + why.substr(end);
-    }
-    if (index != std::string::npos) why = "entry " + std::to_string(index + 1) + ": " + why;
-    throw ProblemError(file_, p.line, p.column, path, why);
+    if (*table) p = index ? (*table)->element_pos(key, *index) : (*table)->pos(key);
+    throw ProblemError(file_, p.line, p.column, path, reason);
   }
 
   // ---- [controller] (and per-loop [controller.LOOP]) ----------------------------------------
@@ -419,14 +380,11 @@ class ProblemReader {
         built = make_controller(spec, loop.order);
       } catch (const ControllerSpecError& e) {
         const std::string reason = strip_prefix(e.what(), e.key()) + loop_note;
-        const auto [key, index] = split_index(e.key());
+        const std::string& key = e.key();
         if (auto it = origin.find(key); it != origin.end()) {
           Pos p = it->second.pos;
           // Point at the offending element of a vector ("entry 2 = ... must be > 0").
-          if (const std::size_t entry = entry_number(reason); entry > 0 && it->second.table &&
-                                                              index == std::string::npos) {
-            p = it->second.table->element_pos(it->second.key, entry - 1);
-          }
+          if (e.index() && it->second.table) p = it->second.table->element_pos(it->second.key, *e.index());
           throw ProblemError(file_, p.line, p.column, it->second.path, reason);
         }
         const TomlTable& t = over ? *over : base;

@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -23,15 +24,18 @@ struct ControllerSpec {
   std::map<std::string, std::vector<double>> params;  ///< e.g. {"k", {5, 6}}, {"alpha", {0.5}}
 };
 
-/// Thrown by a factory for a spec it cannot build; `key` names the parameter ("" if none).
+/// Thrown by a factory for a spec it cannot build; `key` names the parameter ("" if none) and
+/// `index` the entry of that vector the reason is about (0-based; the message counts from 1).
 class ControllerSpecError : public std::invalid_argument {
  public:
-  ControllerSpecError(std::string key, const std::string& reason)
-      : std::invalid_argument(key.empty() ? reason : key + ": " + reason), key_(std::move(key)) {}
+  ControllerSpecError(std::string key, const std::string& reason, std::optional<std::size_t> index = std::nullopt)
+      : std::invalid_argument(key.empty() ? reason : key + ": " + reason), key_(std::move(key)), index_(index) {}
   const std::string& key() const { return key_; }
+  const std::optional<std::size_t>& index() const { return index_; }
 
  private:
   std::string key_;
+  std::optional<std::size_t> index_;
 };
 
 struct ControllerParameterInfo {

@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -28,16 +29,21 @@ struct PlantSpec {
 
 class PlantSpecError : public std::invalid_argument {
  public:
-  /// `section` is "plant", "disturbance" or "reference"; `key` the key within it.
-  PlantSpecError(std::string section, std::string key, const std::string& reason)
+  /// `section` is "plant", "disturbance" or "reference"; `key` the key within it; `index` the
+  /// entry of that list the reason is about (0-based; the message counts from 1).
+  PlantSpecError(std::string section, std::string key, const std::string& reason,
+                 std::optional<std::size_t> index = std::nullopt)
       : std::invalid_argument(section + "." + key + ": " + reason),
         section_(std::move(section)),
-        key_(std::move(key)) {}
+        key_(std::move(key)),
+        index_(index) {}
   const std::string& section() const { return section_; }
   const std::string& key() const { return key_; }
+  const std::optional<std::size_t>& index() const { return index_; }
 
  private:
   std::string section_, key_;
+  std::optional<std::size_t> index_;
 };
 
 struct PlantParameterInfo {
