@@ -87,29 +87,16 @@ SettlingObjective::SettlingObjective(const Problem& problem, const SearchSpace& 
 
 std::vector<double> SettlingObjective::analytic_constraints(const std::vector<double>& theta) const {
   std::vector<double> g;
-  const double m_req = required_hurwitz_margin();
+  // Theorem 1's residuals (uchosma/theory/residuals.hpp) with the tuner's margins, in the order
+  // of the names above; beta_range and beta_recursion (fixed_time) and α's hold by
+  // parametrisation, sta_gain_1/2 by the λ box when μ is fixed.
+  const ResidualMargins m{kStrictMargin, required_hurwitz_margin()};
   for (const UchosmaGains& gains : space_->gains(theta)) {
-    const auto& nom = gains.nominal;
-    if (nom.fixed_time()) {
-      // hurwitz_origin (s^n + k_n s^{n−1} + … + k_1) and hurwitz_infinity (the same with k∞),
-      // each with the required margin; beta_range and beta_recursion hold by parametrisation.
-      g.push_back(finite(m_req - stability_margin(monic_from_paper_coefficients(nom.k))));
-      g.push_back(finite(m_req - stability_margin(monic_from_paper_coefficients(nom.k_inf))));
-    } else {
-      std::vector<double> a;
-      for (int i = 0; i < nom.n(); ++i) {
-        const double ai = nom.alpha[static_cast<std::size_t>(i)];
-        g.push_back(finite(nom.eta[static_cast<std::size_t>(i)] * std::pow(gains.delta0, 1.0 - ai) -
-                           (1.0 - kStrictMargin)));
-        a.push_back(nom.k[static_cast<std::size_t>(i)] * std::pow(gains.delta0, ai - 1.0) +
-                    nom.eta[static_cast<std::size_t>(i)] * nom.k[static_cast<std::size_t>(i)]);
-      }
-      g.push_back(finite(m_req - stability_margin(monic_from_paper_coefficients(a))));
-    }
-    if (space_->mu_free()) {  // λ1 ≥ lambda1_lower_bound(Δ, μ1), λ2 ≥ lambda2_lower_bound(Δ, μ1)
-      const double Delta = problem_->disturbance.Delta;
-      g.push_back(finite(lambda1_lower_bound(Delta, gains.sta.mu1) / gains.sta.lambda1 - 1.0));
-      g.push_back(finite(lambda2_lower_bound(Delta, gains.sta.mu1) / gains.sta.lambda2 - 1.0));
+    for (const Residual& r : nominal_residuals(gains, m)) g.push_back(finite(r.g));
+    if (space_->mu_free()) {
+      const auto sta = super_twisting_residuals(gains.sta, problem_->disturbance.Delta, m);
+      g.push_back(finite(residual(sta, "sta_gain_1_mu")));
+      g.push_back(finite(residual(sta, "sta_gain_2_mu")));
     }
   }
   return g;

@@ -60,13 +60,6 @@ void check_variant_names(const UchosmaGains& g, const std::string& loop, const s
 
 }  // namespace
 
-double lambda1_lower_bound(double Delta, double mu1) {
-  return (1.0 + kStrictMargin) * 2.0 * std::sqrt(Delta) * std::max(1.0, 1.0 / mu1);
-}
-double lambda2_lower_bound(double Delta, double mu1) {
-  return (1.0 + kStrictMargin) * 2.0 * Delta * std::max(1.0, 1.0 / (mu1 * mu1));
-}
-
 bool SearchSpace::mu_free() const {
   for (const auto& c : coords_)
     if (c.param == "mu") return true;
@@ -197,7 +190,8 @@ SearchSpace SearchSpace::from_problem(const Problem& problem, const std::vector<
           // With μ fixed, the μ-scaled conditions too (lambda1_lower_bound); with μ free they are
           // constraints of the objective.
           const double mu1 = free.count("mu") ? 1.0 : g.sta.mu1;
-          const double need = i == 0 ? lambda1_lower_bound(s.Delta_, mu1) : lambda2_lower_bound(s.Delta_, mu1);
+          const double need = i == 0 ? lambda1_lower_bound(s.Delta_, mu1, kStrictMargin)
+                                    : lambda2_lower_bound(s.Delta_, mu1, kStrictMargin);
           const std::string cond = i == 0 ? "sta_gain_1 (lambda1 > 2 sqrt(Delta), and lambda1 mu1 > 2 sqrt(Delta))"
                                           : "sta_gain_2 (lambda2 > 2 Delta, and lambda2 mu1^2 / 2 > Delta)";
           if (hi <= need)

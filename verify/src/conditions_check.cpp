@@ -9,6 +9,7 @@
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/controllers/uchosma.hpp"
 #include "uchosma/problem/gains_json.hpp"
+#include "uchosma/theory/residuals.hpp"
 
 namespace uchosma::verifier {
 
@@ -111,12 +112,15 @@ namespace {
 // free: tuner/README.md; the tuner enforces them). Empty when they hold or Theorem 1's fail
 // (those are reported as conditions already).
 std::optional<std::string> mu_scaled_warning(const std::string& loop, const SuperTwistingGains& g, double Delta) {
+  const std::vector<Residual> rs = super_twisting_residuals(g, Delta);
+  if (!(residual(rs, "sta_gain_1") < 0.0) || !(residual(rs, "sta_gain_2") < 0.0)) return std::nullopt;
   const double bound1 = 2.0 * std::sqrt(Delta);
-  if (!(g.lambda1 > bound1) || !(g.lambda2 > 2.0 * Delta)) return std::nullopt;
   const double k1 = g.lambda1 * g.mu1, k2 = g.lambda2 * g.mu1 * g.mu1 / 2.0;
   std::vector<std::string> fails;
-  if (!(k1 > bound1)) fails.push_back(fmt::format("lambda1 mu1 = {:.6g} <= 2 sqrt(Delta) = {:.6g}", k1, bound1));
-  if (!(k2 > Delta)) fails.push_back(fmt::format("lambda2 mu1^2/2 = {:.6g} <= Delta = {:.6g}", k2, Delta));
+  if (!(residual(rs, "sta_gain_1_mu") < 0.0))
+    fails.push_back(fmt::format("lambda1 mu1 = {:.6g} <= 2 sqrt(Delta) = {:.6g}", k1, bound1));
+  if (!(residual(rs, "sta_gain_2_mu") < 0.0))
+    fails.push_back(fmt::format("lambda2 mu1^2/2 = {:.6g} <= Delta = {:.6g}", k2, Delta));
   if (fails.empty()) return std::nullopt;
   std::string list = fails[0];
   if (fails.size() > 1) list += " and " + fails[1];

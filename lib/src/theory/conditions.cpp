@@ -11,6 +11,7 @@
 #include "uchosma/theory/alpha.hpp"
 #include "uchosma/theory/fixed_time.hpp"
 #include "uchosma/theory/hurwitz.hpp"
+#include "uchosma/theory/residuals.hpp"
 
 namespace uchosma {
 namespace {
@@ -54,6 +55,7 @@ double lemma1_tmax(double lambda1, double lambda2) {
 
 std::vector<Condition> super_twisting_conditions(const SuperTwistingGains& g, double Delta) {
   validate_delta(Delta, "super_twisting_conditions");
+  const std::vector<Residual> rs = super_twisting_residuals(g, Delta);
   std::vector<Condition> out;
   {
     Condition c;
@@ -61,7 +63,7 @@ std::vector<Condition> super_twisting_conditions(const SuperTwistingGains& g, do
     c.value = g.lambda1;
     c.bound = 2.0 * std::sqrt(Delta);
     c.margin = c.value - c.bound;
-    c.holds = c.value > c.bound;
+    c.holds = residual(rs, c.id) < 0.0;
     c.text = "λ1 = " + num(c.value) + " must exceed 2√Δ = " + num(c.bound) + " (Δ = " +
              num(Delta) + ")" + verdict(c.holds, c.margin);
     out.push_back(c);
@@ -72,7 +74,7 @@ std::vector<Condition> super_twisting_conditions(const SuperTwistingGains& g, do
     c.value = g.lambda2;
     c.bound = 2.0 * Delta;
     c.margin = c.value - c.bound;
-    c.holds = c.value > c.bound;
+    c.holds = residual(rs, c.id) < 0.0;
     c.text = "λ2 = " + num(c.value) + " must exceed 2Δ = " + num(c.bound) + " (Δ = " + num(Delta) +
              ")" + verdict(c.holds, c.margin);
     out.push_back(c);
@@ -128,6 +130,7 @@ TheoremReport check_theorem1(const UchosmaGains& g, double Delta) {
 
   TheoremReport rep;
   rep.conditions = super_twisting_conditions(g.sta, Delta);
+  const std::vector<Residual> nominal = theorem1_residuals(g);
 
   {  // alpha_range
     Condition c;
@@ -201,7 +204,8 @@ TheoremReport check_theorem1(const UchosmaGains& g, double Delta) {
       c.value = nom.k[w];
       c.bound = chi[w] * std::pow(d0, 1.0 - nom.alpha[w]);
       c.margin = c.value - c.bound;
-      c.holds = c.margin > 0.0;
+      c.holds = true;  // every gain_dominance[i] residual: η_i Δ0^{1−α_i} < 1
+      for (std::size_t i = 0; i < un; ++i) c.holds = c.holds && nominal[i].g < 0.0;
       c.text = "worst index " + i1 + ": k_" + i1 + " = " + num(c.value) + " must exceed χ_" + i1 +
                " Δ0^(1−α_" + i1 + ") = " + num(c.bound) + " (χ_" + i1 + " = " + num(chi[w]) +
                ", Δ0 = " + num(d0) + ", α_" + i1 + " = " + num(nom.alpha[w]) + ")" +
@@ -231,7 +235,9 @@ TheoremReport check_theorem1(const UchosmaGains& g, double Delta) {
       c.text = "coefficients a_i = k_i Δ0^(α_i−1) + χ_i = " + vec(a) + " are not finite: fails";
     } else {
       const HurwitzResult h = hurwitz_test(monic_from_paper_coefficients(a));
-      c.holds = h.hurwitz;
+      // The Routh test decides exactly where the eigenvalue margin of the residual is rounding
+      // (roots on the imaginary axis); both must agree for the condition to hold.
+      c.holds = h.hurwitz && residual(nominal, "hurwitz") < 0.0;
       c.value = c.margin = h.margin;
       c.text = polynomial_text(a) + " (a_i = k_i Δ0^(α_i−1) + χ_i) must be Hurwitz: Routh test " +
                (h.hurwitz ? "passes" : "fails") + ", slowest root has real part " +

@@ -35,6 +35,7 @@
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/controllers/uchosma.hpp"
 #include "uchosma/problem/problem.hpp"
+#include "uchosma/theory/residuals.hpp"
 
 namespace uchosma::tuner {
 
@@ -49,14 +50,11 @@ class InfeasibleError : public std::runtime_error {
 /// λ1 ≥ (1 + kStrictMargin) 2√Δ, and so on).
 inline constexpr double kStrictMargin = 1e-3;
 
-/// Lower bounds on λ1, λ2 that the tuner enforces for a given μ1: Theorem 1's λ1 > 2√Δ,
-/// λ2 > 2Δ, and the same conditions on the super-twisting gains the law actually has,
-/// k1 = λ1 μ1 > 2√Δ and k2 = λ2 μ1²/2 > Δ (φ1 ≈ μ1⌈σ⌋^{1/2}, φ2's discontinuous term is
-/// (μ1²/2) sign σ): Theorem 1 states them for μ1 = 1 and does not involve μ, and with μ1 < 1
-/// the σ-subsystem need not converge (found by uchosma-verify's Lemma 1 test on a tune with
-/// μ free, tuner/README.md). Both times (1 + kStrictMargin).
-double lambda1_lower_bound(double Delta, double mu1);
-double lambda2_lower_bound(double Delta, double mu1);
+/// The tuner enforces Theorem 1's conditions and the same conditions on the super-twisting gains
+/// the law has (uchosma/theory/residuals.hpp: lambda1_lower_bound, lambda2_lower_bound), with
+/// the strict inequalities tightened by kStrictMargin: with μ1 < 1 the σ-subsystem need not
+/// converge under Theorem 1's alone (found by uchosma-verify's Lemma 1 test on a tune with μ
+/// free, tuner/README.md).
 
 struct Coordinate {
   std::string name;    ///< e.g. "k[2]", "lambda[1]", "alpha", "pitch.k[1]" for several loops
