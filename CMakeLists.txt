@@ -75,6 +75,28 @@ if(UCHOSMA_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)  # private to lib/src/sim/distribution.cpp
 endif()
 
+# The Python module (python/, docs/python.md): ON when pybind11 and the interpreter's headers
+# are found (Debian: pybind11-dev, python3-dev), so a machine without them builds everything
+# else. The interpreter is Debian's /usr/bin/python3 unless Python_EXECUTABLE says otherwise:
+# python3-numpy and python3-matplotlib are installed for it, not for another python3 that may
+# come first on PATH (pyenv, conda).
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(Python_FOUND AND pybind11_FOUND)
+  set(_uchosma_python_default ON)
+else()
+  set(_uchosma_python_default OFF)
+endif()
+option(UCHOSMA_PYTHON "Build the Python module `import uchosma` (python/, docs/python.md)" ${_uchosma_python_default})
+if(UCHOSMA_PYTHON AND NOT (Python_FOUND AND pybind11_FOUND))
+  message(FATAL_ERROR "UCHOSMA_PYTHON needs Python 3 with its headers and pybind11 (python3-dev, pybind11-dev)")
+endif()
+
 if(UCHOSMA_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "UCHOSMA_FUZZ needs clang (fuzz/build.sh uses clang++-14)")
@@ -95,6 +117,9 @@ add_subdirectory(cli)
 add_subdirectory(verify)
 add_subdirectory(sim)
 add_subdirectory(tuner)
+if(UCHOSMA_PYTHON)
+  add_subdirectory(python)
+endif()
 if(UCHOSMA_FUZZ)
   add_subdirectory(fuzz)
 endif()

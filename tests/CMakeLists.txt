@@ -83,3 +83,25 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/consumer/CMakeLists.txt)
   set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600 LABELS consumer)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/verify/html_check.cmake OPTIONAL)
+
+# The Python module's tests (tests/python/, pytest) and its example (examples/python/), one ctest
+# entry per file, labelled python: the build tree's package on PYTHONPATH, the programs to
+# compare with in UCHOSMA_TUNE / UCHOSMA_VERIFY, matplotlib headless.
+if(TARGET uchosma_python)
+  set(_python_env
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "UCHOSMA_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MPLBACKEND=Agg"
+      "UCHOSMA_TUNE=$<TARGET_FILE:uchosma-tune>" "UCHOSMA_VERIFY=$<TARGET_FILE:uchosma-verify>")
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python_tmp)
+  file(GLOB _python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(f IN LISTS _python_tests)
+    get_filename_component(name ${f} NAME_WE)
+    add_test(NAME python.${name}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python_tmp/${name} ${f})
+    set_tests_properties(python.${name} PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${_python_env}")
+  endforeach()
+  add_test(NAME python.example
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/run_example.py
+                   ${PROJECT_SOURCE_DIR}/examples/python/tune_a_pendulum.py ${CMAKE_CURRENT_BINARY_DIR}/python_example)
+  set_tests_properties(python.example PROPERTIES LABELS python TIMEOUT 300 ENVIRONMENT "${_python_env}")
+endif()

@@ -32,6 +32,7 @@
 #include "uchosma_verify/report_writer.hpp"
 #include "uchosma_verify/verifier.hpp"
 #include "uchosma/tune.hpp"
+#include "uchosma/tune_folder.hpp"
 #include "uchosma/verify.hpp"
 
 namespace {
@@ -65,8 +66,6 @@ struct Options {
   std::string start;  ///< gains file to start from instead of the problem's [controller]
 };
 
-std::string fmt_time(double v) { return std::isfinite(v) ? fmt::format("{:.4g} s", v) : "not settled"; }
-nlohmann::json time_or_null(const std::optional<double>& t) { return t ? nlohmann::json(*t) : nlohmann::json(); }
 
 /// SIGINT/SIGTERM stop the search through the callback (the best gains so far are kept); the
 /// progress line only on a terminal.
@@ -162,32 +161,9 @@ int run(const Options& opt) {
   if (progress) std::fputs("\n", stderr);
 
   // Outputs (every file atomically).
-  write_file_atomically(out / "history.csv", history_csv(r));
-  if (!ts.gains.empty()) write_file_atomically(out / "gains.json", gains_json(problem, ts.gains).dump(2) + "\n");
-  nlohmann::json summary;
-  summary["problem"] = problem.name;
-  summary["optimizer"] = opt.optimizer;
-  summary["termination"] = std::string(to_string(ts.termination));
-  summary["feasible"] = ts.feasible;
-  summary["theta"] = ts.theta;
-  summary["binding"] = nlohmann::json::array();
-  for (const auto& b : ts.binding) summary["binding"].push_back(to_json(b));
-  summary["worst_ic"] = ts.worst_ic;
-  if (ts.minimum_time) summary["minimum_time"] = to_json(*ts.minimum_time);
+  write_tune_files(out, problem, ts);
+  nlohmann::json summary = to_json(problem, to, ts);
   const std::string gap_text = ts.MinimumTimeReport();
-  summary["stages"] = ts.stages;
-  summary["evaluations"] = ts.evaluations;
-  summary["budget"] = ts.budget;
-  summary["stalled_evaluations"] = ts.stalled_evaluations;  // at the end, without improvement
-  summary["simulations"] = ts.simulations;
-  summary["elapsed_seconds"] = ts.elapsed_seconds;
-  summary["tune_step"] = r.tune_step;    // the objective's simulations and start_full
-  summary["check_step"] = r.check_step;  // the acceptance scan and tuned_full: the problem's step
-  summary["peak_corrections"] = r.peak_corrections;  // ρ per round (u_max constraint)
-  summary["start_full"] = {{"objective", r.start_full.value}, {"peak_u", ts.start_peak_u},
-                           {"worst_settling_time", time_or_null(ts.start_worst_settling_time)}};
-  summary["tuned_full"] = {{"objective", r.best_full.value}, {"peak_u", ts.tuned_peak_u},
-                           {"worst_settling_time", time_or_null(ts.tuned_worst_settling_time)}};
   if (!opt.quiet) std::cout << "uchosma-tune: " << ts.BriefReport() << "\n";
   for (const auto& s : ts.stages)
     if (!opt.quiet) std::cout << "  " << s << "\n";
@@ -214,69 +190,26 @@ int run(const Options& opt) {
   }
 
   // Verification of the tuned gains on the problem's own scenario and step.
-  Problem tuned = problem;
-  tuned.controllers = ts.gains;
-  uchosma::VerifyOptions vo;
-  vo.conditions_only = opt.verify != "full";
-  vo.threads = opt.threads;
-  vo.seed = opt.seed;
-  // A lighter verification than uchosma-verify's default (the grid itself is complete): two
-  // adversarial starts of 30 evaluations and the uniformity study up to R = 10^3.
-  vo.adversarial_starts = 2;
-  vo.adversarial_evaluations = 30;
-  vo.uniformity_max_exponent = 3;
+  const bool full = opt.verify == "full";
   VerifyProgressLine verify_line(progress);
-  vo.callbacks.push_back(&verify_line);
-  VerifySummary vs;
-  uchosma::verify(vo, tuned, &vs);
-  const verifier::ConditionsCheck& cc = vs.details.conditions;
-  bool ok = vs.conditions == verifier::ConditionsVerdict::holds;
-  std::vector<std::string> reasons;
-  if (vs.conditions == verifier::ConditionsVerdict::fails) reasons.push_back("an analytic condition fails: " + cc.failing());
-  if (vs.conditions == verifier::ConditionsVerdict::not_covered)
-    reasons.push_back("no analytic result covers " + cc.uncovered() + ": the gains are not verified");
-  if (opt.verify == "full") {
-    const verifier::VerificationResult& vr = vs.details;
+  const TunedCheck check = verify_tuned(problem, to, ts, full ? TunedVerification::full : TunedVerification::conditions,
+                                        out, {&verify_line}, &summary);
+  const VerifySummary& vs = check.summary;
+  const bool ok = check.verified;
+  const std::vector<std::string>& reasons = check.reasons;
+  if (full) {
     if (progress) std::fputs("\n", stderr);
-    verifier::ReportSection binds{"Tuning: what binds",
-                                "Free parameters within 1 % of a bound of tuning.bounds and constraints within 1 % "
-                                "of their limit at the tuned gains (README.md, \"What binds\").",
-                                {}};
-    for (const auto& b : ts.binding) binds.items.push_back(b.text);
-    if (ts.binding.empty()) binds.items.push_back("nothing: every free parameter and constraint has room");
-    if (!ts.worst_ic.empty())
-      binds.items.push_back("worst initial condition of the tuning scan: " + nlohmann::json(ts.worst_ic).dump());
-    verifier::ReportSection any{"Tuning: the gap to any controller",
-                              "A lower bound on the settling time of every controller whose inputs obey the same bound "
-                              "(README.md, \"The gap to any controller\").",
-                              {gap_text}};
-    verifier::write_report(tuned, vr, out / "report", {binds, any});
-    const std::string verdict(to_string(vs.verdict));
-    summary["verification"] = {{"verdict", verdict}, {"reasons", vs.reasons}};
-    if (vs.verdict != Verdict::verified) {
-      ok = false;
-      for (const auto& x : vs.reasons) reasons.push_back(x);
-    }
-    const auto& wc = vr.worst_case;
-    if (problem.tuning.u_max > 0 && vs.peak_u > problem.tuning.u_max) {
-      ok = false;
-      reasons.push_back(fmt::format("peak |u| = {:.6g} > u_max = {:.6g} at the problem's step", vs.peak_u,
-                                    problem.tuning.u_max));
-    }
-    summary["verification"]["peak_u"] = vs.peak_u;
-    if (vs.worst_settling_time) summary["verification"]["worst_settling_time"] = *vs.worst_settling_time;
+    const auto& wc = vs.details.worst_case;
     if (!opt.quiet) {
       std::cout << fmt::format("verification ({} ICs at step {:g} s, adversarial search): {}; worst-case "
                                "settling time {}; peak |u| {:.4g}; report in {}\n",
-                               wc.grid.size() + wc.explicit_ics.size(), problem.simulation.step, verdict,
-                               vs.worst_settling_time ? fmt_time(*vs.worst_settling_time) : "not settled",
+                               wc.grid.size() + wc.explicit_ics.size(), problem.simulation.step, to_string(vs.verdict),
+                               vs.worst_settling_time ? format_settling_time(*vs.worst_settling_time) : "not settled",
                                vs.peak_u, (out / "report").string());
     }
-  } else {
-    write_file_atomically(out / "report" / "conditions.json", verifier::to_json(cc).dump(2) + "\n");
-    if (!opt.quiet) std::cout << vs.FullReport() << std::flush;
+  } else if (!opt.quiet) {
+    std::cout << vs.FullReport() << std::flush;
   }
-  summary["verified"] = ok;
   write_file_atomically(out / "summary.json", summary.dump(2) + "\n");
   if (!ok) {
     for (const auto& x : reasons) std::cerr << "uchosma-tune: verification: " << x << "\n";

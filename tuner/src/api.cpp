@@ -8,12 +8,12 @@
 #include <stdexcept>
 
 #include "uchosma/theory/minimum_time.hpp"
+#include "uchosma/tune_folder.hpp"
 
 namespace uchosma {
 namespace {
 
 std::optional<double> settled(double t) { return std::isfinite(t) ? std::optional<double>(t) : std::nullopt; }
-std::string fmt_time(double v) { return std::isfinite(v) ? fmt::format("{:.4g} s", v) : "not settled"; }
 
 }  // namespace
 
@@ -66,7 +66,7 @@ std::string TuneSummary::MinimumTimeReport() const {
   std::string text = fmt::format(
       "worst case {} from {}; any controller with |u| <= {:.6g} needs >= {:.4g} s from there, and >= {:.4g} s "
       "from the scenario's hardest start {} (rate bound{} {}: actuator authority plus sup |d|)",
-      fmt_time(details.best_full.worst_settling), nlohmann::json(worst_ic).dump(), gap.u_max, gap.at_worst_ic,
+      format_settling_time(details.best_full.worst_settling), nlohmann::json(worst_ic).dump(), gap.u_max, gap.at_worst_ic,
       gap.over_scenario, nlohmann::json(gap.hardest_ic).dump(), gap.rate_bounds.size() > 1 ? "s" : "",
       nlohmann::json(gap.rate_bounds).dump());
   // Say how the bound was obtained where it is not the closed form of orders 1 and 2.

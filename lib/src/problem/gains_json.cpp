@@ -253,6 +253,10 @@ void apply_gains_file(Problem& problem, const std::filesystem::path& file) {
     // e.g. out_of_range 406 for a number that overflows a double ("1e999"): still bad input.
     throw ProblemError(file, 0, 0, "", std::string("JSON error: ") + e.what());
   }
+  apply_gains(problem, root, file);
+}
+
+void apply_gains(Problem& problem, const nlohmann::json& root, const std::filesystem::path& file) {
   if (!problem.plant) {
     throw ProblemError(file, 0, 0, "", "the problem has no plant to apply the gains to");
   }

@@ -8,9 +8,11 @@
 // (when set), "n" and their registry parameters (a length-1 vector as a plain number).
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <string>
 
 #include "uchosma/controllers/registry.hpp"
+#include "uchosma/problem/problem.hpp"
 
 namespace uchosma {
 
@@ -25,5 +27,9 @@ nlohmann::json controller_to_json(const ControllerSpec& spec, int n);
 /// On failure returns a spec with an empty kind and sets *error to "KEY: REASON" (when error is
 /// not null).
 ControllerSpec controller_from_json(const nlohmann::json& j, int n, std::string* error);
+
+/// apply_gains_file (problem_file.hpp) on a parsed gains object: the same shapes, checks and
+/// messages, `file` naming the origin in them ("" for gains built in code). Throws ProblemError.
+void apply_gains(Problem& problem, const nlohmann::json& root, const std::filesystem::path& file);
 
 }  // namespace uchosma
