@@ -86,11 +86,14 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/verify/html_check.cmake OPTIONAL)
 
 # The Python module's tests (tests/python/, pytest) and its example (examples/python/), one ctest
 # entry per file, labelled python: the build tree's package on PYTHONPATH, the programs to
-# compare with in UCHOSMA_TUNE / UCHOSMA_VERIFY, matplotlib headless.
+# compare with in UCHOSMA_TUNE / UCHOSMA_VERIFY, matplotlib headless; test_install.py installs
+# the tree into a temporary prefix.
 if(TARGET uchosma_python)
   set(_python_env
       "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "UCHOSMA_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MPLBACKEND=Agg"
-      "UCHOSMA_TUNE=$<TARGET_FILE:uchosma-tune>" "UCHOSMA_VERIFY=$<TARGET_FILE:uchosma-verify>")
+      "UCHOSMA_TUNE=$<TARGET_FILE:uchosma-tune>" "UCHOSMA_VERIFY=$<TARGET_FILE:uchosma-verify>"
+      "CMAKE_COMMAND=${CMAKE_COMMAND}" "UCHOSMA_BUILD_DIR=${PROJECT_BINARY_DIR}"
+      "UCHOSMA_PYTHON_INSTALL_DIR=${UCHOSMA_PYTHON_INSTALL_DIR}")
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/python_tmp)
   file(GLOB _python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
   foreach(f IN LISTS _python_tests)

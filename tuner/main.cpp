@@ -66,7 +66,6 @@ struct Options {
   std::string start;  ///< gains file to start from instead of the problem's [controller]
 };
 
-
 /// SIGINT/SIGTERM stop the search through the callback (the best gains so far are kept); the
 /// progress line only on a terminal.
 class TuneProgressLine : public TuneCallback {

@@ -173,43 +173,40 @@ class PythonStop {
   std::unique_ptr<py::error_already_set> error_;
 };
 
-class PyTuneCallback : public TuneCallback {
+py::dict progress_dict(const TuneProgress& p) {
+  py::dict d;
+  d["evaluations"] = p.evaluations;
+  d["budget"] = p.budget;
+  d["round"] = p.round;
+  d["best"] = p.best;
+  d["best_feasible"] = p.best_feasible;
+  d["elapsed_seconds"] = p.elapsed_seconds;
+  d["stage"] = p.stage;
+  return d;
+}
+
+py::dict progress_dict(const VerifyProgress& p) {
+  py::dict d;
+  d["stage"] = p.stage;
+  d["fraction"] = p.fraction;
+  d["elapsed_seconds"] = p.elapsed_seconds;
+  return d;
+}
+
+/// TuneCallback or VerifyCallback over a PythonStop: the progress as a dict.
+template <class Callback, class Progress>
+class PyCallback : public Callback {
  public:
-  explicit PyTuneCallback(PythonStop* stop) : stop_(stop) {}
-  CallbackReturn operator()(const TuneProgress& p) override {
-    return stop_->call([&] {
-      py::dict d;
-      d["evaluations"] = p.evaluations;
-      d["budget"] = p.budget;
-      d["round"] = p.round;
-      d["best"] = p.best;
-      d["best_feasible"] = p.best_feasible;
-      d["elapsed_seconds"] = p.elapsed_seconds;
-      d["stage"] = p.stage;
-      return d;
-    });
+  explicit PyCallback(PythonStop* stop) : stop_(stop) {}
+  CallbackReturn operator()(const Progress& p) override {
+    return stop_->call([&] { return progress_dict(p); });
   }
 
  private:
   PythonStop* stop_;
 };
-
-class PyVerifyCallback : public VerifyCallback {
- public:
-  explicit PyVerifyCallback(PythonStop* stop) : stop_(stop) {}
-  CallbackReturn operator()(const VerifyProgress& p) override {
-    return stop_->call([&] {
-      py::dict d;
-      d["stage"] = p.stage;
-      d["fraction"] = p.fraction;
-      d["elapsed_seconds"] = p.elapsed_seconds;
-      return d;
-    });
-  }
-
- private:
-  PythonStop* stop_;
-};
+using PyTuneCallback = PyCallback<TuneCallback, TuneProgress>;
+using PyVerifyCallback = PyCallback<VerifyCallback, VerifyProgress>;
 
 // ---- simulate ----------------------------------------------------------------------------------
 

@@ -66,8 +66,8 @@ std::string TuneSummary::MinimumTimeReport() const {
   std::string text = fmt::format(
       "worst case {} from {}; any controller with |u| <= {:.6g} needs >= {:.4g} s from there, and >= {:.4g} s "
       "from the scenario's hardest start {} (rate bound{} {}: actuator authority plus sup |d|)",
-      format_settling_time(details.best_full.worst_settling), nlohmann::json(worst_ic).dump(), gap.u_max, gap.at_worst_ic,
-      gap.over_scenario, nlohmann::json(gap.hardest_ic).dump(), gap.rate_bounds.size() > 1 ? "s" : "",
+      format_settling_time(details.best_full.worst_settling), nlohmann::json(worst_ic).dump(), gap.u_max,
+      gap.at_worst_ic, gap.over_scenario, nlohmann::json(gap.hardest_ic).dump(), gap.rate_bounds.size() > 1 ? "s" : "",
       nlohmann::json(gap.rate_bounds).dump());
   // Say how the bound was obtained where it is not the closed form of orders 1 and 2.
   std::string how;

@@ -44,9 +44,9 @@ struct TunedCheck {
 
 /// Verifies `summary`'s gains on `problem`'s own scenario and step as uchosma-tune does (threads
 /// and seed from `options`; for `full` two adversarial starts of 30 evaluations and the
-/// uniformity study up to R = 10^3), writes out/report/ (nothing when `out` is empty) and adds "verification" (full only) and
-/// "verified" to `summary_json` (the object of to_json). `callbacks` as in VerifyOptions. The
-/// summary must hold gains (summary.gains not empty).
+/// uniformity study up to R = 10^3), writes out/report/ (nothing when `out` is empty) and adds
+/// "verification" (full only) and "verified" to `summary_json` (the object of to_json).
+/// `callbacks` as in VerifyOptions. The summary must hold gains (summary.gains not empty).
 TunedCheck verify_tuned(const Problem& problem, const TuneOptions& options, const TuneSummary& summary,
                         TunedVerification how, const std::filesystem::path& out,
                         const std::vector<VerifyCallback*>& callbacks, nlohmann::json* summary_json);
