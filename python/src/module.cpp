@@ -274,14 +274,20 @@ std::string check_conditions_json(const Problem& problem) {
   return verifier::to_json(verifier::check_conditions(problem)).dump();
 }
 
-/// Takes the keys of `options` that `fields` names; any other key is a TypeError naming it.
+/// Takes the keys of `options` that take() names, cast to the option's type; done(): any other
+/// key is a TypeError naming it.
 class Kwargs {
  public:
   Kwargs(const py::dict& options, const char* function) : options_(options), function_(function) {}
   template <class T>
   void take(const char* key, T* out) {
     if (options_.contains(key)) {
-      *out = options_[key].cast<T>();
+      try {
+        *out = options_[key].cast<T>();
+      } catch (const py::cast_error&) {
+        throw py::type_error(std::string(function_) + "(): " + key + ": a " + type_name(options_[key]) +
+                             " is not of the option's type (docs/python.md)");
+      }
       taken_.push_back(key);
     }
   }

@@ -62,3 +62,7 @@ def test_bad_gains_and_options(tmp_path):
         uchosma.tune(problem, budgte=3)
     with pytest.raises(ValueError, match="budget"):
         uchosma.tune(problem, budget=0)
+    with pytest.raises(TypeError, match=r"^tune\(\): budget: a str "):
+        uchosma.tune(problem, budget="many")
+    with pytest.raises(TypeError, match=r"^verify\(\): seed: a float "):
+        uchosma.verify(problem, seed=1.5)
