@@ -271,6 +271,7 @@ py::dict simulate_one(const Problem& problem, const std::vector<double>& ic, std
 // ---- check_conditions, verify, tune ------------------------------------------------------------
 
 std::string check_conditions_json(const Problem& problem) {
+  py::gil_scoped_release release;  // it simulates the reference trajectory (the observed Δ)
   return verifier::to_json(verifier::check_conditions(problem)).dump();
 }
 
