@@ -24,8 +24,8 @@ option(UCHOSMA_WERROR "Treat warnings as errors (default ON when the CI environm
        ${_uchosma_werror_default})
 # The vector engine (lib/src/sim/vector/): the instruction set its SIMD kernels are
 # compiled for. x86-64-v4 = AVX-512 (8 doubles per vector), x86-64-v3 = AVX2 + FMA (4), OFF = no
-# vector engine. Only lib/src/sim/vector/lane_kernels.cpp is compiled for it; at run time a CPU
-# without it uses the scalar engine.
+# vector engine. Only lib/src/sim/vector/lane_kernels.cpp and sigma_lanes.cpp are compiled for it;
+# at run time a CPU without it uses the scalar engine.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set(_uchosma_simd_default x86-64-v4)
 else()

@@ -44,7 +44,8 @@ if(UCHOSMA_MPI)
   target_link_libraries(uchosma_sim PRIVATE MPI::MPI_CXX)
   target_compile_definitions(uchosma_sim PRIVATE UCHOSMA_WITH_MPI)
 endif()
-# The vector engine kernels: one file compiled for the SIMD instruction set (UCHOSMA_SIMD), with
+# The vector engine kernels: the files compiled for the SIMD instruction set (UCHOSMA_SIMD: the
+# closed-loop kernels and Lemma 1's σ-subsystem, sim/vector/sigma_lanes.cpp), with
 # a·b + c kept as two roundings like the scalar engine; xsimd stays a build-only dependency.
 # -Wno-(maybe-)uninitialized: GCC 12's avx512fintrin.h trips them in _mm512_undefined_*
 # (GCC bug 105593, fixed in GCC 13), in code this project does not own.
@@ -70,7 +71,7 @@ if(NOT UCHOSMA_SIMD STREQUAL "OFF")
   # headers only: the imported target also names xtl, which xsimd does not need here
   target_include_directories(uchosma_sim SYSTEM PRIVATE $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/sim/vector/lane_kernels.cpp
-    PROPERTIES COMPILE_OPTIONS
+    ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/vector/sigma_lanes.cpp PROPERTIES COMPILE_OPTIONS
     "-march=${UCHOSMA_SIMD};-ffp-contract=off;$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized;-Wno-maybe-uninitialized>")
 endif()
 # Compiled expressions (expr/codegen.hpp): every generated source starts with the prelude, the

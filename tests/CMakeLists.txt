@@ -45,6 +45,8 @@ else()
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/sim/lane_math_test.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/sim/vector_engine_test.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/sim/expr_codegen_test.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/sim/sigma_subsystem_test.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/verify/test_lemma1.cpp
     PROPERTIES COMPILE_DEFINITIONS
     UCHOSMA_SIMD_LEVEL=$<IF:$<STREQUAL:${UCHOSMA_SIMD},x86-64-v4>,4,3>)
   target_include_directories(test_sim SYSTEM PRIVATE

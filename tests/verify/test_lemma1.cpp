@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "sim/simd_cpu.hpp"
 #include "uchosma/theory/conditions.hpp"
 #include "uchosma_verify/lemma1_test.hpp"
 
@@ -78,6 +79,73 @@ TEST(Lemma1Test, ConvergesExactlyAndStaysUnderConstantPerturbationBelowTheBand) 
   SigmaRunOptions strong = o;
   strong.Delta = 3.0;
   EXPECT_FALSE(simulate_sigma_subsystem(g, {2.0, -3.0}, Perturbation::plus, strong).converged);
+}
+
+TEST(Lemma1Test, MustFailWhenDeltaExceedsTheBand) {
+  // Δ = 2.5 > λ2 μ1²/2 = 2: under δ = ±Δ the origin cannot hold the state (on it the implicit
+  // step's w = ±h²Δ lies outside the discrete band h²λ2μ1²/2), so every run under a constant
+  // perturbation fails to converge, whatever its initial state: the test must say violated, with
+  // a witness that did not converge, at the horizon. The runs went through the lanes when this
+  // CPU has them.
+  SuperTwistingGains g{.lambda1 = 6.0, .lambda2 = 4.0, .mu1 = 1.0, .mu2 = 0.5};
+  Lemma1Options o = quick(2.5);
+  o.run.horizon = 5.0;
+  const Lemma1Result r = test_lemma1(g, o);
+  EXPECT_EQ(r.verdict, "violated");
+  EXPECT_FALSE(r.witness.converged);
+  EXPECT_EQ(r.max_time, r.run.horizon);
+  const int grid = static_cast<int>(o.radii.size()) * o.directions;
+  EXPECT_GE(r.not_converged, 2 * grid);
+  EXPECT_EQ(r.engine, testing::cpu_runs_simd() ? SigmaEngine::lanes : SigmaEngine::scalar);
+  for (const std::array<double, 2> z0 : {std::array<double, 2>{1e-3, 0.0}, {0.0, -1e5}, {-3.0, 7.0}}) {
+    EXPECT_FALSE(simulate_sigma_subsystem(g, z0, Perturbation::plus, r.run).converged);
+    EXPECT_FALSE(simulate_sigma_subsystem(g, z0, Perturbation::minus, r.run).converged);
+  }
+}
+
+TEST(Lemma1Test, TheResultDoesNotDependOnTheThreadCount) {
+  SuperTwistingGains g{.lambda1 = 20.0, .lambda2 = 2.5, .mu1 = 1.0, .mu2 = 1.0};
+  Lemma1Options o = quick(0.5);
+  o.radii = {1e-2, 1e-1, 1.0};  // every grid run converges, so every perturbation searches
+  o.directions = 4;
+  o.search_evaluations = 24;
+  o.threads = 1;
+  const Lemma1Result one = test_lemma1(g, o);
+  o.threads = 3;
+  const Lemma1Result three = test_lemma1(g, o);
+  EXPECT_GT(one.search_runs, 0);
+  EXPECT_EQ(one.max_time, three.max_time);
+  EXPECT_EQ(one.witness.z0, three.witness.z0);
+  EXPECT_EQ(one.witness.perturbation, three.witness.perturbation);
+  EXPECT_EQ(one.grid_runs, three.grid_runs);
+  EXPECT_EQ(one.search_runs, three.search_runs);
+  EXPECT_EQ(one.not_converged, three.not_converged);
+}
+
+TEST(Lemma1Test, TheBatchRunsAreTheLoneRuns) {
+  // simulate_sigma_subsystem_batch on lanes (when the CPU has them) and on doubles, and each point
+  // alone: the same runs to the bit (uchosma/sim/sigma_subsystem.hpp).
+  SuperTwistingGains g{.lambda1 = 4.4, .lambda2 = 3.0, .mu1 = 2.0, .mu2 = 4.0};
+  SigmaRunOptions o = lemma1_time_scales(g, SigmaRunOptions{.Delta = 1.0});
+  o.horizon = 3.0;
+  std::vector<std::array<double, 2>> z0;
+  for (double R : {1e-3, 1.0, 1e4})
+    for (int d = 0; d < 7; ++d) z0.push_back({R * std::cos(0.9 * d), R * std::sin(0.9 * d)});
+  for (Perturbation p : all_perturbations()) {
+    SigmaEngine lanes = SigmaEngine::scalar, doubles = SigmaEngine::lanes;
+    const auto a = simulate_sigma_subsystem_batch(g, z0, p, o, true, &lanes);
+    const auto b = simulate_sigma_subsystem_batch(g, z0, p, o, false, &doubles);
+    EXPECT_EQ(lanes, testing::cpu_runs_simd() ? SigmaEngine::lanes : SigmaEngine::scalar);
+    EXPECT_EQ(doubles, SigmaEngine::scalar);
+    for (std::size_t i = 0; i < z0.size(); ++i) {
+      const SigmaRun c = simulate_sigma_subsystem(g, z0[i], p, o);
+      EXPECT_EQ(a[i].time, b[i].time) << i;
+      EXPECT_EQ(a[i].steps, b[i].steps) << i;
+      EXPECT_EQ(a[i].converged, b[i].converged) << i;
+      EXPECT_EQ(c.time, a[i].time) << i;
+      EXPECT_EQ(c.steps, a[i].steps) << i;
+    }
+  }
 }
 
 }  // namespace

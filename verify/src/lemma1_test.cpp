@@ -1,16 +1,15 @@
 #include "uchosma_verify/lemma1_test.hpp"
 
 #include <fmt/format.h>
-#include <nlopt.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 
-#include "uchosma/controllers/implicit_super_twisting.hpp"
-#include "uchosma/math/signed_power.hpp"
 #include "uchosma/theory/conditions.hpp"
 #include "uchosma/sim/cluster.hpp"
+#include "pattern_search.hpp"
 
 namespace uchosma::verifier {
 
@@ -44,57 +43,41 @@ SigmaRunOptions lemma1_time_scales(const SuperTwistingGains& g, SigmaRunOptions 
   return opt;
 }
 
-namespace {
-
-double perturbation_value(const SuperTwistingGains& g, Perturbation p, double Delta, double sigma,
-                          double xi) {
-  switch (p) {
-    case Perturbation::zero: return 0.0;
-    case Perturbation::plus: return Delta;
-    case Perturbation::minus: return -Delta;
-    case Perturbation::sign_sigma_rate: return Delta * sign(-g.lambda1 * phi1(g, sigma) + xi);
-    case Perturbation::sign_xi: return Delta * sign(xi);
-    case Perturbation::sign_sigma: return Delta * sign(sigma);
-    case Perturbation::minus_sign_sigma: return -Delta * sign(sigma);
-  }
-  return 0.0;
-}
-
-}  // namespace
-
 SigmaRun simulate_sigma_subsystem(const SuperTwistingGains& g, std::array<double, 2> z0,
                                   Perturbation p, const SigmaRunOptions& opt) {
-  SigmaRun run;
-  run.z0 = z0;
-  run.perturbation = p;
+  return simulate_sigma_subsystem_batch(g, {z0}, p, opt).front();
+}
+
+std::vector<SigmaRun> simulate_sigma_subsystem_batch(const SuperTwistingGains& g,
+                                                     const std::vector<std::array<double, 2>>& z0,
+                                                     Perturbation p, const SigmaRunOptions& opt,
+                                                     bool vector, SigmaEngine* engine) {
   const double h = opt.step;
-  const double a = h * g.lambda1, b = h * h * g.lambda2;
-  const long long n_steps = static_cast<long long>(std::ceil(opt.horizon / h));
-  const long long dwell_steps = std::max<long long>(1, static_cast<long long>(std::ceil(opt.dwell / h)));
-  double sigma = z0[0], xi = z0[1];
-  long long at_origin_since = (sigma == 0.0 && xi == 0.0) ? 0 : -1;
-  long long k = 0;
-  for (; k < n_steps; ++k) {
-    if (at_origin_since >= 0 && k - at_origin_since >= dwell_steps) break;
-    const double delta = perturbation_value(g, p, opt.Delta, sigma, xi);
-    const double w = sigma + h * xi + h * h * delta;
-    if (!std::isfinite(w)) break;
-    const auto step = solve_implicit_super_twisting(g, a, b, w);
-    // At z = 0 the selection b φ2 = w gives Ξ + hδ − w/h = −σ/h: written that way it is exactly 0
-    // once σ is, instead of a rounding residue that never vanishes.
-    xi = step.z == 0.0 ? -sigma / h : xi + h * delta - h * g.lambda2 * step.phi2;
-    sigma = step.z;
-    if (!std::isfinite(sigma) || !std::isfinite(xi)) break;
-    if (sigma == 0.0 && xi == 0.0) {
-      if (at_origin_since < 0) at_origin_since = k + 1;
-    } else {
-      at_origin_since = -1;
-    }
+  SigmaSubsystem model;
+  model.law = g.law();
+  model.perturbation = p;
+  model.Delta = opt.Delta;
+  model.h = h;
+  model.n_steps = std::ceil(opt.horizon / h);
+  model.dwell_steps = std::max(1.0, std::ceil(opt.dwell / h));
+  std::vector<double> sigma0(z0.size()), xi0(z0.size());
+  for (std::size_t i = 0; i < z0.size(); ++i) {
+    sigma0[i] = z0[i][0];
+    xi0[i] = z0[i][1];
   }
-  run.steps = k;
-  run.converged = at_origin_since >= 0 && k - at_origin_since >= dwell_steps;
-  run.time = run.converged ? at_origin_since * h : opt.horizon;
-  return run;
+  std::vector<SigmaOutcome> out(z0.size());
+  const SigmaEngine ran = run_sigma_subsystem(model, sigma0.data(), xi0.data(), z0.size(), out.data(), vector);
+  if (engine != nullptr) *engine = ran;
+  std::vector<SigmaRun> runs(z0.size());
+  for (std::size_t i = 0; i < z0.size(); ++i) {
+    SigmaRun& run = runs[i];
+    run.z0 = z0[i];
+    run.perturbation = p;
+    run.steps = static_cast<long long>(out[i].steps);
+    run.converged = out[i].converged;
+    run.time = run.converged ? out[i].since * h : opt.horizon;
+  }
+  return runs;
 }
 
 Lemma1Result test_lemma1(const SuperTwistingGains& g, const Lemma1Options& opt) {
@@ -113,15 +96,17 @@ Lemma1Result test_lemma1(const SuperTwistingGains& g, const Lemma1Options& opt) 
   const double lr_lo = std::log10(*std::min_element(radii.begin(), radii.end()));
   const double lr_hi = std::log10(*std::max_element(radii.begin(), radii.end()));
   const auto& perturbations = all_perturbations();
+  const int starts = std::max(1, opt.search_starts);
 
-  // One independent task per perturbation: its grid scan, then an NLopt global search over
-  // (direction, log10 radius) and a local polish from the best point. DIRECT-L and Sbplx are
-  // deterministic and the tasks are merged in a fixed order, so the result does not depend on
-  // the number of threads.
+  // One independent task per perturbation: its grid scan in one batch, then the batch pattern
+  // search (pattern_search.hpp) over (direction, log10 radius) from the grid's slowest points,
+  // each round in one batch: the σ-subsystem runs on lanes. The search is seeded and the tasks
+  // are merged in a fixed order, so the result does not depend on the number of threads.
   struct Task {
     SigmaRun best;
     bool have = false;
     int grid_runs = 0, search_runs = 0, not_converged = 0;
+    SigmaEngine engine = SigmaEngine::scalar;
     void keep(const SigmaRun& r) {
       if (!r.converged) ++not_converged;
       if (!have || r.time > best.time) {
@@ -131,56 +116,60 @@ Lemma1Result test_lemma1(const SuperTwistingGains& g, const Lemma1Options& opt) 
     }
   };
   std::vector<Task> tasks(perturbations.size());
-  auto polar = [](const std::array<double, 2>& z) {
-    double th = std::atan2(z[1], z[0]);
-    if (th < 0) th += 2.0 * std::numbers::pi;
-    return std::array<double, 2>{th, std::log10(std::max(std::hypot(z[0], z[1]), 1e-300))};
-  };
   auto run_task = [&](std::size_t ti) {
     Task& task = tasks[ti];
     const Perturbation p = perturbations[ti];
-    auto run_at = [&](double th, double R) {
-      return simulate_sigma_subsystem(g, {R * std::cos(th), R * std::sin(th)}, p, run_opt);
+    // (direction, log10 radius) → (σ0, Ξ0)
+    auto initial_state = [](double th, double R) {
+      return std::array<double, 2>{R * std::cos(th), R * std::sin(th)};
     };
+    std::vector<std::array<double, 2>> grid;
+    std::vector<std::vector<double>> grid_q;
     for (double R : radii) {
       for (int d = 0; d < dirs; ++d) {
-        task.keep(run_at(2.0 * std::numbers::pi * d / dirs, R));
-        ++task.grid_runs;
+        const double th = 2.0 * std::numbers::pi * d / dirs;
+        grid.push_back(initial_state(th, R));
+        grid_q.push_back({th, std::log10(R)});
       }
+    }
+    const std::vector<SigmaRun> grid_runs = simulate_sigma_subsystem_batch(g, grid, p, run_opt, true, &task.engine);
+    for (const SigmaRun& r : grid_runs) {
+      task.keep(r);
+      ++task.grid_runs;
     }
     // A run that does not converge within the horizon already attains the largest time the
-    // search can find: no search is needed, and a search that finds one stops there.
+    // search can find: no search is needed, and a search that finds one stops after its round.
     if (opt.search_evaluations <= 0 || !(lr_hi > lr_lo) || !task.best.converged) return;
-    auto objective = [&](const std::vector<double>& q) {
-      const SigmaRun r = run_at(q[0], std::pow(10.0, q[1]));
-      ++task.search_runs;
-      task.keep(r);
-      if (!r.converged) throw nlopt::forced_stop();
-      return r.time;
-    };
-    using Obj = decltype(objective);
-    auto trampoline = [](const std::vector<double>& q, std::vector<double>&, void* data) {
-      return (*static_cast<Obj*>(data))(q);
-    };
-    for (nlopt::algorithm alg : {nlopt::GN_DIRECT_L, nlopt::LN_SBPLX}) {
-      if (!task.best.converged) break;
-      const auto start = polar(task.best.z0);  // the local polish starts from the best so far
-      std::vector<double> q = {start[0], std::clamp(start[1], lr_lo, lr_hi)};
-      nlopt::opt o(alg, 2);
-      o.set_lower_bounds({0.0, lr_lo});
-      o.set_upper_bounds({2.0 * std::numbers::pi, lr_hi});
-      o.set_max_objective(trampoline, &objective);
-      const bool global = alg == nlopt::GN_DIRECT_L;
-      o.set_maxeval(global ? opt.search_evaluations : std::max(10, opt.search_evaluations / 4));
-      if (!global) o.set_xtol_rel(1e-6);
-      double value = 0.0;
-      try {
-        o.optimize(q, value);
-      } catch (const std::exception&) {
-        // NLopt reports round-off and similar stops as exceptions; every run it made is
-        // already recorded by keep().
-      }
+    std::vector<std::size_t> order(grid_runs.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return grid_runs[a].time > grid_runs[b].time;
+    });
+    std::vector<std::vector<double>> start_q;
+    std::vector<SigmaRun> start_run;
+    for (std::size_t s = 0; s < std::min<std::size_t>(static_cast<std::size_t>(starts), order.size()); ++s) {
+      start_q.push_back(grid_q[order[s]]);
+      start_run.push_back(grid_runs[order[s]]);
     }
+    const SearchBox box{{0.0, lr_lo},
+                        {2.0 * std::numbers::pi, lr_hi},
+                        {2.0 * std::numbers::pi / dirs,
+                         (lr_hi - lr_lo) / std::max<double>(1.0, static_cast<double>(radii.size()) - 1.0)}};
+    const int budget = (opt.search_evaluations + static_cast<int>(start_q.size()) - 1) /
+                       static_cast<int>(start_q.size());
+    auto evaluate = [&](const std::vector<std::vector<double>>& points) {
+      std::vector<std::array<double, 2>> z0;
+      for (const auto& q : points) z0.push_back(initial_state(q[0], std::pow(10.0, q[1])));
+      std::vector<SigmaRun> runs = simulate_sigma_subsystem_batch(g, z0, p, run_opt, true, &task.engine);
+      for (const SigmaRun& r : runs) {
+        task.keep(r);
+        ++task.search_runs;
+      }
+      return runs;
+    };
+    auto longer = [](const SigmaRun& a, const SigmaRun& b) { return a.time > b.time; };
+    pattern_search(start_q, start_run, box, budget, opt.seed * perturbations.size() + ti, evaluate, longer,
+                   [&] { return !task.best.converged; });
   };
   // over the ranks of an MPI run too (docs/cluster.md); Task is plain data, sent as bytes
   cluster::distributed_for(tasks, opt.threads, run_task);
@@ -189,19 +178,22 @@ Lemma1Result test_lemma1(const SuperTwistingGains& g, const Lemma1Options& opt) 
     res.grid_runs += task.grid_runs;
     res.search_runs += task.search_runs;
     res.not_converged += task.not_converged;
+    res.engine = task.engine;
     if (res.witness.steps == 0 || task.best.time > res.max_time) {
       res.max_time = task.best.time;
       res.witness = task.best;
     }
   }
+  res.lane_width = res.engine == SigmaEngine::lanes ? sigma_lane_width() : 1;
 
   // A violation needs a convergence time beyond T_max by more than the time resolution.
   const double resolution = 2.0 * run_opt.step;
   res.verdict = res.max_time > res.tmax + resolution ? "violated" : "holds_in_tests";
   res.tried = fmt::format(
-      "{} perturbations x {} radii (10^{:.0f}..10^{:.0f}) x {} directions, then {} NLopt runs "
-      "(DIRECT-L + Sbplx); implicit steps h = {:.3g} s, horizon {:.3g} s, dwell {:.3g} s",
-      all_perturbations().size(), radii.size(), lr_lo, lr_hi, dirs, res.search_runs,
+      "{} perturbations x {} radii (10^{:.0f}..10^{:.0f}) x {} directions, then {} pattern-search "
+      "runs (up to {} starts per perturbation); implicit steps h = {:.3g} s, horizon {:.3g} s, "
+      "dwell {:.3g} s",
+      all_perturbations().size(), radii.size(), lr_lo, lr_hi, dirs, res.search_runs, starts,
       run_opt.step, run_opt.horizon, run_opt.dwell);
   const double band = 0.5 * g.lambda2 * g.mu1 * g.mu1;
   if (opt.Delta >= band) {

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <random>
 
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/controllers/uchosma.hpp"
@@ -15,6 +14,7 @@
 #include "uchosma/sim/simulate.hpp"
 #include "uchosma/sim/summary.hpp"
 #include "uchosma/theory/hurwitz.hpp"
+#include "pattern_search.hpp"
 #include "sim_json.hpp"
 
 namespace uchosma::verifier {
@@ -88,14 +88,9 @@ WorstCase closed_loop_worst_case(const Problem& problem, const ClosedLoop& loop,
   wc.grid.assign(cases.begin(), cases.begin() + static_cast<long>(grid_count));
   wc.explicit_ics.assign(cases.begin() + static_cast<long>(grid_count), cases.end());
 
-  // Adversarial refinement: a pattern search from each of the worst grid cells (its start
-  // jittered by the seed inside the cell), all starts in lockstep. Every round evaluates, for each
-  // start with budget left, its 2·dim compass points x ± step_j e_j and 2·dim seeded random points
-  // in x ± step, clamped to the box, in one simulate_batch: the vector engine runs them as lanes of
-  // a block, where NLopt's local methods would ask for one point at a time. A start moves to its
-  // worst candidate when that is worse than its best so far (step × 1.5, at most half the box),
-  // else its step halves; it stops when its budget is spent or its step is below 10⁻⁶ of the box.
-  // The result depends on the seed only, not on the thread count.
+  // Adversarial refinement: the batch pattern search (pattern_search.hpp) from each of the worst
+  // grid cells, every round's points in one simulate_batch (lanes of the vector engine). The
+  // result depends on the seed only, not on the thread count.
   const std::size_t dim = sc.ic_box.size();
   if (o.adversarial && grid_count > 0 && o.adversarial_starts > 0 && o.adversarial_evaluations > 0 &&
       !stop_requested(o)) {
@@ -105,93 +100,31 @@ WorstCase closed_loop_worst_case(const Problem& problem, const ClosedLoop& loop,
       return worse_outcome(wc.grid[a].result, wc.grid[b].result);
     });
     const std::size_t starts = std::min<std::size_t>(static_cast<std::size_t>(o.adversarial_starts), grid_count);
-    std::vector<double> lo(dim), hi(dim), cell(dim);
+    SearchBox box{std::vector<double>(dim), std::vector<double>(dim), std::vector<double>(dim)};
     for (std::size_t j = 0; j < dim; ++j) {
-      lo[j] = sc.ic_box[j].first;
-      hi[j] = sc.ic_box[j].second;
-      cell[j] = sc.grid[j] > 1 ? (hi[j] - lo[j]) / (sc.grid[j] - 1) : hi[j] - lo[j];
+      box.lo[j] = sc.ic_box[j].first;
+      box.hi[j] = sc.ic_box[j].second;
+      box.cell[j] = sc.grid[j] > 1 ? (box.hi[j] - box.lo[j]) / (sc.grid[j] - 1) : box.hi[j] - box.lo[j];
     }
-    struct Start {
-      std::vector<double> x, step;
-      CaseResult best;
-      int evaluations = 0;
-      bool done = false;
-      std::mt19937_64 rng;
-    };
-    std::vector<Start> st(starts);
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    std::vector<std::vector<double>> start_x;
+    std::vector<CaseResult> start_result;
     for (std::size_t s = 0; s < starts; ++s) {
-      Start& a = st[s];
-      a.rng.seed(o.seed * 0x9E3779B97F4A7C15ull + s);
-      a.best = wc.grid[order[s]];
-      a.x = a.best.ic;
-      a.step.assign(dim, 0.0);
-      for (std::size_t j = 0; j < dim; ++j) {
-        if (hi[j] > lo[j]) a.x[j] = std::clamp(a.x[j] + 0.25 * unit(a.rng) * cell[j], lo[j], hi[j]);
-        a.step[j] = hi[j] > lo[j] ? 0.5 * cell[j] : 0.0;
-      }
+      start_result.push_back(wc.grid[order[s]]);
+      start_x.push_back(start_result.back().ic);
     }
-    const double budget = static_cast<double>(o.adversarial_evaluations);
-    for (;;) {
-      if (stop_requested(o)) break;
-      std::vector<std::vector<double>> points;
-      std::vector<std::size_t> owner;
-      for (std::size_t s = 0; s < starts; ++s) {
-        Start& a = st[s];
-        if (a.done) continue;
-        std::vector<std::vector<double>> mine;
-        for (std::size_t j = 0; j < dim; ++j) {
-          if (!(a.step[j] > 0.0)) continue;
-          for (double sign : {-1.0, 1.0}) {
-            std::vector<double> q = a.x;
-            q[j] = std::clamp(q[j] + sign * a.step[j], lo[j], hi[j]);
-            mine.push_back(std::move(q));
-          }
-        }
-        for (std::size_t r = 0; r < 2 * dim; ++r) {
-          std::vector<double> q = a.x;
-          for (std::size_t j = 0; j < dim; ++j) q[j] = std::clamp(q[j] + unit(a.rng) * a.step[j], lo[j], hi[j]);
-          mine.push_back(std::move(q));
-        }
-        const std::size_t left = static_cast<std::size_t>(budget) - static_cast<std::size_t>(a.evaluations);
-        if (mine.size() > left) mine.resize(left);
-        for (auto& q : mine) {
-          points.push_back(std::move(q));
-          owner.push_back(s);
-        }
-      }
-      if (points.empty()) break;
+    auto evaluate = [&](const std::vector<std::vector<double>>& points) {
       std::vector<SimResult> results = simulate_cases(loop, points, sim, o.threads);
-      std::vector<CaseResult> round_best(starts);
-      std::vector<char> have(starts, 0);
-      for (std::size_t i = 0; i < points.size(); ++i) {
-        const std::size_t s = owner[i];
-        ++st[s].evaluations;
-        CaseResult c{points[i], std::move(results[i])};
-        if (!have[s] || worse_outcome(c.result, round_best[s].result)) {
-          round_best[s] = std::move(c);
-          have[s] = 1;
-        }
-      }
-      for (std::size_t s = 0; s < starts; ++s) {
-        Start& a = st[s];
-        if (a.done || !have[s]) continue;
-        const bool better = worse_outcome(round_best[s].result, a.best.result);
-        if (better) {
-          a.best = round_best[s];
-          a.x = a.best.ic;
-        }
-        bool tiny = true;
-        for (std::size_t j = 0; j < dim; ++j) {
-          a.step[j] = better ? std::min(1.5 * a.step[j], 0.5 * (hi[j] - lo[j])) : 0.5 * a.step[j];
-          tiny = tiny && !(a.step[j] > 1e-6 * (hi[j] - lo[j]));
-        }
-        a.done = tiny || a.evaluations >= o.adversarial_evaluations;
-      }
-    }
+      std::vector<CaseResult> out;
+      out.reserve(points.size());
+      for (std::size_t i = 0; i < points.size(); ++i) out.push_back({points[i], std::move(results[i])});
+      return out;
+    };
+    auto worse = [](const CaseResult& a, const CaseResult& b) { return worse_outcome(a.result, b.result); };
+    auto found = pattern_search(start_x, start_result, box, o.adversarial_evaluations, o.seed, evaluate,
+                                worse, [&] { return stop_requested(o); });
     wc.adversarial.clear();
     int evaluations = 0;
-    for (Start& a : st) {
+    for (auto& a : found) {
       wc.adversarial.push_back(std::move(a.best));
       evaluations += a.evaluations;
     }
@@ -465,6 +398,8 @@ nlohmann::json lemma1_json(const Lemma1Result& l, const std::string& loop) {
           {"grid_runs", l.grid_runs},
           {"search_runs", l.search_runs},
           {"not_converged", l.not_converged},
+          {"engine", l.engine == SigmaEngine::lanes ? fmt::format("lanes ({} per instruction)", l.lane_width)
+                                                    : std::string("scalar")},
           {"step", l.run.step},
           {"horizon", l.run.horizon},
           {"scaling",

@@ -6,9 +6,11 @@
 // That bound ignores μ1, μ2 and does not scale like a time under the exact symmetry
 // (λ1, λ2, Δ) → (cλ1, c²λ2, c²Δ), (σ0, Ξ0) → (σ0, cΞ0), t → t/c, so it is tested, never assumed:
 // simulated from initial states over many orders of magnitude under several worst-case
-// perturbations, then maximised by an NLopt global search over direction and log-radius.
+// perturbations, then maximised by a batch pattern search over direction and log-radius
+// (verify/src/pattern_search.hpp) from the grid's slowest points.
 //
-// Simulation: implicit (backward Euler in σ) steps of solve_implicit_super_twisting, which reach
+// Simulation: implicit (backward Euler in σ) steps of the σ-subsystem model
+// (uchosma/sim/sigma_subsystem.hpp, run on SIMD lanes where the CPU has them), which reach
 // (σ, Ξ) = (0, 0) exactly and stay there while |δ| ≤ λ2 μ1²/2. The convergence time of a run is the
 // first time the state is exactly at the origin, confirmed by a dwell (the state must stay there
 // for `dwell` seconds); a run that does not converge within the horizon counts as the horizon.
@@ -19,19 +21,12 @@
 #include <vector>
 
 #include "uchosma/controllers/super_twisting_law.hpp"
+#include "uchosma/sim/sigma_subsystem.hpp"
 
 namespace uchosma::verifier {
 
-/// The perturbation δ(t) of a run, a function of the current state.
-enum class Perturbation {
-  zero,                ///< δ = 0
-  plus,                ///< δ = +Δ
-  minus,               ///< δ = −Δ
-  sign_sigma_rate,     ///< δ = Δ sign(σ'), σ' = −λ1 φ1(σ) + Ξ
-  sign_xi,             ///< δ = Δ sign(Ξ)
-  sign_sigma,          ///< δ = Δ sign(σ)
-  minus_sign_sigma,    ///< δ = −Δ sign(σ)
-};
+/// The perturbation δ(t) of a run, a function of the current state (uchosma/sim/sigma_subsystem.hpp).
+using Perturbation = SigmaPerturbation;
 std::string_view to_string(Perturbation p);
 const std::vector<Perturbation>& all_perturbations();
 
@@ -59,13 +54,22 @@ SigmaRunOptions lemma1_time_scales(const SuperTwistingGains& g, SigmaRunOptions 
 SigmaRun simulate_sigma_subsystem(const SuperTwistingGains& g, std::array<double, 2> z0,
                                   Perturbation p, const SigmaRunOptions& opt);
 
+/// Runs from every z0 under p, as simulate_sigma_subsystem on each (the same runs to the bit), in
+/// one batch: on SIMD lanes when `vector` and the CPU has them. *engine (if not null) says
+/// which path ran.
+std::vector<SigmaRun> simulate_sigma_subsystem_batch(const SuperTwistingGains& g,
+                                                     const std::vector<std::array<double, 2>>& z0,
+                                                     Perturbation p, const SigmaRunOptions& opt,
+                                                     bool vector = true, SigmaEngine* engine = nullptr);
+
 struct Lemma1Options {
   double Delta = 0.0;
   SigmaRunOptions run;                    ///< step/horizon/dwell (0 = automatic)
   std::vector<double> radii;              ///< empty = 10^-3 … 10^8, one per decade
   int directions = 8;                     ///< directions on the circle per radius
-  int search_evaluations = 200;           ///< NLopt budget per perturbation (0 = no search)
-  std::uint64_t seed = 1;                 ///< reserved for stochastic searches (DIRECT-L is not)
+  int search_evaluations = 200;           ///< search budget per perturbation (0 = no search)
+  int search_starts = 4;                  ///< pattern-search starts per perturbation (the slowest grid points)
+  std::uint64_t seed = 1;                 ///< seed of the pattern search's random points
   int threads = 0;                        ///< worker threads (0 = all cores); same result for any
   /// c of the time-scaling check; a power of two makes the check exact in floating point too.
   double scaling_factor = 2.0;
@@ -86,11 +90,13 @@ struct Lemma1Result {
   double max_time = 0.0;        ///< largest convergence time found
   SigmaRun witness;             ///< the run that produced it
   int grid_runs = 0;            ///< runs of the radius × direction × perturbation scan
-  int search_runs = 0;          ///< runs spent by the NLopt search
+  int search_runs = 0;          ///< runs spent by the pattern search
   int not_converged = 0;        ///< runs that did not converge within the horizon
   SigmaRunOptions run;          ///< the step/horizon/dwell used
   ScalingCheck scaling;
   std::string tried;            ///< what was tried, one line
+  SigmaEngine engine = SigmaEngine::scalar;  ///< the path that ran the runs (lanes or doubles)
+  int lane_width = 1;           ///< runs per instruction on that path
 };
 
 /// Tests Lemma 1 for super-twisting gains g (μ1 > 0) and perturbation bound Δ.

@@ -8,6 +8,7 @@
 
 #include "sim/metrics_point.hpp"
 #include "sim/saturation.hpp"
+#include "sim/vector/lane_flatten.hpp"
 #include "sim/vector/lane_math.hpp"
 #include "uchosma/controllers/comparison_laws.hpp"
 #include "uchosma/controllers/uchosma_loop.hpp"
@@ -52,22 +53,10 @@ void store_metrics(const Rows& R, int m, int c, const MetricLanes<Vec>& s) {
   store(R[m + 7] + c, s.itae);
 }
 
-// flatten: every call into the models is inlined into the chunk — an xsimd batch passed to a
-// function that is not inlined goes through memory (it is a class type), which cost the generic
-// kernel ~25 % against the hand-written one it replaced. Not under AddressSanitizer, where the
-// flattened, instrumented kernel takes GCC a quarter of an hour to compile. In Release the file
-// compiles in ~23 s of CPU with its 38 (plant, law) pairs (13.5 s with 21; GCC 12,
-// bench/README.md "Compile time of the lane kernels"), so one translation unit still serves.
-#if defined(__SANITIZE_ADDRESS__)
-#define UCHOSMA_LANE_FLATTEN
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define UCHOSMA_LANE_FLATTEN
-#endif
-#endif
-#ifndef UCHOSMA_LANE_FLATTEN
-#define UCHOSMA_LANE_FLATTEN [[gnu::flatten]]
-#endif
+// UCHOSMA_LANE_FLATTEN (sim/vector/lane_flatten.hpp): every call into the models is inlined
+// into the chunk. In Release the file compiles in ~23 s of CPU with its 38 (plant, law) pairs (13.5 s
+// with 21; GCC 12, bench/README.md "Compile time of the lane kernels"), so one translation unit
+// still serves.
 
 // One chunk of W lanes at column c: FixedStepLane::step's point, on the models' templates.
 template <class P, class Law>

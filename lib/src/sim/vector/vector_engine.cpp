@@ -18,6 +18,20 @@
 
 namespace uchosma::sim_detail {
 
+bool cpu_runs_simd_kernels() {
+#if defined(UCHOSMA_SIMD_KERNELS) && UCHOSMA_SIMD_LEVEL >= 4
+  static const bool ok = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+                         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
+                         __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return ok;
+#elif defined(UCHOSMA_SIMD_KERNELS) && UCHOSMA_SIMD_LEVEL == 3
+  static const bool ok = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return ok;
+#else
+  return false;
+#endif
+}
+
 namespace {
 
 static_assert(static_cast<int>(LanePlant::Kind::robot_arm) == lanes::kRobotArm);
@@ -38,19 +52,6 @@ static_assert(static_cast<int>(LaneLaw::Kind::quasi_continuous) == lanes::kQuasi
 /// faster on one thread but leaves too few blocks to balance two threads on a loaded machine.
 constexpr std::size_t kVectorBlockLanes = 64;
 
-bool cpu_runs_simd_kernels() {
-#if defined(UCHOSMA_SIMD_KERNELS) && UCHOSMA_SIMD_LEVEL >= 4
-  static const bool ok = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-                         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
-                         __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return ok;
-#elif defined(UCHOSMA_SIMD_KERNELS) && UCHOSMA_SIMD_LEVEL == 3
-  static const bool ok = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return ok;
-#else
-  return false;
-#endif
-}
 
 // The dimensions of a plant's lane model (its Model's constants): one line per plant.
 struct PlantDims {

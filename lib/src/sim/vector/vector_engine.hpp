@@ -39,6 +39,10 @@ struct VectorModels;
 /// their instruction set. Null otherwise. make_layout stores it in Layout::vector.
 std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const SimOptions& opt);
 
+/// True when the build has the SIMD kernels (lane_kernels.hpp, sigma_lanes.hpp) and this CPU runs
+/// their instruction set.
+bool cpu_runs_simd_kernels();
+
 /// True when the vector engine runs this layout (Layout::vector is set).
 inline bool vector_engine_applies(const Layout& L) { return L.vector != nullptr; }
 
