@@ -31,7 +31,7 @@ ImplicitStaStep<T> solve_implicit_sta(const StaLaw& g, double a, double b, const
   using Ops = ScalarOps<T>;
   using Mask = typename Ops::Mask;
   const double jump = 0.5 * b * g.mu1 * g.mu1;
-  const T target = Ops::abs(w);  // q(r) = |w|
+  const T target = Ops::abs(w);
   // |w| ≤ jump: z = 0, and φ2(0) ∈ [−μ1²/2, μ1²/2] is the selection with b φ2 = w.
   const Mask zero = target <= T(jump);
   const T phi2_zero = b > 0.0 ? w / T(b) : T(0.0);
@@ -40,12 +40,15 @@ ImplicitStaStep<T> solve_implicit_sta(const StaLaw& g, double a, double b, const
   // For z = s r², the corrected φ2's linear term is 2μ1μ2 z (sign s); the as-printed one uses |z|.
   const T lin_sign = g.corrected ? s : T(1.0);
   // f(r) = s·r² + a s (μ1 r + μ2 r³) + b (s μ1²/2 + 2 μ1 μ2 lin_sign r² + s 1.5 μ2² r⁴) − w,
-  // written as s·q(r) − w with q(r) increasing in r on [0, ∞) for the corrected form.
+  // written as s·(p(r) − e) with e = |w| − b μ1²/2 > 0 (the excess over the jump, formed once) and
+  // p(r) = c2 r² + a (μ1 r + μ2 r³) + 1.5 b μ2² r⁴, increasing and convex on [0, ∞) for the
+  // corrected form. Solving p(r) = e rather than p(r) + b μ1²/2 = |w| keeps the constant out of
+  // every residual, whose rounding is then relative to the terms that depend on r.
   const T c2 = T(1.0) + T(2.0 * b * g.mu1 * g.mu2) * lin_sign * s;
+  const T excess = target - T(jump);
   auto q = [&](const T& r) {
     const T r2 = r * r;
-    return r2 * c2 + T(a) * (T(g.mu1) * r + T(g.mu2) * r2 * r) +
-           T(b) * (T(0.5 * g.mu1 * g.mu1) + T(1.5 * g.mu2 * g.mu2) * r2 * r2);
+    return r2 * c2 + T(a) * (T(g.mu1) * r + T(g.mu2) * r2 * r) + T(1.5 * b * g.mu2 * g.mu2) * r2 * r2;
   };
   auto dq = [&](const T& r) {
     const T r2 = r * r;
@@ -53,24 +56,32 @@ ImplicitStaStep<T> solve_implicit_sta(const StaLaw& g, double a, double b, const
            T(6.0 * b * g.mu2 * g.mu2) * r2 * r;
   };
   auto min = [](const T& x, const T& y) { return Ops::select(y < x, y, x); };  // std::min
-  // Bracket: q(0) = b μ1²/2 < |w|; grow r_hi until q(r_hi) ≥ |w|.
+  // Bracket: p(0) = 0 < e; grow r_hi until p(r_hi) ≥ e. Each term of p alone bounds the root from
+  // above, and so does the root of c2 r² + a μ1 r = e (p minus its r³, r⁴ terms, which are ≥ 0),
+  // r_q = 2e / (a μ1 + √((a μ1)² + 4 c2 e)) for c2 > 0: within a relative μ2 r²/μ1 of the root
+  // for small r, where the implicit step spends most of its calls.
   T lo(0.0);
   T hi = Ops::sqrt(target);
   if (g.mu2 > 0.0 && b > 0.0) hi = min(hi, Ops::sqrt(Ops::sqrt(target / T(1.5 * b * g.mu2 * g.mu2))));
   if (a * g.mu1 > 0.0) hi = min(hi, target / T(a * g.mu1));
+  const T am(a * g.mu1);
+  const T rq = T(2.0) * excess / (am + Ops::sqrt(am * am + T(4.0) * c2 * excess));
+  hi = Ops::select(c2 > T(0.0) && excess > T(0.0) && rq > T(0.0), min(hi, rq), hi);
   hi = Ops::max(hi, T(1e-300));
   for (int i = 0; i < 2000; ++i) {
-    const Mask grow = !zero && (q(hi) < target);
+    const Mask grow = !zero && (q(hi) < excess);
     if (!Ops::any(grow)) break;
     hi = Ops::select(grow, hi * T(2.0), hi);
   }
-  // Safeguarded Newton: a step that leaves the bracket (lo, hi) is a bisection. The tolerances are
-  // relative to r, which is √|σ| and so may be far below 1.
+  // Safeguarded Newton from r_hi: on the convex p the iterates then decrease monotonically to the
+  // root (about half the iterations of a start at the bracket's midpoint); a step that leaves the
+  // bracket (lo, hi) is a bisection. The tolerances are relative to r, which is √|σ| and so may
+  // be far below 1.
   const T tol(4.0 * std::numeric_limits<double>::epsilon());
-  T r = T(0.5) * (lo + hi);
+  T r = hi;
   Mask done = zero;
   for (int it = 0; it < 200; ++it) {
-    const T f = q(r) - target;
+    const T f = q(r) - excess;
     done = done || (f == T(0.0));  // an exact root: keep it (a bisection step would leave it)
     const Mask active = !done;
     if (!Ops::any(active)) break;
