@@ -100,5 +100,27 @@ TEST(ImplicitSuperTwisting, AnExactRootIsKept) {
   EXPECT_EQ(solve_implicit_super_twisting(g, 1.0, 1.0, 2.5).z, 1.0);
 }
 
+// Just above the band, |w| = b μ1²/2 + e with e ≪ |w|: the root must solve the equation to the
+// accuracy of e, not of |w| (the jump b μ1²/2 is kept out of the residuals). Between the jump and
+// twice it, e = |w| − b μ1²/2 is exact in floating point (Sterbenz), so the residual of
+// p(z) = z + a φ1(z) + b (φ2(z) − μ1²/2) = e is computed here without that cancellation.
+TEST(ImplicitSuperTwisting, NearTheBandTheRootIsAccurateRelativeToTheExcess) {
+  for (const SuperTwistingGains g : {SuperTwistingGains{.lambda1 = 4.4, .lambda2 = 3.0, .mu1 = 2.0, .mu2 = 4.0},
+                                     SuperTwistingGains{.lambda1 = 1.0, .lambda2 = 8.0, .mu1 = 1.0, .mu2 = 0.5}}) {
+    const double h = 1e-4, a = h * g.lambda1, b = h * h * g.lambda2, jump = 0.5 * b * g.mu1 * g.mu1;
+    for (double rel : {1e-1, 1e-3, 1e-6, 1e-9, 1e-12}) {
+      for (double sign : {1.0, -1.0}) {
+        const double w = sign * jump * (1.0 + rel);
+        const double e = std::abs(w) - jump;
+        const double z = std::abs(solve_implicit_super_twisting(g, a, b, w).z);
+        ASSERT_GT(z, 0.0);
+        const double r = std::sqrt(z);
+        const double p = z + a * (g.mu1 * r + g.mu2 * z * r) + b * (2.0 * g.mu1 * g.mu2 * z + 1.5 * g.mu2 * g.mu2 * z * z);
+        EXPECT_NEAR(p, e, 1e-13 * e) << "rel " << rel;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace uchosma
