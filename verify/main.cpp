@@ -144,7 +144,7 @@ int program_main(int argc, char** argv) {
   CLI::App app{
       "uchosma-verify: check every Theorem 1 / Lemma 1 condition of a problem's controller\n"
       "gains (value, bound, margin, verdict), then test the claims by simulation: Lemma 1's\n"
-      "T_max on the sigma-subsystem (grid + NLopt search), the closed-loop worst case over the\n"
+      "T_max on the sigma-subsystem (grid + pattern search), the closed-loop worst case over the\n"
       "scenario (grid + adversarial refinement), and how settling time grows with |x0|.\n\n"
       "Exit codes: 0 verified (every condition holds, no bound violated in the tests),\n"
       "1 violated (stderr says which), 2 bad input (message on stderr, nothing written),\n"
