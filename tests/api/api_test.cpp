@@ -9,6 +9,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "sanitized_build.hpp"
@@ -179,10 +181,16 @@ TEST(Api, ConditionsVerdictOfKnownGains) {
   EXPECT_NE(s.FullReport().find("sta_gain_1"), std::string::npos);
 }
 
+// A path of this process's own under the temporary directory: ctest runs of other build trees
+// on the same machine must not share it.
+fs::path unique_temp_path(const std::string& stem) {
+  return fs::temp_directory_path() / (stem + "." + std::to_string(::getpid()));
+}
+
 // uchosma-tune writes summary.json and gains.json from the same summary the API returns: the
 // same run (options, seed) gives the same fields.
 TEST(Api, TuneSummaryEqualsTheProgramsJson) {
-  const fs::path out = fs::temp_directory_path() / "uchosma_api_tune";
+  const fs::path out = unique_temp_path("uchosma_api_tune");
   fs::remove_all(out);
   const long long budget = uchosma::testing::full_or_light(30, 12);
   const int code = run_program("tuner/uchosma-tune", kTiny + " --budget " + std::to_string(budget) +
@@ -220,7 +228,7 @@ TEST(Api, TuneSummaryEqualsTheProgramsJson) {
 
 // uchosma-verify writes report.json (--json) from the summary's details: the same fields.
 TEST(Api, VerifySummaryEqualsTheProgramsJson) {
-  const fs::path json = fs::temp_directory_path() / "uchosma_api_verify.json";
+  const fs::path json = unique_temp_path("uchosma_api_verify") += ".json";
   fs::remove(json);
   // Under the sanitizers (simulations 10–100× slower) the conditions-only run: the same fields.
   const bool full = !uchosma::testing::kSanitizedBuild;
