@@ -6,7 +6,7 @@ add_library(uchosma_verify_lib STATIC ${verify_srcs})
 target_include_directories(uchosma_verify_lib PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(uchosma_verify_lib PUBLIC uchosma::uchosma nlohmann_json::nlohmann_json
-                      PRIVATE fmt::fmt NLopt::nlopt $<BUILD_INTERFACE:uchosma_warnings>)
+                      PRIVATE fmt::fmt $<BUILD_INTERFACE:uchosma_warnings>)
 set_target_properties(uchosma_verify_lib PROPERTIES EXPORT_NAME verify POSITION_INDEPENDENT_CODE ON)
 add_library(uchosma::verify ALIAS uchosma_verify_lib)
 install(TARGETS uchosma_verify_lib EXPORT uchosmaTargets

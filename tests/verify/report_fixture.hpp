@@ -105,7 +105,7 @@ inline VerificationResult result(std::vector<int> shape = {3, 4}) {
   r.conditions.delta.samples = 20001;
 
   Lemma1Result bad;
-  bad.verdict = "violated";
+  bad.verdict = Lemma1Verdict::violated;
   bad.tmax = 0.476;
   bad.max_time = 4.1;
   bad.witness.z0 = {1e6, -1e6};
@@ -120,7 +120,7 @@ inline VerificationResult result(std::vector<int> shape = {3, 4}) {
                  .tmax = 0.476, .tmax_scaled = 0.3};
   bad.tried = "radii 1e-3 … 1e8 × 8 directions × 7 perturbations, then DIRECT-L over direction and log-radius";
   Lemma1Result good = bad;
-  good.verdict = "holds_in_tests";
+  good.verdict = Lemma1Verdict::holds_in_tests;
   good.tmax = 192.0;
   good.max_time = 2.0;
   good.witness.perturbation = Perturbation::sign_sigma_rate;
@@ -194,7 +194,7 @@ inline VerificationResult result(std::vector<int> shape = {3, 4}) {
   u.pow_rms = 0.05;
   u.lambda_min = 4.1;
   u.predicted_slope = std::log(10.0) / 4.1;
-  u.verdict = "grows";
+  u.verdict = UniformityVerdict::grows;
   u.law = "T ≈ 2.15 + 0.56 log10 R";
   r.uniformity = u;
 

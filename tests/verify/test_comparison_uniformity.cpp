@@ -109,8 +109,8 @@ TEST(ComparisonUniformity, FixedTimeRowIsUniformAndTheoremRowGrowsInOneCompariso
   ASSERT_TRUE(ft.error.empty() && th.error.empty()) << ft.error << th.error;
   ASSERT_TRUE(ft.uniformity && th.uniformity);
   const UniformityStudy &f = *ft.uniformity, &t = *th.uniformity;
-  EXPECT_EQ(f.verdict, "uniform") << f.law << " / " << f.stopped;
-  EXPECT_EQ(t.verdict, "grows") << t.law << " / " << t.stopped;
+  EXPECT_EQ(f.verdict, UniformityVerdict::uniform) << f.law << " / " << f.stopped;
+  EXPECT_EQ(t.verdict, UniformityVerdict::grows) << t.law << " / " << t.stopped;
   // The same radii R = 10^-2 … 10^5 for both rows, every one settled.
   const std::vector<double> radii{1e-2, 1e-1, 1.0, 1e1, 1e2, 1e3, 1e4, 1e5};
   EXPECT_EQ(f.radii, radii);
@@ -156,7 +156,7 @@ TEST(ComparisonUniformity, TheVerifiedRowReusesTheVerifiersStudy) {
   // that row carries, whatever it says; the other row runs its own.
   UniformityStudy given;
   given.radii = {42.0};
-  given.verdict = "handed over";
+  given.verdict = UniformityVerdict::inconclusive;  // what this study says is not what run_comparison would find
   UniformityOptions uo;
   uo.max_exponent = 5;
   SimOptions sim = sim_options_from_problem(p);
@@ -164,9 +164,9 @@ TEST(ComparisonUniformity, TheVerifiedRowReusesTheVerifiersStudy) {
   const Comparison c = run_comparison(p, p.compare.entries, sim, 2, nullptr, nullptr, &uo, &given);
   ASSERT_EQ(c.rows.size(), 2u);
   ASSERT_TRUE(c.rows[0].uniformity && c.rows[1].uniformity);
-  EXPECT_EQ(c.rows[0].uniformity->verdict, "handed over");
+  EXPECT_EQ(c.rows[0].uniformity->verdict, UniformityVerdict::inconclusive);
   EXPECT_EQ(c.rows[0].uniformity->radii, std::vector<double>{42.0});
-  EXPECT_EQ(c.rows[1].uniformity->verdict, "grows");
+  EXPECT_EQ(c.rows[1].uniformity->verdict, UniformityVerdict::grows);
   // Without uniformity options no row gets a study.
   const Comparison none = run_comparison(p, p.compare.entries, sim, 2);
   for (const auto& row : none.rows) EXPECT_FALSE(row.uniformity);
@@ -253,10 +253,10 @@ TEST(ComparisonUniformity, AStopDuringARowsStudyInterruptsIt) {
   ASSERT_TRUE(th.uniformity);
   EXPECT_EQ(th.uniformity->stopped, "interrupted");
   EXPECT_TRUE(th.uniformity->radii.empty());
-  EXPECT_NE(th.uniformity->verdict, "grows");
+  EXPECT_NE(th.uniformity->verdict, UniformityVerdict::grows);
   // The verified row's study (reused, done before the stop) is whole.
   ASSERT_TRUE(r.comparison->rows[0].uniformity);
-  EXPECT_EQ(r.comparison->rows[0].uniformity->verdict, "uniform");
+  EXPECT_EQ(r.comparison->rows[0].uniformity->verdict, UniformityVerdict::uniform);
   EXPECT_NE(std::find(stages.begin(), stages.end(), "comparison: T(R) of theorem"), stages.end());
   EXPECT_EQ(std::find(stages.begin(), stages.end(), "comparison: T(R) of uchosma (problem)"), stages.end());
 }

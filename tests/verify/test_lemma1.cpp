@@ -26,7 +26,7 @@ TEST(Lemma1Test, FindsACounterexampleWhenLambda1IsMuchLargerThanLambda2) {
   // only decreases |Ξ| at the rate λ2 μ1²/2 − Δ = 0.25, so Ξ0 = 1 alone needs about 4 s.
   SuperTwistingGains g{.lambda1 = 20.0, .lambda2 = 2.5, .mu1 = 1.0, .mu2 = 1.0};
   const Lemma1Result r = test_lemma1(g, quick(1.0));
-  EXPECT_EQ(r.verdict, "violated");
+  EXPECT_EQ(r.verdict, Lemma1Verdict::violated);
   EXPECT_NEAR(r.tmax, lemma1_tmax(20.0, 2.5), 1e-12);
   EXPECT_GT(r.max_time, 3.0);
   EXPECT_GT(r.max_time, 5.0 * r.tmax);
@@ -39,7 +39,7 @@ TEST(Lemma1Test, HoldsInTestsForAConservativeCase) {
   // λ2 ≫ λ1 makes the first term of T_max huge: (6/8)(8/2)^4 = 192 s.
   SuperTwistingGains g{.lambda1 = 2.0, .lambda2 = 8.0, .mu1 = 1.0, .mu2 = 1.0};
   const Lemma1Result r = test_lemma1(g, quick(1.0));
-  EXPECT_EQ(r.verdict, "holds_in_tests");
+  EXPECT_EQ(r.verdict, Lemma1Verdict::holds_in_tests);
   EXPECT_GT(r.tmax, 190.0);
   EXPECT_LT(r.max_time, r.tmax);
   EXPECT_EQ(r.not_converged, 0);
@@ -91,7 +91,7 @@ TEST(Lemma1Test, MustFailWhenDeltaExceedsTheBand) {
   Lemma1Options o = quick(2.5);
   o.run.horizon = 5.0;
   const Lemma1Result r = test_lemma1(g, o);
-  EXPECT_EQ(r.verdict, "violated");
+  EXPECT_EQ(r.verdict, Lemma1Verdict::violated);
   EXPECT_FALSE(r.witness.converged);
   EXPECT_EQ(r.max_time, r.run.horizon);
   const int grid = static_cast<int>(o.radii.size()) * o.directions;

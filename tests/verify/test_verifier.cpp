@@ -82,7 +82,7 @@ TEST(Verifier, UniformityGrowsForTheTheoremVariantLikeItsLinearPart) {
   const VerificationResult r = verify_problem(double_integrator(), quick());
   ASSERT_TRUE(r.uniformity);
   const UniformityStudy& u = *r.uniformity;
-  EXPECT_EQ(u.verdict, "grows") << u.law;
+  EXPECT_EQ(u.verdict, UniformityVerdict::grows) << u.law;
   // λ_min of s² + 6·0.5^{1/2} s + 5·0.5^{1/3}, computed here independently.
   const double a1 = 5.0 * std::cbrt(0.5), a2 = 6.0 * std::sqrt(0.5);
   const double disc = a2 * a2 / 4 - a1;
@@ -102,7 +102,7 @@ TEST(Verifier, UniformityGrowsForTheTheoremVariantLikeItsLinearPart) {
 TEST(Verifier, UniformityIsBoundedForTheUniformSuperTwistingAlone) {
   const VerificationResult r = verify_problem(uniform_sta(), quick());
   ASSERT_TRUE(r.uniformity);
-  EXPECT_EQ(r.uniformity->verdict, "uniform") << r.uniformity->law << " / " << r.uniformity->stopped;
+  EXPECT_EQ(r.uniformity->verdict, UniformityVerdict::uniform) << r.uniformity->law << " / " << r.uniformity->stopped;
   // Every radius up to 10^5 settled, so the bound covers eight decades.
   for (double t : r.uniformity->worst) EXPECT_TRUE(std::isfinite(t));
 }
@@ -134,8 +134,8 @@ TEST(Verifier, UniformityIsBoundedForTheFixedTimeVariantAndGrowsForTheTheoremVar
   ASSERT_TRUE(th.uniformity && ft.uniformity);
   const UniformityStudy &a = *th.uniformity, &b = *ft.uniformity;
   EXPECT_EQ(ft.conditions.verdict(), ConditionsVerdict::holds);
-  EXPECT_EQ(a.verdict, "grows") << a.law;
-  EXPECT_EQ(b.verdict, "uniform") << b.law << " / " << b.stopped;
+  EXPECT_EQ(a.verdict, UniformityVerdict::grows) << a.law;
+  EXPECT_EQ(b.verdict, UniformityVerdict::uniform) << b.law << " / " << b.stopped;
   ASSERT_EQ(b.radii.size(), 8u);  // 10^-2 … 10^5, every one settled
   for (double t : b.worst) EXPECT_TRUE(std::isfinite(t));
   EXPECT_FALSE(b.range_limited);
@@ -172,21 +172,21 @@ TEST(Verifier, TheDivergenceLimitEndsTheUniformityRangeAndDecidesNothing) {
   EXPECT_NE(u.stopped.find("divergence limit"), std::string::npos) << u.stopped;
   EXPECT_EQ(u.settled_radius_max, 1e4);
   EXPECT_EQ(u.radii.back(), 1e5);
-  EXPECT_EQ(u.verdict, "uniform") << u.law;
+  EXPECT_EQ(u.verdict, UniformityVerdict::uniform) << u.law;
   EXPECT_NE(u.law.find("cannot measure"), std::string::npos) << u.law;
   // With the limit at 50 the runs from R = 100 stop (|x_2| up to 2.6·10^2) and only R ≤ 10
   // settle: too few radii R ≥ 1 to tell.
   p.scenario.divergence_limit = 50.0;
   const VerificationResult few = verify_problem(p, uniformity_only());
   ASSERT_TRUE(few.uniformity);
-  EXPECT_EQ(few.uniformity->verdict, "inconclusive") << few.uniformity->law;
+  EXPECT_EQ(few.uniformity->verdict, UniformityVerdict::inconclusive) << few.uniformity->law;
   // A horizon too short is a settling time above it: `grows`, not a range limit.
   Problem shortp = fixed_time_double_integrator();
   shortp.scenario.horizon = 3.0;
   const VerificationResult s = verify_problem(shortp, uniformity_only());
   ASSERT_TRUE(s.uniformity);
   EXPECT_FALSE(s.uniformity->range_limited);
-  EXPECT_EQ(s.uniformity->verdict, "grows") << s.uniformity->law;
+  EXPECT_EQ(s.uniformity->verdict, UniformityVerdict::grows) << s.uniformity->law;
 }
 
 TEST(Verifier, SettlingMapHasTheGridsShapeAndTheWorstCaseIsTheWorst) {
@@ -230,7 +230,7 @@ TEST(Verifier, VerdictsAndExitCodes) {
   const VerificationResult st = verify_problem(standard, lemma_only);
   ASSERT_EQ(st.conditions.verdict(), ConditionsVerdict::holds);
   ASSERT_EQ(st.lemma1.size(), 1u);
-  EXPECT_EQ(st.lemma1[0].verdict, "violated");
+  EXPECT_EQ(st.lemma1[0].verdict, Lemma1Verdict::violated);
   EXPECT_EQ(st.verdict, Verdict::violated);
   // A horizon too short to settle: inconclusive unless something is violated.
   Problem shortp = double_integrator();
@@ -277,7 +277,7 @@ TEST(Verifier, LemmaOnesTestOnALawItDoesNotCoverDecidesNothing) {
   o.adversarial_starts = 0;
   const VerificationResult r = verify_problem(printed, o);
   ASSERT_EQ(r.lemma1.size(), 1u);
-  ASSERT_EQ(r.lemma1[0].verdict, "violated") << "the premise: the printed law fails Lemma 1's test";
+  ASSERT_EQ(r.lemma1[0].verdict, Lemma1Verdict::violated) << "the premise: the printed law fails Lemma 1's test";
   EXPECT_NE(r.lemma1_not_covered.at(0).find("as_printed"), std::string::npos);
   for (const auto& reason : r.reasons) EXPECT_EQ(reason.find("Lemma 1's T_max"), std::string::npos) << reason;
   EXPECT_NE(r.verdict, Verdict::violated);

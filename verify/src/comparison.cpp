@@ -189,7 +189,7 @@ std::string format_comparison(const Comparison& c) {
   if (!any_study) return out;
   out += "  comparison T(R) (the uniformity study of each row):\n";
   for (const ComparisonRow& row : c.rows) {
-    if (row.uniformity) out += fmt::format("    {:<24} {} — {}\n", row.label, row.uniformity->verdict, row.uniformity->law);
+    if (row.uniformity) out += fmt::format("    {:<24} {} — {}\n", row.label, to_string(row.uniformity->verdict), row.uniformity->law);
   }
   return out;
 }

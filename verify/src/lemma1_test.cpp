@@ -13,6 +13,14 @@
 
 namespace uchosma::verifier {
 
+std::string_view to_string(Lemma1Verdict v) {
+  switch (v) {
+    case Lemma1Verdict::violated: return "violated";
+    case Lemma1Verdict::holds_in_tests: return "holds_in_tests";
+  }
+  return "?";
+}
+
 std::string_view to_string(Perturbation p) {
   switch (p) {
     case Perturbation::zero: return "zero";
@@ -188,7 +196,7 @@ Lemma1Result test_lemma1(const SuperTwistingGains& g, const Lemma1Options& opt) 
 
   // A violation needs a convergence time beyond T_max by more than the time resolution.
   const double resolution = 2.0 * run_opt.step;
-  res.verdict = res.max_time > res.tmax + resolution ? "violated" : "holds_in_tests";
+  res.verdict = res.max_time > res.tmax + resolution ? Lemma1Verdict::violated : Lemma1Verdict::holds_in_tests;
   res.tried = fmt::format(
       "{} perturbations x {} radii (10^{:.0f}..10^{:.0f}) x {} directions, then {} pattern-search "
       "runs (up to {} starts per perturbation); implicit steps h = {:.3g} s, horizon {:.3g} s, "

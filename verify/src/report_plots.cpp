@@ -290,7 +290,7 @@ Plot uniformity_plot(const UniformityStudy& u, const std::vector<std::pair<std::
   const double xlo = radii.front() / 3.0, xhi = radii.back() * 3.0;
   std::ostringstream s;
   s << terminal("uniformity.svg", 900, 680);
-  s << "set title " << gnuplot_quote("settling time T(R) against the initial-condition radius R (verdict: " + u.verdict + ")") << "\n";
+  s << "set title " << gnuplot_quote("settling time T(R) against the initial-condition radius R (verdict: " + std::string(to_string(u.verdict)) + ")") << "\n";
   s << "set logscale x\nset format x '1e%L'\nset xlabel 'R (radius of the initial condition)'\n"
        "set ylabel 'settling time [s]'\nset grid\nset key outside below maxcols 2 Left reverse\n";
   s << "set xrange [" << g(xlo) << ":" << g(xhi) << "]\nset samples 200\n";
@@ -307,7 +307,7 @@ Plot uniformity_plot(const UniformityStudy& u, const std::vector<std::pair<std::
     series.push_back(file + " using 1:2 with linespoints lw 3 pt 7 lc rgb 'black' title " +
                      gnuplot_quote(verified_label.empty()
                                        ? std::string("worst over directions")
-                                       : "worst over directions: " + verified_label + " (" + u.verdict + ")"));
+                                       : "worst over directions: " + verified_label + " (" + std::string(to_string(u.verdict)) + ")"));
   if (any_unsettled)
     series.push_back(file + " using 1:3 with points pt 2 ps 2 lw 2 lc rgb '#d00000' title " +
                      gnuplot_quote(fmt::format("not settled (drawn at the horizon, {:.4g} s)", horizon)));
@@ -320,7 +320,7 @@ Plot uniformity_plot(const UniformityStudy& u, const std::vector<std::pair<std::
       series.push_back(fmt::format("{} using 1:{} with linespoints lw 3 pt {} lc rgb '{}' title {}", file, col,
                                    5 + static_cast<int>(2 * i % 8), colour,
                                    gnuplot_quote("worst over directions: " + label + " (" +
-                                                 rows[i]->uniformity->verdict + ")")));
+                                                 std::string(to_string(rows[i]->uniformity->verdict)) + ")")));
     if (row_unsettled[i])
       series.push_back(fmt::format("{} using 1:{} with points pt 2 ps 2 lw 2 lc rgb '{}' title {}", file, col + 1,
                                    colour, gnuplot_quote(label + ": not settled (drawn at the horizon)")));
@@ -351,12 +351,12 @@ Plot uniformity_plot(const UniformityStudy& u, const std::vector<std::pair<std::
   p.script = s.str();
   std::string others;
   for (const ComparisonRow* row : rows)
-    others += (others.empty() ? "" : ", ") + row->label + " " + row->uniformity->verdict;
+    others += (others.empty() ? "" : ", ") + row->label + " " + std::string(to_string(row->uniformity->verdict));
   const auto [rlo, rhi] = std::minmax_element(u.radii.begin(), u.radii.end());
   p.caption = "T(R) for R = " + fmt::format("{:.3g} … {:.3g}", *rlo, *rhi) +
               " along each direction (dashed) and the worst over directions (black" +
               (verified_label.empty() ? "" : ", " + verified_label) +
-              "), Lemma 1's T_max (dotted, a bound on the σ-subsystem only), the fitted laws; verdict: " + u.verdict +
+              "), Lemma 1's T_max (dotted, a bound on the σ-subsystem only), the fitted laws; verdict: " + std::string(to_string(u.verdict)) +
               (u.law.empty() ? "" : " (" + u.law + ")") +
               (others.empty() ? "" : ". The other comparison rows' worst T(R) in colour (the same radii and directions): " + others) +
               ".";

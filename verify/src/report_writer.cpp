@@ -132,16 +132,16 @@ void lemma1_section(Document& doc, const VerificationResult& r) {
   for (std::size_t i = 0; i < r.lemma1.size(); ++i) {
     const Lemma1Result& l = r.lemma1[i];
     const std::string loop = i < r.lemma1_loops.size() ? r.lemma1_loops[i] : fmt::format("{}", i + 1);
-    doc.heading(3, "Loop " + loop + ": " + l.verdict);
+    doc.heading(3, "Loop " + loop + ": " + std::string(to_string(l.verdict)));
     const std::string why = i < r.lemma1_not_covered.size() ? r.lemma1_not_covered[i] : "";
     if (!why.empty())
       doc.paragraph("Not covered: " + why + ". Lemma 1 does not speak about this law: the test below is for "
                     "reference and decides nothing.",
                     "warn");
-    const bool violated = l.verdict == "violated";
+    const bool violated = l.verdict == Lemma1Verdict::violated;
     Table t;
     t.header = {"quantity", "value"};
-    t.rows.push_back(kv("verdict", l.verdict, violated ? "bad" : "ok"));
+    t.rows.push_back(kv("verdict", std::string(to_string(l.verdict)), violated ? "bad" : "ok"));
     t.rows.push_back(kv("largest convergence time found", num(l.max_time) + " s", violated ? "bad" : ""));
     t.rows.push_back(kv("T_max (Lemma 1, eq. 6)", num(l.tmax) + " s"));
     if (l.tmax > 0) t.rows.push_back(kv("ratio max time / T_max", num(l.max_time / l.tmax, 4)));
@@ -253,7 +253,8 @@ void uniformity_section(Document& doc, const VerificationResult& r, report::Plot
     return;
   }
   const UniformityStudy& u = *r.uniformity;
-  doc.paragraph("Verdict: " + u.verdict + (u.law.empty() ? "" : " — " + u.law), u.verdict == "uniform" ? "" : "warn");
+  doc.paragraph("Verdict: " + std::string(to_string(u.verdict)) + (u.law.empty() ? "" : " — " + u.law),
+                u.verdict == UniformityVerdict::uniform ? "" : "warn");
   Table t;
   t.header = {"R", "worst"};
   for (const auto& d : u.directions) t.header.push_back(d);
@@ -289,10 +290,10 @@ void uniformity_section(Document& doc, const VerificationResult& r, report::Plot
 
 /// A study in one table cell: its verdict and what supports it.
 Cell uniformity_cell(const UniformityStudy& u) {
-  std::string text = u.verdict;
-  if (u.verdict == "uniform") {
+  std::string text(to_string(u.verdict));
+  if (u.verdict == UniformityVerdict::uniform) {
     text += fmt::format(": T(R) ≤ {} s for R ≤ {}", num(u.bound, 4), num(u.settled_radius_max, 3));
-  } else if (u.verdict == "grows") {
+  } else if (u.verdict == UniformityVerdict::grows) {
     const bool beyond = !u.range_limited && !u.worst.empty() && !std::isfinite(u.worst.back());
     double least = std::numeric_limits<double>::quiet_NaN();
     for (double t : u.worst)
@@ -303,7 +304,7 @@ Cell uniformity_cell(const UniformityStudy& u) {
   } else if (!u.stopped.empty()) {
     text += ": " + u.stopped;
   }
-  return Cell{text, false, u.verdict == "uniform" ? "ok" : "warn"};
+  return Cell{text, false, u.verdict == UniformityVerdict::uniform ? "ok" : "warn"};
 }
 
 void comparison_section(Document& doc, const VerificationResult& r, const report::Plot& plot) {

@@ -19,6 +19,15 @@
 
 namespace uchosma::verifier {
 
+std::string_view to_string(UniformityVerdict v) {
+  switch (v) {
+    case UniformityVerdict::uniform: return "uniform";
+    case UniformityVerdict::grows: return "grows";
+    case UniformityVerdict::inconclusive: return "inconclusive";
+  }
+  return "?";
+}
+
 
 namespace {
 
@@ -329,21 +338,21 @@ UniformityStudy uniformity_study(const Problem& problem, const std::vector<Contr
     if (std::isfinite(t)) u.bound = std::isnan(u.bound) ? t : std::max(u.bound, t);
   const bool unsettled_somewhere = beyond_horizon;
   if (unsettled_somewhere) {
-    u.verdict = "grows";
+    u.verdict = UniformityVerdict::grows;
   } else if (big.size() >= 3) {
     const double first = big[big.size() - 3], last = big.back();
     const double tol = std::max(0.05 * last, 20.0 * sim.settings.step);
     const bool rising = last - first > 2.0 * tol;
-    u.verdict = rising ? "grows" : "uniform";
+    u.verdict = rising ? UniformityVerdict::grows : UniformityVerdict::uniform;
   } else {
-    u.verdict = "inconclusive";
+    u.verdict = UniformityVerdict::inconclusive;
   }
   const std::string range_note =
       u.range_limited ? fmt::format("; beyond R = {:.3g} the study cannot measure: {}", radius_max, u.stopped) : "";
-  if (u.verdict == "uniform") {
+  if (u.verdict == UniformityVerdict::uniform) {
     u.law = fmt::format("bounded: T(R) stays below {:.4g} s for R = {:.3g} … {:.3g} along every direction{}",
                         u.bound, u.radii.front(), radius_max, range_note);
-  } else if (u.verdict == "inconclusive") {
+  } else if (u.verdict == UniformityVerdict::inconclusive) {
     u.law = fmt::format("too few radii R >= 1 settled to tell ({}): {}", big.size(), u.stopped);
   } else if (unsettled_somewhere) {
     u.law = fmt::format("unbounded within the horizon: {}", u.stopped);
@@ -371,7 +380,7 @@ nlohmann::json to_json(const UniformityStudy& u) {
           {"settling_time", worst},
           {"directions", u.directions},
           {"times", times},
-          {"verdict", u.verdict},
+          {"verdict", std::string(to_string(u.verdict))},
           {"law", u.law},
           {"stopped", u.stopped},
           {"fit_log", {{"a", u.log_a}, {"b", u.log_b}, {"rms", u.log_rms}}},
@@ -387,7 +396,7 @@ namespace {
 
 nlohmann::json lemma1_json(const Lemma1Result& l, const std::string& loop) {
   return {{"loop", loop},
-          {"verdict", l.verdict},
+          {"verdict", std::string(to_string(l.verdict))},
           {"max_time", l.max_time},
           {"tmax", l.tmax},
           {"witness",
@@ -495,7 +504,7 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
   }
   for (std::size_t i = 0; i < res.lemma1.size(); ++i) {
     const Lemma1Result& l = res.lemma1[i];
-    if (l.verdict == "violated" && res.lemma1_not_covered[i].empty()) {
+    if (l.verdict == Lemma1Verdict::violated && res.lemma1_not_covered[i].empty()) {
       res.reasons.push_back(fmt::format(
           "Lemma 1's T_max = {:.4g} s is violated on loop {}: {} {:.4g} s from "
           "(sigma, Xi) = ({:.4g}, {:.4g}) under delta = {}",
@@ -585,7 +594,7 @@ std::string format_summary(const VerificationResult& r) {
     const Lemma1Result& l = r.lemma1[i];
     out += fmt::format("  Lemma 1 ({}): {} — {} {:.4g} s vs T_max {:.4g} s (from ({:.3g}, {:.3g}), "
                        "delta = {}; {} of {} runs did not converge)\n",
-                       r.lemma1_loops[i], l.verdict,
+                       r.lemma1_loops[i], to_string(l.verdict),
                        l.witness.converged ? "largest convergence time" : "no convergence within the horizon",
                        l.max_time, l.tmax, l.witness.z0[0], l.witness.z0[1],
                        to_string(l.witness.perturbation), l.not_converged, l.grid_runs + l.search_runs);
@@ -599,7 +608,7 @@ std::string format_summary(const VerificationResult& r) {
                      wc.adversarial_evaluations);
   out += fmt::format("  peak |u| = {:.4g} at {}; chattering: total variation up to {:.4g} per s\n",
                      wc.peak_u, nlohmann::json(wc.peak_u_ic).dump(), wc.max_total_variation_rate);
-  if (r.uniformity) out += fmt::format("  uniformity: {} — {}\n", r.uniformity->verdict, r.uniformity->law);
+  if (r.uniformity) out += fmt::format("  uniformity: {} — {}\n", to_string(r.uniformity->verdict), r.uniformity->law);
   if (r.comparison) out += format_comparison(*r.comparison);
   out += fmt::format("verdict: {} ({:.1f} s)\n", to_string(r.verdict), r.elapsed_seconds);
   return out;

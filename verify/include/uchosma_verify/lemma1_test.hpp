@@ -25,6 +25,14 @@
 
 namespace uchosma::verifier {
 
+/// What Lemma 1's test found on one loop.
+enum class Lemma1Verdict {
+  violated,        ///< a convergence time beyond T_max by more than the time resolution
+  holds_in_tests,  ///< every run converged within T_max (evidence, not a proof)
+};
+/// "violated", "holds_in_tests": the words of report.json and the terminal.
+std::string_view to_string(Lemma1Verdict v);
+
 /// The perturbation δ(t) of a run, a function of the current state (uchosma/sim/sigma_subsystem.hpp).
 using Perturbation = SigmaPerturbation;
 std::string_view to_string(Perturbation p);
@@ -85,7 +93,7 @@ struct ScalingCheck {
 };
 
 struct Lemma1Result {
-  std::string verdict;          ///< "violated" or "holds_in_tests"
+  Lemma1Verdict verdict = Lemma1Verdict::holds_in_tests;
   double tmax = 0.0;
   double max_time = 0.0;        ///< largest convergence time found
   SigmaRun witness;             ///< the run that produced it

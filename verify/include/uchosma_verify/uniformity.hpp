@@ -6,6 +6,7 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -14,6 +15,15 @@
 #include "uchosma/sim/simulate.hpp"
 
 namespace uchosma::verifier {
+
+/// What the uniformity study concludes about T(R) (README.md "Verifying by simulation").
+enum class UniformityVerdict {
+  uniform,       ///< bounded: the last radii's worst times do not rise
+  grows,         ///< rising, or a radius did not settle within the horizon
+  inconclusive,  ///< too few radii R >= 1 settled to tell
+};
+/// "uniform", "grows", "inconclusive": the words of report.json and the terminal.
+std::string_view to_string(UniformityVerdict v);
 
 struct UniformityStudy {
   std::vector<double> radii;                ///< R = 10^k actually run
@@ -26,7 +36,7 @@ struct UniformityStudy {
   double pow_a = 0.0, pow_c = 0.0, pow_p = 0.0, pow_rms = 0.0;  ///< T ≈ a + c R^p
   double lambda_min = 0.0;            ///< slowest rate of s^n + Σ k_i η_i^{α_i} s^{i−1} (0: n/a)
   double predicted_slope = 0.0;       ///< ln(10)/λ_min: docs/theory.md §8's growth per decade
-  std::string verdict;                ///< "uniform" (bounded), "grows" or "inconclusive" (too few radii)
+  UniformityVerdict verdict = UniformityVerdict::inconclusive;
   std::string law;                    ///< the fitted law in words
   double bound = 0.0;                 ///< largest worst time over the settled radii (NaN: none)
   double settled_radius_max = 0.0;    ///< the largest radius every direction settled from
