@@ -63,6 +63,8 @@ if(NOT UCHOSMA_SIMD STREQUAL "OFF")
   find_package(xsimd 8 REQUIRED)  # header-only, private to lib/src/sim/vector/
 endif()
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# GiNaC (computer algebra): the Lie derivatives of state_space plants (lib/src/plants/state_space.cpp).
+pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac)
 # MPI (docs/cluster.md): simulate_batch spreads its runs over the ranks of an mpirun/srun job.
 # ON by default when an MPI (Open MPI from Debian: openmpi-bin, libopenmpi-dev) is found; OFF
 # builds the same programs without it. Either way the programs also run without mpirun.

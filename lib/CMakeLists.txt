@@ -1,7 +1,7 @@
 # libuchosma, built as one static library per part (the folder says the part) and an umbrella
 # target uchosma::uchosma that links them all. Parts, bottom-up:
 #   control : math/, theory/, controllers/   (α recursion, Hurwitz, Theorem 1, the laws, registry)
-#   plants  : expr/, plants/                 (muparser expressions, chain and the paper's plants)
+#   plants  : expr/, plants/                 (muparser expressions, chain, state_space (GiNaC) and the paper's plants)
 #   problem : problem/                        (problem files, gains files)
 #   sim     : sim/                            (engines, metrics, batch evaluation)
 #   report  : report/                         (JSON/Markdown/HTML output helpers)
@@ -34,7 +34,7 @@ function(uchosma_part name)
 endfunction()
 
 uchosma_part(control DIRS math theory controllers DEPS Eigen3::Eigen)
-uchosma_part(plants  DIRS expr plants            DEPS uchosma_control PRIVATE_DEPS muparser::muparser)
+uchosma_part(plants  DIRS expr plants            DEPS uchosma_control PRIVATE_DEPS muparser::muparser PkgConfig::GINAC)
 uchosma_part(problem DIRS problem                DEPS uchosma_control uchosma_plants
              PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 uchosma_part(sim     DIRS sim                    DEPS uchosma_control uchosma_plants uchosma_problem Threads::Threads

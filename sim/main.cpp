@@ -95,7 +95,7 @@ Columns column_names(const Plant& plant) {
     for (int i = 1; i <= l.order; ++i)
       c.e.push_back(plant.loops().size() > 1 ? fmt::format("{}_e{}", l.name, i) : fmt::format("e{}", i));
   }
-  for (int i = 1; i <= plant.state_dim(); ++i) c.x.push_back(fmt::format("x{}", i));
+  c.x = plant.state_names();  // x1..xn, or a state_space plant's `states`
   for (int j = 1; j <= plant.input_dim(); ++j) c.u.push_back(fmt::format("u{}", j));
   return c;
 }

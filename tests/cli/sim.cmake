@@ -33,6 +33,13 @@ add_test(NAME cli.sim.csv_header
                  --header "ic,t,e1,e2,x1,x2,u1,sigma_x,disturbance_x,estimate_x"
                  -- ${_sim} ${_p}/robot_arm.toml --ic -100,-30 --horizon 0.2 --step 1e-3 --rate 100
                     --csv ${_w}/arm.csv --quiet)
+# A state_space plant: initial conditions over its states, the CSV shows the chain coordinates
+# (e1..e3, the relative degree) and the physical state under the file's state names.
+add_test(NAME cli.sim.state_space_csv
+         COMMAND ${_check} --exit 0 --csv ${_w}/pendulum.csv
+                 --header "ic,t,e1,e2,e3,theta,omega,i,u1,sigma_x,disturbance_x,estimate_x"
+                 -- ${_sim} ${_p}/pendulum_motor.toml --ic 0.2,0,0 --horizon 0.2 --step 1e-3 --rate 100
+                    --csv ${_w}/pendulum.csv --quiet)
 add_test(NAME cli.sim.plot_svg
          COMMAND ${_check} --exit 0 --svg ${_w}/arm.svg
                  -- ${_sim} ${_p}/robot_arm.toml --horizon 0.2 --step 1e-3 --rate 100

@@ -207,7 +207,8 @@ INSTANTIATE_TEST_SUITE_P(AllPlants, PlantContract, ::testing::ValuesIn(registere
                          [](const auto& info) { return info.param; });
 
 TEST(PlantRegistry, ListsThePapersPlants) {
-  EXPECT_EQ(registered_kinds(), (std::vector<std::string>{"chain", "robot_arm", "car", "helicopter"}));
+  EXPECT_EQ(registered_kinds(),
+            (std::vector<std::string>{"chain", "state_space", "robot_arm", "car", "helicopter"}));
 }
 
 }  // namespace

@@ -94,6 +94,7 @@ TEST(PlantRegistryValid, DefaultsOfEveryKindBuild) {
     PlantSpec s;
     s.kind = info.kind;
     if (info.kind == "chain") s.params["order"] = 3.0;
+    if (info.kind == "state_space") s.params = info.example().params;  // states, f, g, output are required
     const auto p = make_plant(s);
     EXPECT_EQ(p->kind(), info.kind);
   }

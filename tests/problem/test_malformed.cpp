@@ -78,6 +78,16 @@ const BadCase kCases[] = {
     {"tuning_free_unknown", "tuning.free", "did you mean 'lambda'", 28},
     {"tuning_bounds_reversed", "tuning.bounds.k", "lo > hi", 28},
     {"tuning_bounds_unknown", "tuning.bounds.kappa", "not a parameter of the controller", 28},
+    {"state_space_duplicate_state", "plant.states", "entry 3: 'theta' is listed twice", 5},
+    {"state_space_states_not_strings", "plant.states", "expected a list of strings, got a list of numbers", 5},
+    {"state_space_unknown_name", "plant.f", "entry 3: '-5*i + q': unknown name 'q' at position 7", 6},
+    {"state_space_f_wrong_length", "plant.f", "expected 3 expressions (one per state), got 2", 6},
+    {"state_space_deep_nesting", "plant.f", "nesting deeper than 100", 6},
+    {"state_space_semicolon", "plant.g", "entry 3: '4; 5': unsupported token ';' at position 1", 7},
+    {"state_space_system_call", "plant.output", "function 'system' at position 0 is not in the whitelist", 8},
+    {"state_space_no_relative_degree", "plant.output", "the relative degree is undefined", 8},
+    {"state_space_reference_length", "reference.r", "expected 4 expressions", 4},
+    {"state_space_ic_box_chain_dim", "scenario.ic_box", "expected 3 rows [lo, hi] (the physical state (theta, omega, i))", 22},
 };
 
 std::filesystem::path bad_dir() { return std::filesystem::path(UCHOSMA_TESTS_DIR) / "problem" / "bad"; }

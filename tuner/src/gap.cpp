@@ -21,6 +21,10 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
   }
   const Plant& plant = *problem.plant;
   const auto loops = plant.loops();
+  if (plant.physical_initial_conditions()) {
+    gap.why = "the initial conditions are physical states; the bound is stated for chain coordinates";
+    return gap;
+  }
   if (ics.empty() || ics.front().size() != static_cast<std::size_t>(plant.chain_dim())) {
     gap.why = "the initial conditions carry augmented (super-twisting) coordinates; the bound is stated for chains";
     return gap;

@@ -1,13 +1,16 @@
 #include "uchosma_verify/conditions_check.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/controllers/uchosma.hpp"
+#include "uchosma/plants/state_space.hpp"
 #include "uchosma/problem/gains_json.hpp"
 
 namespace uchosma::verifier {
@@ -127,6 +130,44 @@ std::optional<std::string> mu_scaled_warning(const std::string& loop, const Supe
       loop, g.mu1, list);
 }
 
+/// A state_space plant's relative degree r holds where b = L_g L_f^{r−1} h ≠ 0: b at t = 0 over
+/// the scenario's initial conditions and the corners of its box. A zero, a non-finite value or a
+/// change of sign (b is continuous, so it vanishes in between) means r is not constant over the
+/// scenario: reported, not guessed (lib/src/plants/KEYS.md "state_space").
+std::optional<std::string> relative_degree_warning(const Problem& problem) {
+  const auto* ss = dynamic_cast<const StateSpacePlant*>(problem.plant.get());
+  if (!ss) return std::nullopt;
+  const int n = ss->state_dim();
+  std::vector<std::vector<double>> points = problem.scenario.initial_conditions();
+  const auto& box = problem.scenario.ic_box;
+  if (static_cast<int>(box.size()) >= n && n <= 12)
+    for (int c = 0; c < (1 << n); ++c) {
+      std::vector<double> x(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) x[static_cast<std::size_t>(i)] = (c >> i) & 1 ? box[static_cast<std::size_t>(i)].second : box[static_cast<std::size_t>(i)].first;
+      points.push_back(std::move(x));
+    }
+  const std::vector<double>* pos = nullptr;
+  const std::vector<double>* neg = nullptr;
+  double bpos = 0, bneg = 0;
+  auto at = [&](const std::vector<double>& x) { return fmt::format("[{:.4g}]", fmt::join(x.begin(), x.begin() + n, ", ")); };
+  const std::string what = fmt::format("L_g L_f^{} h (the input gain of relative degree {})", ss->relative_degree() - 1,
+                                       ss->relative_degree());
+  for (const auto& x : points) {
+    if (static_cast<int>(x.size()) < n) continue;
+    const double b = ss->input_gain(0.0, x.data());
+    if (!std::isfinite(b) || b == 0.0)
+      return fmt::format("{} is {} at the initial condition {}: the relative degree is not {} there", what, b, at(x),
+                         ss->relative_degree());
+    if (b > 0 && !pos) pos = &x, bpos = b;
+    if (b < 0 && !neg) neg = &x, bneg = b;
+  }
+  if (pos && neg)
+    return fmt::format("{} changes sign over the scenario ({:.4g} at {}, {:.4g} at {}), so it vanishes in between: "
+                       "the relative degree is not constant on the scenario's box",
+                       what, bpos, at(*pos), bneg, at(*neg));
+  return std::nullopt;
+}
+
 }  // namespace
 
 ConditionsCheck check_conditions(const Problem& problem) {
@@ -157,6 +198,7 @@ ConditionsCheck check_conditions(const Problem& problem) {
     }
     check.loops.push_back(std::move(lc));
   }
+  if (auto w = relative_degree_warning(problem)) check.warnings.push_back(*w);
   check.delta = observe_delta(problem);
   if (check.delta.too_small()) {
     check.warnings.push_back(fmt::format(

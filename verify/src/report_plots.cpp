@@ -40,7 +40,9 @@ std::string vec_text(const std::vector<double>& v) {
 
 std::vector<std::string> coordinate_names(const Problem& problem, std::size_t n) {
   std::vector<std::string> names;
-  if (problem.plant) {
+  if (problem.plant && problem.plant->physical_initial_conditions()) {
+    names = problem.plant->state_names();  // initial conditions over the physical state
+  } else if (problem.plant) {
     const auto loops = problem.plant->loops();
     for (const auto& l : loops)
       for (int i = 1; i <= l.order; ++i)

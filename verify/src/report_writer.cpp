@@ -359,7 +359,7 @@ ReportFiles write_report(const Problem& problem, const VerificationResult& resul
                          const std::filesystem::path& dir, const std::vector<ReportSection>& extra) {
   const WorstCase& wc = result.worst_case;
   std::size_t n = wc.grid_shape.size();
-  if (n == 0) n = !wc.worst.ic.empty() ? wc.worst.ic.size() : problem.plant ? static_cast<std::size_t>(problem.plant->chain_dim()) : 0;
+  if (n == 0) n = !wc.worst.ic.empty() ? wc.worst.ic.size() : problem.plant ? static_cast<std::size_t>(problem.plant->ic_dim()) : 0;
   const std::vector<std::string> names = report::coordinate_names(problem, n);
 
   // Every plot first: gnuplot is what can fail for reasons outside our control.

@@ -293,7 +293,7 @@ UniformityStudy uniformity_study(const Problem& problem, const std::vector<Contr
                                  const ClosedLoop& loop, const SimOptions& sim, const UniformityOptions& o) {
   auto stop_requested = [&o] { return o.stop != nullptr && o.stop->load(); };
   UniformityStudy u;
-  const int dim = problem.plant->chain_dim() + (loop.controllers.empty() ? 0 : loop.controllers[0]->augmented_dim());
+  const int dim = problem.plant->ic_dim() + (loop.controllers.empty() ? 0 : loop.controllers[0]->augmented_dim());
   // Directions: each axis, the diagonal and the alternating diagonal (max-norm radius R).
   std::vector<std::vector<double>> dirs;
   for (int j = 0; j < dim; ++j) {

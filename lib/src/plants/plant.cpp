@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace uchosma {
@@ -11,6 +12,16 @@ int Plant::chain_dim() const {
   int n = 0;
   for (const LoopInfo& loop : loops()) n += loop.order;
   return n;
+}
+
+std::vector<std::string> Plant::state_names() const {
+  std::vector<std::string> names;
+  for (int i = 1; i <= state_dim(); ++i) {
+    std::string name = "x";  // not "x" + to_string(i): g++ 12 -Wrestrict false positive
+    name += std::to_string(i);
+    names.push_back(std::move(name));
+  }
+  return names;
 }
 
 // F_l = e_{n_l}' − v_l along the true flow when the actuator applies actuator_from_chain(v).

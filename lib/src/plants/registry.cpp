@@ -12,6 +12,7 @@
 #include "uchosma/plants/chain.hpp"
 #include "uchosma/plants/helicopter.hpp"
 #include "uchosma/plants/robot_arm.hpp"
+#include "uchosma/plants/state_space.hpp"
 
 namespace uchosma {
 namespace {
@@ -67,6 +68,14 @@ class ParamReader {
     return *v;
   }
 
+  /// A list of strings (required: the caller checked `has`).
+  std::vector<std::string> strings(const std::string& key) const {
+    const PlantValue& value = spec_.params.at(key);
+    if (const auto* v = std::get_if<std::vector<std::string>>(&value)) return *v;
+    if (const auto* v = std::get_if<std::vector<double>>(&value); v && v->empty()) return {};
+    throw PlantSpecError("plant", key, "expected a list of strings, got " + type_name(value));
+  }
+
   Expression expression(const std::string& key, const std::string& fallback, int n_states) const {
     const std::string text = string(key, fallback);
     try {
@@ -80,7 +89,8 @@ class ParamReader {
   static std::string type_name(const PlantValue& v) {
     if (std::holds_alternative<double>(v)) return "a number";
     if (std::holds_alternative<std::string>(v)) return "a string";
-    return "a list";
+    if (std::holds_alternative<std::vector<std::string>>(v)) return "a list of strings";
+    return "a list of numbers";
   }
   const PlantSpec& spec_;
 };
@@ -147,6 +157,45 @@ PlantSpec chain_example() {
               {"g", std::string("2 + cos(x1)")}};
   s.disturbance = "2 + 4*sin(t/2) + 0.6*sin(10*t)";
   s.reference = {"sin(t)^2", "sin(2*t)", "2*cos(2*t)"};
+  return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+std::vector<PlantParameterInfo> state_space_params() {
+  return {{"states", "names of the physical states, a list of strings (used in f, g, output and d)", true},
+          {"f", "drift f(t, x), one expression per state", true},
+          {"g", "input vector field g(t, x), one expression per state", true},
+          {"output", "the controlled output y = h(t, x), an expression", true}};
+}
+
+std::shared_ptr<const Plant> make_state_space(const PlantSpec& spec) {
+  const ParamReader r(spec, state_space_params());
+  StateSpaceInput in;
+  in.states = r.strings("states");
+  in.f = r.strings("f");
+  in.g = r.strings("g");
+  in.output = r.string("output", "");
+  in.disturbance = spec.disturbance;
+  StateSpaceNormalForm form;
+  try {
+    form = state_space_normal_form(in);
+  } catch (const StateSpaceError& e) {
+    if (e.key() == "d") throw PlantSpecError("disturbance", "d", e.what());
+    const std::string key = e.index() >= 0 ? e.key() + "[" + std::to_string(e.index()) + "]" : e.key();
+    throw PlantSpecError("plant", key, e.what());
+  }
+  std::vector<Expression> ref = reference(spec, form.relative_degree);
+  return std::make_shared<StateSpacePlant>(in.states, std::move(form), std::move(ref));
+}
+
+PlantSpec state_space_example() {
+  PlantSpec s;  // a pendulum driven through a first-order actuator (relative degree 3)
+  s.kind = "state_space";
+  s.params = {{"states", std::vector<std::string>{"theta", "omega", "i"}},
+              {"f", std::vector<std::string>{"omega", "-9.81*sin(theta) - 0.1*omega + 2*i", "-5*i"}},
+              {"g", std::vector<std::string>{"0", "0", "4"}},
+              {"output", std::string("theta")}};
+  s.disturbance = "0.2*sin(t)";
   return s;
 }
 
@@ -278,6 +327,10 @@ const std::vector<PlantKindInfo>& plant_registry() {
       {"chain",
        "chain of integrators x_n' = f(t,x) + g(t,x)(u + d), optional reference; F = f + g d",
        chain_params(), make_chain, chain_example},
+      {"state_space",
+       "x' = f(t,x) + g(t,x)(u + d) with output y = h(t,x); relative degree r and the chain "
+       "e_k = L_f^(k-1) h found symbolically; F = L_f^r h + L_g L_f^(r-1) h d",
+       state_space_params(), make_state_space, state_space_example},
       {"robot_arm",
        "single-link manipulator of paper Sec. 4.1 (eq. 27) with the linearising input; F = d "
        "(+ mismatch)",

@@ -57,12 +57,13 @@ void complete_problem(Problem& p) {
                            std::to_string(p.controllers.size()));
   // An initial condition has the chain coordinates of every loop and the law's own states (e.g.
   // z2 of a first-order super-twisting loop), as in a problem file (problems/README.md).
-  std::size_t dim = 0;
+  // A state_space plant's initial conditions are its physical state instead of the chains.
+  std::size_t dim = p.plant->physical_initial_conditions() ? static_cast<std::size_t>(p.plant->state_dim()) : 0;
   for (std::size_t l = 0; l < loops.size(); ++l) {
     const std::string key = loops.size() == 1 ? "controller" : "controller." + loops[l].name;
     try {
       const auto law = make_controller(p.controllers[l], loops[l].order);
-      dim += static_cast<std::size_t>(loops[l].order + law->augmented_dim());
+      dim += static_cast<std::size_t>((p.plant->physical_initial_conditions() ? 0 : loops[l].order) + law->augmented_dim());
     } catch (const ControllerSpecError& e) {
       fail(key + (e.key().empty() ? "" : "." + e.key()), e.what());
     } catch (const std::exception& e) {

@@ -161,10 +161,12 @@ class ProblemReader {
         spec.params[key] = *v.value<std::string>();
       } else if (v.is_number()) {
         spec.params[key] = *t.number(key);
+      } else if (v.is_array() && !v.as_array()->empty() && v.as_array()->front().is_string()) {
+        spec.params[key] = *t.strings(key);
       } else if (v.is_array()) {
         spec.params[key] = *t.numbers(key, false);
       } else {
-        t.fail(key, "expected a number, a string or an array of numbers, got " +
+        t.fail(key, "expected a number, a string or an array of numbers or strings, got " +
                         problem_detail::type_name(v));
       }
     }
@@ -305,7 +307,7 @@ class ProblemReader {
         if (disturbance_t_) disturbance_t_->fail_missing("Delta", why);
         throw ProblemError(file_, 0, 0, "disturbance.Delta", "missing required key: " + why);
       }
-      ic_dim_ += loop.order + rc.built->augmented_dim();
+      ic_dim_ += (p_.plant->physical_initial_conditions() ? 0 : loop.order) + rc.built->augmented_dim();
       augmented_ += rc.built->augmented_dim();
       for (const auto& key : parameter_keys(*find_controller_kind(rc.spec.kind))) tunable_set_.insert(key);
       p_.controllers.push_back(std::move(rc.spec));
@@ -559,7 +561,9 @@ class ProblemReader {
 
   // ---- [scenario] ----------------------------------------------------------------------------
   std::string ic_description() const {
-    std::string d = "the chain dimension " + std::to_string(ic_dim_ - augmented_);
+    std::string d = p_.plant->physical_initial_conditions()
+                        ? "the physical state (" + problem_detail::join(p_.plant->state_names()) + ")"
+                        : "the chain dimension " + std::to_string(ic_dim_ - augmented_);
     if (augmented_ > 0) {
       d += " plus " + std::to_string(augmented_) +
            " super-twisting coordinate: initial conditions are (z1, z2) of eq. 5";

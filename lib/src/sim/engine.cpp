@@ -88,15 +88,21 @@ Layout make_layout(const ClosedLoop& loop, const SimOptions& opt) {
 }
 
 void initial_state(const Layout& L, const double* ic, double* x, double* z) {
-  L.plant->state_from_chain(0.0, ic, x);
-  for (const LoopSlot& s : L.loops) s.controller->initial_internal(ic + s.e_offset, z + s.z_offset);
+  std::vector<double> e(ic, ic + L.ne);
+  int a = L.ne;  // where the super-twisting coordinates start in ic
+  if (L.plant->physical_initial_conditions()) {
+    std::copy(ic, ic + L.nx, x);
+    L.plant->chain_from_state(0.0, x, e.data());
+    a = L.nx;
+  } else {
+    L.plant->state_from_chain(0.0, ic, x);
+  }
+  for (const LoopSlot& s : L.loops) s.controller->initial_internal(e.data() + s.e_offset, z + s.z_offset);
   if (L.n_aug == 0) return;
   // v(0) = z2(0) − F(0) on first-order super-twisting loops (paper eq. 5: z2 = v + F).
-  std::vector<double> e(ic, ic + L.ne), vchain(L.nloops), dz(L.nz), sigma(L.nloops),
-      u0(L.nloops), F(L.nloops);
+  std::vector<double> vchain(L.nloops), dz(L.nz), sigma(L.nloops), u0(L.nloops), F(L.nloops);
   evaluate_laws(L, e.data(), z, vchain.data(), dz.data(), sigma.data(), u0.data());
   L.plant->lumped_disturbance(0.0, x, vchain.data(), F.data());
-  int a = L.ne;
   for (int l = 0; l < L.nloops; ++l) {
     const LoopSlot& s = L.loops[l];
     if (s.aug == 1) z[s.v_z] = ic[a++] - F[l];
@@ -154,7 +160,7 @@ void saturate(const std::vector<double>& u_limit, int nu, double* u) {
 }
 
 bool state_ok(const Layout& L, const double* x, const double* z, const double* u, double limit,
-              std::string* why) {
+              std::string* why, double t) {
   for (int i = 0; i < L.nx; ++i) {
     if (!std::isfinite(x[i])) {
       *why = "state x" + std::to_string(i + 1) + " is not finite";
@@ -174,6 +180,10 @@ bool state_ok(const Layout& L, const double* x, const double* z, const double* u
   for (int j = 0; j < L.nu; ++j)
     if (!std::isfinite(u[j])) {
       *why = "actuator input u" + std::to_string(j + 1) + " is not finite";
+      if (!std::isnan(t)) {
+        const std::string reason = L.plant->nonfinite_input_reason(t, x);
+        if (!reason.empty()) *why += ": " + reason;
+      }
       return false;
     }
   return true;

@@ -47,14 +47,17 @@ struct Layout {
   std::shared_ptr<const VectorModels> vector;
 
   int n_err() const { return ne + n_aug; }
+  /// Entries of an initial condition (initial_state).
+  int ic_dim() const { return plant->ic_dim() + n_aug; }
 };
 
 /// Builds and checks the layout for these options (measured loops, and whether the vector engine
 /// runs it); throws std::invalid_argument for a malformed closed loop.
 Layout make_layout(const ClosedLoop& loop, const SimOptions& opt);
 
-/// Physical state x, internal state z from the initial condition ic (ne + n_aug entries).
-/// Throws PlantDomainError from the plant when ic is unreachable.
+/// Physical state x, internal state z from the initial condition ic (ic_dim() entries: chain
+/// coordinates, or the physical state when Plant::physical_initial_conditions(), then the
+/// super-twisting coordinates). Throws PlantDomainError from the plant when ic is unreachable.
 void initial_state(const Layout& L, const double* ic, double* x, double* z);
 
 /// Explicit evaluation of every law at (e, z): chain inputs vchain, internal rates dz, σ per loop
@@ -79,9 +82,10 @@ void sliding_errors(const Layout& L, const double* sigma, const double* z, const
 /// Clamps u to ±u_limit where a limit is set (0 = none).
 void saturate(const std::vector<double>& u_limit, int nu, double* u);
 
-/// True when x, z, u are finite and max |x| ≤ limit; otherwise fills `why`.
+/// True when x, z, u are finite and max |x| ≤ limit; otherwise fills `why` (for a non-finite
+/// input with the plant's nonfinite_input_reason at time t, when t is given).
 bool state_ok(const Layout& L, const double* x, const double* z, const double* u, double limit,
-              std::string* why);
+              std::string* why, double t = std::numeric_limits<double>::quiet_NaN());
 
 /// What MetricsAccumulator has gathered, and what the vector engine keeps per lane.
 struct MetricSums {

@@ -96,7 +96,7 @@ class FixedStepLane {
     saturate(opt_.settings.u_limit, L_.nu, u_);
     if (!finite_and_bounded()) {
       std::string why;
-      state_ok(L_, x_, z_, u_, opt_.divergence_limit, &why);
+      state_ok(L_, x_, z_, u_, opt_.divergence_limit, &why, t);
       r_.status = SimStatus::diverged;
       r_.message = "diverged at t = " + std::to_string(t) + ": " + why;
       return end(k, false);

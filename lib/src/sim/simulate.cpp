@@ -147,13 +147,14 @@ ClosedLoop make_closed_loop(const Problem& problem) {
 namespace {
 
 void check_initial_condition(const sim_detail::Layout& L, const std::vector<double>& e0) {
-  if (static_cast<int>(e0.size()) != L.ne + L.n_aug)
+  const std::string coords =
+      L.plant->physical_initial_conditions() ? "physical state" : "chain coordinates";
+  if (static_cast<int>(e0.size()) != L.ic_dim())
     throw std::invalid_argument("initial condition has " + std::to_string(e0.size()) +
-                                " entries; the closed loop needs " +
-                                std::to_string(L.ne + L.n_aug) +
-                                (L.n_aug ? " (chain coordinates, then z2 of each first-order "
-                                           "super-twisting loop)"
-                                         : " (chain coordinates)"));
+                                " entries; the closed loop needs " + std::to_string(L.ic_dim()) +
+                                " (" + coords +
+                                (L.n_aug ? ", then z2 of each first-order super-twisting loop)"
+                                         : ")"));
   for (std::size_t i = 0; i < e0.size(); ++i)
     if (!std::isfinite(e0[i]))
       throw std::invalid_argument("initial condition entry " + std::to_string(i + 1) +

@@ -68,6 +68,17 @@ class Plant {
   virtual std::vector<LoopInfo> loops() const = 0;
   /// Σ n_l, the length of e.
   int chain_dim() const;
+  /// True when initial conditions are physical states (ic_box / ics over x, `state_space`);
+  /// false (every other plant): they are chain coordinates e, mapped by state_from_chain.
+  virtual bool physical_initial_conditions() const { return false; }
+  /// The length of an initial condition without the laws' own states: state_dim() when
+  /// physical_initial_conditions(), else chain_dim().
+  int ic_dim() const { return physical_initial_conditions() ? state_dim() : chain_dim(); }
+  /// Names of the physical state's entries (default x1..x{state_dim}).
+  virtual std::vector<std::string> state_names() const;
+  /// Why the actuator map gave a non-finite input at (t, x), when the plant knows (e.g. a
+  /// singular input map and where); "" otherwise. The engines add it to a `diverged` message.
+  virtual std::string nonfinite_input_reason(double /*t*/, const double* /*x*/) const { return {}; }
 
   /// Physical state for chain coordinates e at time t (initial conditions are given in chain
   /// coordinates). Throws PlantDomainError when e is not reachable.

@@ -1,5 +1,5 @@
 #pragma once
-// Registry of plant kinds ("chain", "robot_arm", "car", "helicopter"), used by problem files and
+// Registry of plant kinds ("chain", "state_space", "robot_arm", "car", "helicopter"), used by problem files and
 // the contract tests. A plant is configured from a PlantSpec: the [plant] table's keys (numbers,
 // strings, lists), the [disturbance] expression and the optional [reference]. Each kind lists the
 // keys it accepts; anything else is a PlantSpecError naming the key.
@@ -16,8 +16,9 @@
 
 namespace uchosma {
 
-/// A value in the [plant] table: a number, a string (expression or name) or a list of numbers.
-using PlantValue = std::variant<double, std::string, std::vector<double>>;
+/// A value in the [plant] table: a number, a string (expression or name), a list of numbers or
+/// a list of strings (names or expressions, `state_space`).
+using PlantValue = std::variant<double, std::string, std::vector<double>, std::vector<std::string>>;
 
 struct PlantSpec {
   std::string kind = "chain";

@@ -1,0 +1,87 @@
+// A `state_space` plant that is already a chain (p' = v, v' = f + g (u + d), y = p) against the
+// shipped `chain` problem it restates (problems/mass_spring_friction.toml): two independent paths
+// (the chain plant's f, g from the file; the state-space plant's from GiNaC's Lie derivatives)
+// give the same trajectory and settling time. And a run through a singular input map stops with
+// the plant's reason and the place.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "../sanitized_build.hpp"
+#include "uchosma/plants/registry.hpp"
+#include "uchosma/problem/problem_file.hpp"
+#include "uchosma/sim/simulate.hpp"
+
+namespace uchosma {
+namespace {
+
+using Strings = std::vector<std::string>;
+
+Problem chain_problem() {
+  return load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/mass_spring_friction.toml");
+}
+
+/// The same plant as its physics: position p and velocity v (the file's f over x1 = p, x2 = v).
+Problem state_space_problem() {
+  Problem p = chain_problem();
+  PlantSpec s;
+  s.kind = "state_space";
+  s.params = {{"states", Strings{"p", "v"}},
+              {"f", Strings{"v", "(-2*p - 0.5*v - 0.3*tanh(v/0.5))/1.0"}},
+              {"g", Strings{"0", "1/1.0"}},
+              {"output", std::string("p")}};
+  s.disturbance = p.disturbance.d;
+  p.plant_spec = s;
+  p.plant = make_plant(s);
+  return p;
+}
+
+TEST(StateSpaceSim, ChainWrittenAsStateSpaceMatchesTheChainPlant) {
+  const Problem cp = chain_problem(), sp = state_space_problem();
+  ASSERT_EQ(sp.plant->loops()[0].order, 2);
+  SimOptions o = sim_options_from_problem(cp);
+  o.horizon = testing::full_or_light(6.0, 3.0);
+  o.settings.step = 1e-3;
+  o.record_trajectory = true;
+  o.output_rate = 50.0;
+  o.vector_lanes = false;  // both on the scalar engine: only the plant's path differs
+  const ClosedLoop cl = make_closed_loop(cp), sl = make_closed_loop(sp);
+  for (const std::vector<double>& ic : {std::vector<double>{1.0, 0.0}, {-0.5, 0.8}}) {
+    const SimResult a = simulate(cl, ic, o), b = simulate(sl, ic, o);  // x = e: no reference
+    ASSERT_EQ(a.status, b.status) << b.message;
+    ASSERT_EQ(a.trajectory->t.size(), b.trajectory->t.size());
+    // The derived expressions round differently from the file's (GiNaC reorders sums and
+    // works on exact rationals), so the runs agree to rounding, not bit for bit.
+    for (std::size_t k = 0; k < a.trajectory->t.size(); ++k)
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_NEAR(a.trajectory->x[k][static_cast<std::size_t>(i)], b.trajectory->x[k][static_cast<std::size_t>(i)], 1e-8);
+        EXPECT_NEAR(a.trajectory->e[k][static_cast<std::size_t>(i)], b.trajectory->e[k][static_cast<std::size_t>(i)], 1e-8);
+      }
+    if (a.status == SimStatus::settled) {
+      EXPECT_NEAR(*a.settling_time, *b.settling_time, 1.5 * o.settings.step);
+    }
+    EXPECT_NEAR(a.peak_u, b.peak_u, 1e-6 * (1 + a.peak_u));
+  }
+}
+
+// p' = v, v' = −p + (p + 0.2) u, y = p: b = p + 0.2 vanishes at p = −0.2, where the run starts.
+TEST(StateSpaceSim, SingularInputMapStopsTheRunWithItsPlace) {
+  Problem sp = state_space_problem();
+  PlantSpec s = sp.plant_spec;
+  s.params["f"] = Strings{"v", "-p"};
+  s.params["g"] = Strings{"0", "p + 0.2"};
+  s.disturbance = "0";
+  sp.plant = make_plant(s);
+  SimOptions o = sim_options_from_problem(sp);
+  o.horizon = 3.0;
+  o.settings.step = 1e-3;
+  o.settings.method = SimulationMethod::euler;
+  const SimResult r = simulate(make_closed_loop(sp), {-0.2, 0.0}, o);
+  EXPECT_EQ(r.status, SimStatus::diverged);
+  EXPECT_NE(r.message.find("singular input map"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("p = -0.2"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace uchosma
