@@ -309,7 +309,8 @@ int program_main(int argc, char** argv) {
                  "simulate a comparison row instead of [controller]: the LABEL of a [compare.LABEL] "
                  "table, or a controller kind (then with the registry's example gains)");
   app.add_option("--ic", opt.ic,
-                 "initial condition in chain coordinates, comma separated: e1,...,en (for "
+                 "initial condition in chain coordinates, comma separated: e1,...,en (a "
+                 "state_space plant: its physical states, in `states` order; for "
                  "uniform_sta/sta on a first-order plant: z1,z2); default: the problem's ics");
   app.add_option("--csv", opt.csv,
                  "write the trajectory as CSV: ic index, t, chain coordinates, physical state, "

@@ -10,7 +10,7 @@ file(MAKE_DIRECTORY ${_w})
 # and helicopter gains violate Theorem 1 for the declared Delta, in helicopter_pitch the pitch loop;
 # the others satisfy it).
 foreach(pair robot_arm:1 helicopter:1 helicopter_pitch:1 car:0 chain3:0 double_integrator:0 uniform_sta:0
-             robot_arm_fixed_time:0)
+             robot_arm_fixed_time:0 pendulum_motor:0)
   string(REPLACE ":" ";" pv ${pair})
   list(GET pv 0 name)
   list(GET pv 1 code)
@@ -35,6 +35,13 @@ add_test(NAME cli.verify.fixed_time_gains
          COMMAND ${_expect} 0 -- ${_v} ${_p}/robot_arm.toml --gains ${_w}/fixed_time_gains.json --conditions-only --quiet)
 add_test(NAME cli.verify.uniformity_max_bad
          COMMAND ${_expect} 2 -- ${_v} ${_p}/robot_arm.toml --uniformity-max 40)
+
+# A state_space plant whose input gain changes sign over the scenario's box: the conditions
+# check says so (the relative degree is not constant there) instead of guessing.
+add_test(NAME cli.verify.state_space_relative_degree_not_constant
+         COMMAND ${_expect} 0 --stderr "changes sign over the scenario"
+                 --stderr "the relative degree is not constant on the scenario's box"
+                 -- ${_v} ${UCHOSMA_CLI_TEST_DIR}/state_space_singular.toml --conditions-only)
 
 # Bad input: exit 2, the message names file and key, nothing written.
 add_test(NAME cli.verify.bad_problem

@@ -41,7 +41,22 @@ TEST_P(ShippedProblem, LoadsAndIsConsistent) {
 
 INSTANTIATE_TEST_SUITE_P(Problems, ShippedProblem,
                          ::testing::Values("robot_arm", "car", "helicopter", "helicopter_pitch", "double_integrator",
-                                           "chain3", "uniform_sta", "mass_spring_friction", "robot_arm_fixed_time"));
+                                           "chain3", "uniform_sta", "mass_spring_friction", "robot_arm_fixed_time",
+                                           "pendulum_motor"));
+
+// The state_space problem: relative degree 3 from its physics, initial conditions over its three
+// states (the 3 x 3 x 3 grid of physical states, not chain coordinates).
+TEST(ShippedProblems, PendulumMotorIsAStateSpacePlant) {
+  const Problem p = load_problem(problems_dir() / "pendulum_motor.toml");
+  EXPECT_EQ(p.plant->kind(), "state_space");
+  EXPECT_TRUE(p.plant->physical_initial_conditions());
+  ASSERT_EQ(p.plant->loops().size(), 1u);
+  EXPECT_EQ(p.plant->loops()[0].order, 3);
+  EXPECT_EQ(p.plant->state_names(), (std::vector<std::string>{"theta", "omega", "i"}));
+  const auto ics = p.scenario.initial_conditions();
+  ASSERT_EQ(ics.size(), 27u);
+  EXPECT_EQ(ics.front(), (std::vector<double>{-0.3, -0.5, -0.5}));
+}
 
 TEST(ShippedProblems, EveryTomlFileInProblemsIsListed) {
   int count = 0;

@@ -22,19 +22,22 @@ Problem chain_problem() {
   return load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/mass_spring_friction.toml");
 }
 
-/// The same plant as its physics: position p and velocity v (the file's f over x1 = p, x2 = v).
-Problem state_space_problem() {
+/// The chain problem with a state_space plant over position p and velocity v.
+Problem state_space_problem(const std::string& f2, const std::string& g2, const std::string& d) {
   Problem p = chain_problem();
   PlantSpec s;
   s.kind = "state_space";
-  s.params = {{"states", Strings{"p", "v"}},
-              {"f", Strings{"v", "(-2*p - 0.5*v - 0.3*tanh(v/0.5))/1.0"}},
-              {"g", Strings{"0", "1/1.0"}},
+  s.params = {{"states", Strings{"p", "v"}}, {"f", Strings{"v", f2}}, {"g", Strings{"0", g2}},
               {"output", std::string("p")}};
-  s.disturbance = p.disturbance.d;
+  s.disturbance = d;
   p.plant_spec = s;
   p.plant = make_plant(s);
   return p;
+}
+
+/// The same plant as its physics: the file's f over x1 = p, x2 = v.
+Problem state_space_problem() {
+  return state_space_problem("(-2*p - 0.5*v - 0.3*tanh(v/0.5))/1.0", "1/1.0", chain_problem().disturbance.d);
 }
 
 TEST(StateSpaceSim, ChainWrittenAsStateSpaceMatchesTheChainPlant) {
@@ -67,12 +70,7 @@ TEST(StateSpaceSim, ChainWrittenAsStateSpaceMatchesTheChainPlant) {
 
 // p' = v, v' = −p + (p + 0.2) u, y = p: b = p + 0.2 vanishes at p = −0.2, where the run starts.
 TEST(StateSpaceSim, SingularInputMapStopsTheRunWithItsPlace) {
-  Problem sp = state_space_problem();
-  PlantSpec s = sp.plant_spec;
-  s.params["f"] = Strings{"v", "-p"};
-  s.params["g"] = Strings{"0", "p + 0.2"};
-  s.disturbance = "0";
-  sp.plant = make_plant(s);
+  const Problem sp = state_space_problem("-p", "p + 0.2", "0");
   SimOptions o = sim_options_from_problem(sp);
   o.horizon = 3.0;
   o.settings.step = 1e-3;

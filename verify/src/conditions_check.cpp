@@ -198,6 +198,7 @@ ConditionsCheck check_conditions(const Problem& problem) {
     }
     check.loops.push_back(std::move(lc));
   }
+  if (dynamic_cast<const StateSpacePlant*>(problem.plant.get())) check.normal_form = problem.plant->describe();
   if (auto w = relative_degree_warning(problem)) check.warnings.push_back(*w);
   check.delta = observe_delta(problem);
   if (check.delta.too_small()) {
@@ -259,6 +260,7 @@ nlohmann::json to_json(const ConditionsCheck& check) {
                 {"samples", check.delta.samples}};
   j["loops"] = loops;
   j["warnings"] = check.warnings;
+  if (!check.normal_form.empty()) j["normal_form"] = check.normal_form;
   j["holds"] = check.all_hold();
   j["applies"] = std::all_of(check.loops.begin(), check.loops.end(),
                              [](const LoopConditions& l) { return l.applies(); });
@@ -269,6 +271,7 @@ nlohmann::json to_json(const ConditionsCheck& check) {
 std::string format_table(const ConditionsCheck& check) {
   std::ostringstream out;
   out << fmt::format("Problem {}: Theorem 1 / Lemma 1 conditions\n", check.problem);
+  if (!check.normal_form.empty()) out << "plant: " << check.normal_form << "\n";
   for (const auto& l : check.loops) {
     out << fmt::format("\nloop {} (order {}, controller {})\n", l.loop, l.order, l.kind);
     if (!l.report) {

@@ -296,6 +296,7 @@ class ProblemReader {
     controller_t_ = root_.subtable("controller");
     if (!controller_t_) fail_missing_table("controller", "it needs at least `kind`");
     std::vector<ReadController> read = read_controller_table(*controller_t_, std::nullopt);
+    if (p_.plant->physical_initial_conditions()) ic_dim_ = p_.plant->state_dim();
     for (std::size_t l = 0; l < read.size(); ++l) {
       const LoopInfo& loop = loops_[l];
       ReadController& rc = read[l];
@@ -307,6 +308,7 @@ class ProblemReader {
         if (disturbance_t_) disturbance_t_->fail_missing("Delta", why);
         throw ProblemError(file_, 0, 0, "disturbance.Delta", "missing required key: " + why);
       }
+      // Initial conditions: every loop's chain coordinates, or the physical state once (below).
       ic_dim_ += (p_.plant->physical_initial_conditions() ? 0 : loop.order) + rc.built->augmented_dim();
       augmented_ += rc.built->augmented_dim();
       for (const auto& key : parameter_keys(*find_controller_kind(rc.spec.kind))) tunable_set_.insert(key);

@@ -54,6 +54,9 @@ struct ConditionsCheck {
   std::vector<LoopConditions> loops;
   DeltaObservation delta;
   std::vector<std::string> warnings;
+  /// A state_space plant's normal form as derived (Plant::describe(): relative degree, the chain
+  /// coordinates L_f^(k-1) h, f = L_f^r h and g = L_g L_f^(r-1) h); empty for the other kinds.
+  std::string normal_form;
   /// Every analytic condition shown holds, covered or not (vacuously true for a loop without
   /// any). What they are worth is `verdict()`.
   bool all_hold() const;
