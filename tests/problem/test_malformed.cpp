@@ -87,7 +87,7 @@ const BadCase kCases[] = {
     {"state_space_system_call", "plant.output", "function 'system' at position 0 is not in the whitelist", 8},
     {"state_space_no_relative_degree", "plant.output", "the relative degree is undefined", 8},
     {"state_space_reference_length", "reference.r", "expected 4 expressions", 4},
-    {"state_space_ic_box_chain_dim", "scenario.ic_box", "expected 3 rows [lo, hi] (the physical state (theta, omega, i))", 22},
+    {"state_space_ic_box_chain_dim", "scenario.ic_box", "expected 3 rows [lo, hi] (the physical state (theta, omega, i))", 23},
 };
 
 std::filesystem::path bad_dir() { return std::filesystem::path(UCHOSMA_TESTS_DIR) / "problem" / "bad"; }

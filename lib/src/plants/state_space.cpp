@@ -184,9 +184,19 @@ class FromGinac {
       return a;
     }
     if (GiNaC::is_a<GiNaC::mul>(e)) {
-      // Factors with a negative integer exponent go to a denominator: a·b / (c·d).
+      // A negative coefficient becomes a negation (exact): −(0.1·ω) rather than ω·(−0.1).
+      const GiNaC::ex& c = e.op(e.nops() - 1);
+      if (GiNaC::is_a<GiNaC::numeric>(c) && GiNaC::ex_to<GiNaC::numeric>(c).is_real() &&
+          GiNaC::ex_to<GiNaC::numeric>(c).is_negative())
+        return op(Op::neg, {build(-e)});
+      // The coefficient first; factors with a negative integer exponent go to a denominator:
+      // c·a·b / (d·e).
+      std::vector<std::size_t> order;
+      if (GiNaC::is_a<GiNaC::numeric>(c)) order.push_back(e.nops() - 1);
+      for (std::size_t k = 0; k < e.nops(); ++k)
+        if (order.empty() || k != order.front()) order.push_back(k);
       std::vector<GiNaC::ex> num, den;
-      for (std::size_t k = 0; k < e.nops(); ++k) {
+      for (std::size_t k : order) {
         const GiNaC::ex& f = e.op(k);
         if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
             GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative() &&
@@ -270,7 +280,13 @@ std::string print(const Tree& tree, const std::vector<std::string>& names, int d
       }
       case Op::variable: s[i] = names[static_cast<std::size_t>(n.var)]; break;
       case Op::neg: s[i] = "-" + wrap(n.args[0], 4); break;
-      case Op::add: s[i] = wrap(n.args[0], 1) + " + " + wrap(n.args[1], 2); break;
+      case Op::add: {
+        const Node& b = tree.nodes[static_cast<std::size_t>(n.args[1])];
+        // a + (−b) is printed a − b: the same double (negation is exact).
+        s[i] = b.op == Op::neg ? wrap(n.args[0], 1) + " - " + wrap(b.args[0], 2)
+                               : wrap(n.args[0], 1) + " + " + wrap(n.args[1], 2);
+        break;
+      }
       case Op::sub: s[i] = wrap(n.args[0], 1) + " - " + wrap(n.args[1], 2); break;
       case Op::mul: s[i] = wrap(n.args[0], 2) + "*" + wrap(n.args[1], 4); break;
       case Op::div: s[i] = wrap(n.args[0], 2) + "/" + wrap(n.args[1], 4); break;
