@@ -181,8 +181,9 @@ std::shared_ptr<const Plant> make_state_space(const PlantSpec& spec) {
     form = state_space_normal_form(in);
   } catch (const StateSpaceError& e) {
     if (e.key() == "d") throw PlantSpecError("disturbance", "d", e.what());
-    const std::string key = e.index() >= 0 ? e.key() + "[" + std::to_string(e.index()) + "]" : e.key();
-    throw PlantSpecError("plant", key, e.what());
+    if (e.index() < 0) throw PlantSpecError("plant", e.key(), e.what());
+    const auto i = static_cast<std::size_t>(e.index());
+    throw PlantSpecError("plant", e.key(), "entry " + std::to_string(i + 1) + ": " + e.what(), i);
   }
   std::vector<Expression> ref = reference(spec, form.relative_degree);
   return std::make_shared<StateSpacePlant>(in.states, std::move(form), std::move(ref));
