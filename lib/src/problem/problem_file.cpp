@@ -139,10 +139,12 @@ class ProblemReader {
         spec.params[key] = *v.value<std::string>();
       } else if (v.is_number()) {
         spec.params[key] = *t.number(key);
+      } else if (v.is_array() && !v.as_array()->empty() && v.as_array()->front().is_string()) {
+        spec.params[key] = *t.strings(key);
       } else if (v.is_array()) {
         spec.params[key] = *t.numbers(key, false);
       } else {
-        t.fail(key, "expected a number, a string or an array of numbers, got " +
+        t.fail(key, "expected a number, a string or an array of numbers or strings, got " +
                         problem_detail::type_name(v));
       }
     }
@@ -255,6 +257,7 @@ class ProblemReader {
     controller_t_ = root_.subtable("controller");
     if (!controller_t_) fail_missing_table("controller", "it needs at least `kind`");
     std::vector<ReadController> read = read_controller_table(*controller_t_, std::nullopt);
+    if (p_.plant->physical_initial_conditions()) ic_dim_ = p_.plant->state_dim();
     for (std::size_t l = 0; l < read.size(); ++l) {
       const LoopInfo& loop = loops_[l];
       ReadController& rc = read[l];
@@ -266,7 +269,8 @@ class ProblemReader {
         if (disturbance_t_) disturbance_t_->fail_missing("Delta", why);
         throw ProblemError(file_, 0, 0, "disturbance.Delta", "missing required key: " + why);
       }
-      ic_dim_ += loop.order + rc.built->augmented_dim();
+      // Initial conditions: every loop's chain coordinates, or the physical state once (below).
+      ic_dim_ += (p_.plant->physical_initial_conditions() ? 0 : loop.order) + rc.built->augmented_dim();
       augmented_ += rc.built->augmented_dim();
       for (const auto& key : parameter_keys(*find_controller_kind(rc.spec.kind))) tunable_set_.insert(key);
       p_.controllers.push_back(std::move(rc.spec));
@@ -517,7 +521,9 @@ class ProblemReader {
 
   // ---- [scenario] ----------------------------------------------------------------------------
   std::string ic_description() const {
-    std::string d = "the chain dimension " + std::to_string(ic_dim_ - augmented_);
+    std::string d = p_.plant->physical_initial_conditions()
+                        ? "the physical state (" + problem_detail::join(p_.plant->state_names()) + ")"
+                        : "the chain dimension " + std::to_string(ic_dim_ - augmented_);
     if (augmented_ > 0) {
       d += " plus " + std::to_string(augmented_) +
            " super-twisting coordinate: initial conditions are (z1, z2) of eq. 5";
