@@ -117,7 +117,7 @@ target_compile_options(uchosma_warnings INTERFACE -Wall -Wextra -Wpedantic
 add_subdirectory(lib)
 add_subdirectory(cli)
 add_subdirectory(verify)
-add_subdirectory(sim)
+add_subdirectory(simulator)
 add_subdirectory(tuner)
 if(UCHOSMA_PYTHON)
   add_subdirectory(python)

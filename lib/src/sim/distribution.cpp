@@ -109,7 +109,7 @@ struct Bytes {
   }
 };
 
-// The exception types simulate() throws that callers tell apart (sim/main.cpp catches
+// The exception types simulate() throws that callers tell apart (simulator/main.cpp catches
 // PlantDomainError and std::invalid_argument); anything else travels as std::runtime_error.
 enum class ErrorKind : std::uint8_t { plant_domain = 1, controller_spec, invalid_argument, domain_error, other };
 
