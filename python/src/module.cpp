@@ -259,7 +259,9 @@ py::dict simulate_one(const Problem& problem, const std::vector<double>& ic, std
   py::array_t<double> t(tr.t.size());
   std::copy(tr.t.begin(), tr.t.end(), t.mutable_data());
   d["t"] = t;
-  d["e"] = matrix(tr.e, ic.size());
+  std::size_t chain_dim = 0;  // the chain coordinates' width: Σ loop orders (a state-space plant's r < dim x)
+  for (const auto& l : problem.plant->loops()) chain_dim += static_cast<std::size_t>(l.order);
+  d["e"] = matrix(tr.e, chain_dim);
   d["x"] = matrix(tr.x, static_cast<std::size_t>(problem.plant->state_dim()));
   d["u"] = matrix(tr.u, static_cast<std::size_t>(problem.plant->input_dim()));
   d["sigma"] = matrix(tr.sigma, loops);

@@ -1,6 +1,8 @@
 """uchosma.simulate: numpy arrays of the right shape and dtype, and invariants of the trajectory
 (the time grid is the step's, e at t = 0 is the initial condition passed, the settling time is
 where max_i |e_i| stays within ε), the metrics agreeing with the trajectory they come from."""
+import tomllib
+
 import numpy as np
 import pytest
 
@@ -55,3 +57,23 @@ def test_a_wrong_initial_condition_raises():
     problem = uchosma.load_problem(SOURCE / "tests" / "tuner" / "tiny.toml")
     with pytest.raises(ValueError):
         uchosma.simulate(problem, [1.0, 2.0, 3.0])
+
+
+def test_a_state_space_plant_has_chain_and_physical_widths():
+    # y = x1 of x1' = x2, x2' = -x1 + z + u, z' = -z: relative degree 2 < dim x = 3 (z is the
+    # internal state), so e has r = 2 columns and x has 3.
+    with open(SOURCE / "tests" / "tuner" / "tiny.toml", "rb") as f:
+        values = tomllib.load(f)
+    values["plant"] = {"kind": "state_space", "states": ["x1", "x2", "z"], "f": ["x2", "-x1 + z", "-z"],
+                       "g": ["0", "1", "0"], "output": "x1"}
+    values["scenario"]["ic_box"] = [[-1.0, 1.0], [-1.0, 1.0], [-0.5, 0.5]]
+    values["scenario"]["grid"] = [2, 2, 2]
+    problem = uchosma.problem_from_dict(values)
+    r = uchosma.simulate(problem, [0.5, 0.0, 0.25], horizon=0.5)
+    n = len(r["t"])
+    assert r["e"].shape == (n, 2)
+    assert r["x"].shape == (n, 3)
+    assert r["e"][0].tolist() == [0.5, 0.0]  # e = (h, L_f h) = (x1, x2) with r = 0
+    assert r["x"][0].tolist() == [0.5, 0.0, 0.25]
+    # z' = -z whatever u does: the internal state decays as e^{-t}
+    np.testing.assert_allclose(r["x"][-1][2], 0.25 * np.exp(-r["t"][-1]), rtol=1e-3)
