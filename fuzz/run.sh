@@ -13,6 +13,7 @@ secs=${1:-45}
 [ "${FUZZ_NO_BUILD:-0}" = 1 ] || "$root/fuzz/build.sh"
 mkdir -p "$build/corpus/problem" "$build/corpus/expression" "$build/artifacts"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/scripts/lsan.supp:print_suppressions=0}  # scripts/lsan.supp
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 run() {  # target dict corpus...  (exit status: 0, or 1 if the target found a crash)
   local target=$1 dict=$2; shift 2
