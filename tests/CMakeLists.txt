@@ -3,6 +3,15 @@
 include(GoogleTest)
 
 set(UCHOSMA_PROBLEMS_DIR ${PROJECT_SOURCE_DIR}/problems)
+# Under AddressSanitizer (scripts/sanitize) the pattern searches of uchosma-verify run 30-50x
+# slower; the tests that run the program for something else (bad input, determinism, comparison
+# rows) then pass these options: the same stages and code paths with the Lemma 1 search left to
+# its grid and a shorter adversarial search. The Release suite runs the defaults.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+  set(UCHOSMA_TEST_VERIFY_LIGHT --lemma1-evaluations 0 --adversarial-evaluations 20)
+else()
+  set(UCHOSMA_TEST_VERIFY_LIGHT "")
+endif()
 set(UCHOSMA_TESTS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 function(uchosma_test_folder folder)

@@ -45,6 +45,8 @@ struct Options {
   bool quiet = false;
   std::string compare;  ///< --compare: comma-separated labels or kinds
   int uniformity_max = 6;  ///< --uniformity-max K: the study's radii R = 10^-2 … 10^K
+  int lemma1_evaluations = uchosma::verifier::Lemma1Options{}.search_evaluations;  ///< --lemma1-evaluations
+  int adversarial_evaluations = uchosma::VerifyOptions{}.adversarial_evaluations;  ///< --adversarial-evaluations
 };
 
 /// --compare LIST: the rows, resolved before anything runs (a bad name is bad input, exit 2).
@@ -104,6 +106,8 @@ int run(const Options& opt) {
   vo.threads = opt.threads;
   vo.seed = opt.seed;
   vo.uniformity_max_exponent = opt.uniformity_max;
+  vo.lemma1_options.search_evaluations = opt.lemma1_evaluations;
+  vo.adversarial_evaluations = opt.adversarial_evaluations;
   ProgressLine line(!opt.quiet && ::isatty(STDERR_FILENO));
   vo.callbacks.push_back(&line);
   if (!opt.conditions_only) {
@@ -172,6 +176,14 @@ int program_main(int argc, char** argv) {
                  "largest exponent K of the uniformity study's radii R = 10^-2 ... 10^K (default 6; "
                  "the study stops earlier where a run leaves the divergence limit or the plant's domain)")
       ->check(CLI::Range(0, 12));
+  app.add_option("--lemma1-evaluations", opt.lemma1_evaluations,
+                 "simulations of the Lemma 1 pattern search per perturbation, after its grid (default " +
+                     std::to_string(opt.lemma1_evaluations) + "; 0 = the grid only)")
+      ->check(CLI::Range(0, 100000000));
+  app.add_option("--adversarial-evaluations", opt.adversarial_evaluations,
+                 "simulations of the closed-loop worst case's adversarial search per start, after the "
+                 "grid (default " + std::to_string(opt.adversarial_evaluations) + "; 0 = the grid only)")
+      ->check(CLI::Range(0, 100000000));
   if (const auto code = uchosma::cli::parse_command_line(app, argc, argv, kExitBadInput)) return *code;
   try {
     return run(opt);

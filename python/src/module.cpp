@@ -315,6 +315,7 @@ std::string verify_json(const Problem& problem, const py::dict& options, py::obj
   kw.take("threads", &vo.threads);
   kw.take("seed", &vo.seed);
   kw.take("lemma1", &vo.lemma1);
+  kw.take("lemma1_evaluations", &vo.lemma1_options.search_evaluations);
   kw.take("adversarial", &vo.adversarial);
   kw.take("adversarial_starts", &vo.adversarial_starts);
   kw.take("adversarial_evaluations", &vo.adversarial_evaluations);

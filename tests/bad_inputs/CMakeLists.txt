@@ -35,7 +35,8 @@ foreach(line IN LISTS _bad_lines)
     add_test(NAME ${name}
              COMMAND ${Python3_EXECUTABLE} ${_bad_dir}/run_bad_input.py
                      --verify $<TARGET_FILE:uchosma-verify> --sim $<TARGET_FILE:uchosma-sim>
-                     --problems ${PROJECT_SOURCE_DIR}/problems --work ${_bad_work} ${_row}:${t})
+                     --problems ${PROJECT_SOURCE_DIR}/problems --work ${_bad_work}
+                     "--verify-full-args=${UCHOSMA_TEST_VERIFY_LIGHT}" ${_row}:${t})
     # verify-full on a valid file runs the whole verification (about 20 s on 2 cores)
     set_tests_properties(${name} PROPERTIES LABELS "bad_inputs" TIMEOUT 300)
   endforeach()

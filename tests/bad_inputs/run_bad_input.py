@@ -5,13 +5,15 @@ outcomes), no crash (killed by a signal or exit >= 128, or a sanitizer report), 
 and no partial output: on exit 2 none of the --json / --csv / --out targets exists afterwards;
 otherwise the --json file exists and is complete JSON.
 
-usage: run_bad_input.py --verify BIN --sim BIN --problems DIR --work DIR [--timeout S] [ROW...]
+usage: run_bad_input.py --verify BIN --sim BIN --problems DIR --work DIR [--timeout S]
+                        [--verify-full-args ARGS] [ROW...]
 ROW is K:TOOL (the K-th data row of the manifest, counted from 1, with one of its tools) or a
 FILE (every row of that file); no ROW = every row.
 
 Manifest columns (tab separated, '#' comments): file, tool, args, exit, fragment.
   tool: verify-cond (uchosma-verify --conditions-only), verify-full (uchosma-verify, full
-        verification; the problem file itself keeps the budget small), sim (uchosma-sim), or
+        verification; the problem file itself keeps the budget small, and --verify-full-args, a
+        ';'-separated list, adds options: lighter searches under the sanitizers), sim (uchosma-sim), or
         all (the three, same exit code and fragment).
   args: extra arguments, '-' for none; {file} is the row's file (else it is the first argument),
         {problems} the shipped problems folder, {dir} this folder.
@@ -69,7 +71,7 @@ def run_row(r, a):
             cmd.append("--conditions-only")
         else:
             outputs["out"] = os.path.join(work, "report")
-            cmd += ["--out", outputs["out"], "--threads", "2"]
+            cmd += ["--out", outputs["out"], "--threads", "2"] + a.verify_full_args
     problems = []
     try:
         p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -112,8 +114,11 @@ def main():
     ap.add_argument("--work", required=True)
     ap.add_argument("--manifest", default=os.path.join(HERE, "MANIFEST.tsv"))
     ap.add_argument("--timeout", type=float, default=120.0)
+    ap.add_argument("--verify-full-args", default="",
+                    help="';'-separated options added to every verify-full run")
     ap.add_argument("row", nargs="*")
     a = ap.parse_args()
+    a.verify_full_args = [x for x in a.verify_full_args.split(";") if x]
     all_rows = rows(a.manifest)
     chosen = [r for r in all_rows if not a.row or r["key"] in a.row or r["file"] in a.row]
     if not chosen:

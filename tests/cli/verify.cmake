@@ -70,6 +70,9 @@ add_test(NAME cli.verify.not_covered
                  -- ${_v} ${_p}/robot_arm.toml --gains ${_w}/printed_gains.json --conditions-only --quiet
                  --json ${_w}/printed.json)
 add_test(NAME cli.verify.help COMMAND ${_expect} 0 -- ${_v} --help)
+add_test(NAME cli.verify.negative_search_budget
+         COMMAND ${_expect} 2 --absent ${_w}/negative_budget.json --stderr "--lemma1-evaluations: Value -1 not in range 0 to"
+                 -- ${_v} ${UCHOSMA_CLI_TEST_DIR}/compare_tiny.toml --lemma1-evaluations -1 --json ${_w}/negative_budget.json)
 
 # Comparison runs (README.md "Comparing controllers") on a tiny problem (compare_tiny.toml: 2 x 2
 # grid, 8 s, a few seconds a run). check_compare.py runs the command and checks the exit code (1:
@@ -81,18 +84,19 @@ set(_tiny ${UCHOSMA_CLI_TEST_DIR}/compare_tiny.toml)
 set(_cmp ${UCHOSMA_CLI_TEST_DIR}/check_compare.py)
 add_test(NAME cli.verify.compare.table_section
          COMMAND python3 ${_cmp} --exit 1 --rows "uchosma (problem)=problem,twisting=table,linear=registry example"
-                 --json ${_w}/compare_table.json --out ${_w}/compare_table_report -- ${_v} ${_tiny})
+                 --json ${_w}/compare_table.json --out ${_w}/compare_table_report -- ${_v} ${_tiny} ${UCHOSMA_TEST_VERIFY_LIGHT})
 add_test(NAME cli.verify.compare.option_replaces_kinds
          COMMAND python3 ${_cmp} --exit 1
                  --rows "uchosma (problem)=problem,nested_hosm=registry example,twisting=table,linear=registry example"
-                 --json ${_w}/compare_option.json -- ${_v} ${_tiny} --compare nested_hosm,twisting,linear)
+                 --json ${_w}/compare_option.json -- ${_v} ${_tiny} --compare nested_hosm,twisting,linear ${UCHOSMA_TEST_VERIFY_LIGHT})
 file(WRITE ${_w}/compare_tuned.json
   "{\"kind\": \"uchosma\", \"variant\": \"theorem\", \"n\": 2, \"alpha\": [0.3333333333333333, 0.5], \"k\": [6, 7], \"eta\": [0.5, 0.5], \"lambda\": [4.4, 3], \"mu\": [1, 1], \"delta0\": 1}")
 add_test(NAME cli.verify.compare.gains_adds_the_tuned_row
          COMMAND python3 ${_cmp} --exit 1 --tuned-k 6,7
                  --rows "uchosma (problem)=problem,uchosma (tuned)=tuned,linear=registry example"
                  --json ${_w}/compare_gains.json --out ${_w}/compare_gains_report
-                 -- ${_v} ${_tiny} --compare linear --gains ${_w}/compare_tuned.json)
+                 -- ${_v} ${_tiny} --compare linear --gains ${_w}/compare_tuned.json
+                    ${UCHOSMA_TEST_VERIFY_LIGHT})
 # Bad --compare lists: exit 2 before anything runs, the message names the entry, nothing written.
 foreach(case
     "unknown_kind|linear,no_such_law|entry 2 ('no_such_law'): 'no_such_law' is neither a [compare.no_such_law] table"

@@ -64,5 +64,7 @@ def test_bad_gains_and_options(tmp_path):
         uchosma.tune(problem, budget=0)
     with pytest.raises(TypeError, match=r"^tune\(\): budget: a str "):
         uchosma.tune(problem, budget="many")
+    with pytest.raises(ValueError, match="lemma1_evaluations = -1 is negative"):
+        uchosma.verify(SOURCE / "tests" / "cli" / "mpi_chain.toml", lemma1_evaluations=-1)
     with pytest.raises(TypeError, match=r"^verify\(\): seed: a float "):
         uchosma.verify(problem, seed=1.5)

@@ -69,6 +69,22 @@ def test_verify_equals_the_program(tmp_path):
             assert (tmp_path / "module" / name).read_bytes() == (tmp_path / "program" / name).read_bytes(), name
 
 
+def test_search_budgets_are_the_programs_options(tmp_path):
+    # lemma1_evaluations / adversarial_evaluations are --lemma1-evaluations / --adversarial-evaluations;
+    # 0 leaves each search to its grid, and the default runs both searches (the comparison discriminates)
+    path = SOURCE / "tests" / "cli" / "mpi_chain.toml"
+    run_program([program("UCHOSMA_VERIFY"), str(path), "--json", str(tmp_path / "program.json"), "--uniformity-max", "0",
+                 "--lemma1-evaluations", "0", "--adversarial-evaluations", "0", "--quiet"], expect={0, 1, 3})
+    expected = read_json(tmp_path / "program.json")
+    grid_only = uchosma.verify(path, uniformity_max_exponent=0, lemma1_evaluations=0, adversarial_evaluations=0)
+    assert without_timing(grid_only) == without_timing(expected)
+    assert grid_only["lemma1_test"]["search_runs"] == 0 and grid_only["lemma1_test"]["grid_runs"] > 0
+    assert grid_only["worst_case"]["adversarial_evaluations"] == 0
+    default = uchosma.verify(path, uniformity_max_exponent=0)
+    assert default["lemma1_test"]["search_runs"] > 0 and default["worst_case"]["adversarial_evaluations"] > 0
+    assert default["lemma1_test"]["grid_runs"] == grid_only["lemma1_test"]["grid_runs"]
+
+
 def test_verify_with_tuned_gains_is_the_programs_verification_of_gains_json(tmp_path, tiny):
     tuned = uchosma.tune(tiny, budget=6, seed=2, threads=1)
     assert tuned["gains"] is not None and tuned["report"] is None and "verified" not in tuned

@@ -4,7 +4,7 @@ set(_rel ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME reliability.determinism
          COMMAND python3 ${_rel}/determinism.py $<TARGET_FILE:uchosma-verify>
                  $<TARGET_FILE:uchosma-sim> ${_rel}/small_chain.toml
-                 ${CMAKE_CURRENT_BINARY_DIR}/determinism)
+                 ${CMAKE_CURRENT_BINARY_DIR}/determinism ${UCHOSMA_TEST_VERIFY_LIGHT})
 add_test(NAME reliability.load_grid256
          COMMAND ${_rel}/load_progress.sh $<TARGET_FILE:uchosma-verify> ${_rel}/grid256.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/load)

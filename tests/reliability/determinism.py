@@ -4,7 +4,8 @@ any thread count. uchosma-verify (full verification) --json with --threads 1 and
 everywhere but the "timing" key; uchosma-sim's --json and --csv over the problem's ics must be
 byte-identical.
 
-usage: determinism.py VERIFY SIM PROBLEM WORKDIR"""
+usage: determinism.py VERIFY SIM PROBLEM WORKDIR [VERIFY_OPTION...]
+(the options are added to both uchosma-verify runs: lighter searches under the sanitizers)"""
 import json
 import os
 import shutil
@@ -12,6 +13,7 @@ import subprocess
 import sys
 
 verify, sim, problem, work = sys.argv[1:5]
+verify_options = sys.argv[5:]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
 
@@ -37,7 +39,7 @@ codes = {}
 for threads in (1, 2):
     out = os.path.join(work, f"verify_{threads}.json")
     codes[threads] = run([verify, problem, "--quiet", "--seed", "7", "--threads", str(threads),
-                          "--json", out])
+                          "--json", out] + verify_options)
     with open(out, encoding="utf-8") as fh:
         j = json.load(fh)
     if "timing" not in json.dumps(j):

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "sanitized_build.hpp"
 #include "sim/simd_cpu.hpp"
 #include "uchosma/theory/conditions.hpp"
 #include "uchosma_verify/lemma1_test.hpp"
@@ -15,9 +16,10 @@ namespace {
 Lemma1Options quick(double Delta) {
   Lemma1Options o;
   o.Delta = Delta;
-  o.radii = {1e-3, 1e-1, 1e1, 1e3, 1e5, 1e8};
-  o.directions = 6;
-  o.search_evaluations = 60;
+  // Under the sanitizers three decades and four directions: the same code paths, 1/5 of the runs.
+  o.radii = testing::full_or_light<std::vector<double>>({1e-3, 1e-1, 1e1, 1e3, 1e5, 1e8}, {1e-1, 1e1, 1e3});
+  o.directions = testing::full_or_light(6, 4);
+  o.search_evaluations = testing::full_or_light(60, 20);
   return o;
 }
 

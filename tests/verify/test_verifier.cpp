@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
+#include "sanitized_build.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma_verify/verifier.hpp"
 
@@ -69,9 +71,11 @@ step = 5e-4
 
 VerifyOptions quick() {
   VerifyOptions o;
-  o.lemma1_options.radii = {1e-2, 1.0, 1e2, 1e4};
+  // Under the sanitizers Lemma 1's test without its largest radius (its slowest runs) and a
+  // shorter search: the same code paths.
+  o.lemma1_options.radii = testing::full_or_light<std::vector<double>>({1e-2, 1.0, 1e2, 1e4}, {1e-2, 1.0, 1e2});
   o.lemma1_options.directions = 4;
-  o.lemma1_options.search_evaluations = 30;
+  o.lemma1_options.search_evaluations = testing::full_or_light(30, 10);
   o.adversarial_starts = 2;
   o.adversarial_evaluations = 15;
   o.uniformity_max_exponent = 5;
@@ -220,8 +224,8 @@ TEST(Verifier, VerdictsAndExitCodes) {
   ASSERT_EQ(di.worst_case.worst.result.status, SimStatus::settled);
   EXPECT_EQ(di.verdict, Verdict::verified);
   // Lemma 1 claims one T_max for every initial condition. With μ2 = 0 (the standard algorithm)
-  // the σ-subsystem is homogeneous, T(c² σ, c Ξ) = c T(σ, Ξ): from radius 10^4 (quick()'s largest)
-  // it takes about 100 times as long as from radius 1, so no fixed T_max holds, whatever the
+  // the σ-subsystem is homogeneous, T(c² σ, c Ξ) = c T(σ, Ξ): from radius 10^4 (quick()'s largest;
+  // 10^2 under the sanitizers) it takes about 100 (10) times as long as from radius 1, so no fixed T_max holds, whatever the
   // gains: the test must find it `violated`, and the verdict is `violated`, 1.
   Problem standard = double_integrator();
   standard.controllers.at(0).params["mu"] = {1.0, 0.0};

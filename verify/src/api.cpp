@@ -9,6 +9,8 @@
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -46,6 +48,14 @@ class ProgressRelay {
 
 void verify(const VerifyOptions& options, const Problem& problem, VerifySummary* summary) {
   if (summary == nullptr) throw std::invalid_argument("uchosma::verify: summary is null");
+  // Counts a caller passes (the Python module's keywords): a negative one would silently mean 0.
+  const std::pair<const char*, int> counts[] = {
+      {"adversarial_starts", options.adversarial_starts},
+      {"adversarial_evaluations", options.adversarial_evaluations},
+      {"lemma1_evaluations", options.lemma1_options.search_evaluations},
+      {"uniformity_max_exponent", options.uniformity_max_exponent}};
+  for (const auto& [name, value] : counts)
+    if (value < 0) throw std::invalid_argument(std::string("uchosma::verify: ") + name + " = " + std::to_string(value) + " is negative");
   *summary = VerifySummary{};
   VerifySummary& s = *summary;
   s.conditions_only = options.conditions_only;
