@@ -138,9 +138,9 @@ TEST(StateSpace, StateDependentAndSingularInputMap) {
   const double x0[2] = {0.0, 1.0};
   p->actuator_from_chain(0.0, x0, &v, &u);
   EXPECT_TRUE(std::isnan(u));
-  EXPECT_THAT(p->nonfinite_input_reason(1.5, x0), HasSubstr("singular input map"));
-  EXPECT_THAT(p->nonfinite_input_reason(1.5, x0), HasSubstr("p = 0"));
-  EXPECT_EQ(p->nonfinite_input_reason(1.5, x), "");
+  EXPECT_THAT(p->singular_input_map(1.5, x0), HasSubstr("singular input map"));
+  EXPECT_THAT(p->singular_input_map(1.5, x0), HasSubstr("p = 0"));
+  EXPECT_EQ(p->singular_input_map(1.5, x), "");
 }
 
 // Time-varying f and h: φ2 = ∂h/∂t + L_f h. h = x1 − sin t, x1' = x2 + t: φ2 = −cos t + x2 + t.

@@ -1,6 +1,6 @@
 // Numerical faults (README.md "Reliability"): a NaN or inf anywhere in a simulation — plant
 // right-hand side, disturbance, actuator map, controller — ends the run as `diverged` on every
-// engine (euler, implicit, sampled with exact chain propagation and with CVODE); the work limit
+// engine (as `singular_input` where the input map's g is 0) (euler, implicit, sampled with exact chain propagation and with CVODE); the work limit
 // bounds every run; a CVODE failure is a status whose message names the SUNDIALS function, never an
 // abort or an exception. Faults are injected through problem-file expressions, so the real plant,
 // controller and engine code paths run.
@@ -22,6 +22,7 @@ struct Fault {
   const char* g;
   const char* d;
   double t_fault;  ///< time at which the fault starts (the run must stop there, within a step)
+  SimStatus status = SimStatus::diverged;  ///< singular_input where g is 0 (Plant::singular_input_map)
 };
 
 // A double integrator under UCHOSMA control (the shipped double_integrator gains) whose plant
@@ -41,7 +42,7 @@ const Fault kFaults[] = {
     {"inf_in_f", "t > 1 ? 1/0 : 0", "1", "sin(t)", 1.0},
     {"nan_in_d", "0", "1", "t > 1 ? log(-1) : sin(t)", 1.0},
     {"inf_in_d", "0", "1", "t > 1 ? -1/0 : sin(t)", 1.0},
-    {"g_vanishes", "0", "t > 1 ? 0 : 1", "sin(t)", 1.0},         // u = g^-1 (...) is inf
+    {"g_vanishes", "0", "t > 1 ? 0 : 1", "sin(t)", 1.0, SimStatus::singular_input},  // u = g^-1 (...) has no value
     {"nan_in_g", "0", "t > 1 ? 0/0 : 1", "sin(t)", 1.0},
     {"state_nan", "x1 > 10 ? sqrt(-1) : 0", "1", "t > 1 ? 1e9 : 0", 1.0},  // NaN after a kick
     {"finite_escape", "x2 * x2", "1", "t > 1 ? 1e4 : 0", 1.0},  // x2' = x2^2 blows up in finite time
@@ -56,7 +57,7 @@ const EngineCase kEngines[] = {
 
 class Faults : public ::testing::TestWithParam<std::tuple<int, int>> {};
 
-TEST_P(Faults, NonFiniteValuesEndTheRunAsDivergedAtTheFault) {
+TEST_P(Faults, NonFiniteValuesEndTheRunAtTheFault) {
   const Fault& fault = kFaults[std::get<0>(GetParam())];
   const EngineCase& eng = kEngines[std::get<1>(GetParam())];
   const Problem p = parse_problem(chain_problem(fault, eng.method), "fault.toml");
@@ -66,7 +67,7 @@ TEST_P(Faults, NonFiniteValuesEndTheRunAsDivergedAtTheFault) {
   o.record_trajectory = true;
   SimResult r;
   ASSERT_NO_THROW(r = simulate(loop, {1.0, -1.0}, o)) << fault.name << " on " << eng.method;
-  EXPECT_EQ(r.status, SimStatus::diverged) << fault.name << " on " << eng.method << ": " << r.message;
+  EXPECT_EQ(r.status, fault.status) << fault.name << " on " << eng.method << ": " << r.message;
   EXPECT_FALSE(r.settling_time.has_value());
   EXPECT_FALSE(r.message.empty());
   // It stops at the fault (the first step or sample after t_fault; CVODE may need a few more

@@ -7,8 +7,10 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "../sanitized_build.hpp"
+#include "sim/simd_cpu.hpp"
 #include "uchosma/plants/registry.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/sim/simulate.hpp"
@@ -76,9 +78,64 @@ TEST(StateSpaceSim, SingularInputMapStopsTheRunWithItsPlace) {
   o.settings.step = 1e-3;
   o.settings.method = SimulationMethod::euler;
   const SimResult r = simulate(make_closed_loop(sp), {-0.2, 0.0}, o);
-  EXPECT_EQ(r.status, SimStatus::diverged);
+  EXPECT_EQ(r.status, SimStatus::singular_input);
+  EXPECT_EQ(r.steps, 0);
   EXPECT_NE(r.message.find("singular input map"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("p = -0.2"), std::string::npos) << r.message;
+  // Started away from it the same plant runs (the status is the place's, not the plant's).
+  EXPECT_NE(simulate(make_closed_loop(sp), {0.3, 0.0}, o).status, SimStatus::singular_input);
+}
+
+// A chain whose g reaches 0 at t = 1 stops there as singular_input, on either engine; one whose f
+// is not finite stays `diverged` (the input map is regular there).
+Problem chain_with(const std::string& f, const std::string& g, const std::string& method) {
+  return parse_problem(R"toml(
+name = "g_vanishes"
+[plant]
+kind = "chain"
+order = 2
+f = ")toml" + f + "\"\ng = \"" + g + R"toml("
+[disturbance]
+Delta = 0.0
+[controller]
+kind = "uchosma"
+alpha = 0.5
+k = [5.0, 6.0]
+eta = [0.5, 0.5]
+lambda = [4.4, 3.0]
+mu = [1.0, 1.0]
+[scenario]
+ics = [[0.5, 0.5], [-0.5, 0.25]]
+horizon = 2.0
+[simulation]
+step = 1e-3
+method = ")toml" + method + "\"\n", "g_vanishes.toml");
+}
+
+TEST(StateSpaceSim, AChainsVanishingGIsASingularInputAndANonFiniteFIsADivergence) {
+  for (const char* method : {"euler", "implicit"}) {
+    // g = 2 before t = 1 and 0 from t = 1 on, in functions the vector engine compiles
+    const Problem vanishing = chain_with("0", "sign(1 - t) + abs(sign(1 - t))", method);
+    const SimOptions o = sim_options_from_problem(vanishing);
+    const ClosedLoop loop = make_closed_loop(vanishing);
+    // lone runs and one batch (on the vector engine where the CPU has it): the same outcome
+    std::vector<BatchJob> jobs;
+    for (const auto& ic : vanishing.scenario.ics) jobs.push_back(BatchJob{ic, nullptr});
+    const std::vector<SimResult> batch = simulate_batch(loop, jobs, o, 1).results;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      const SimResult r = simulate(loop, jobs[i].e0, o);
+      EXPECT_EQ(r.status, SimStatus::singular_input) << method;
+      EXPECT_NEAR(r.t_end, 1.0, 1e-9) << method;
+      EXPECT_NE(r.message.find("singular input map, g = 0 at t = 1, (x1 = "), std::string::npos) << r.message;
+      EXPECT_EQ(batch[i].status, r.status) << method;
+      EXPECT_EQ(batch[i].message, r.message) << method;
+      EXPECT_EQ(batch[i].engine, testing::cpu_runs_simd() ? SimEngine::vector_lanes : SimEngine::scalar_fixed_step);
+    }
+    const Problem blows = chain_with("1/(x1 - x1)", "1", method);
+    const SimResult d = simulate(make_closed_loop(blows), blows.scenario.ics[0], sim_options_from_problem(blows));
+    EXPECT_EQ(d.status, SimStatus::diverged) << method;
+    EXPECT_EQ(d.message.find("singular"), std::string::npos) << d.message;
+  }
 }
 
 }  // namespace

@@ -39,6 +39,7 @@ double job_cost(const SimResult& r, double horizon) {
     case SimStatus::settled:
       return r.settling_time.value_or(horizon);
     case SimStatus::diverged:
+    case SimStatus::singular_input:
       return 2.0 * horizon;
     case SimStatus::not_settled:
     case SimStatus::work_limit:

@@ -183,7 +183,7 @@ std::vector<Plot> heatmap_plots(const WorstCase& wc, const std::vector<std::stri
     if (unsettled > 0)
       series.push_back(file + " using 1:(strcol(6) eq 'settled' ? NaN : $2):3:4 with boxxyerror "
                               "fs pattern 2 border lc rgb '#d00000' lc rgb '#d00000' "
-                              "title 'not settled (not_settled, diverged or work_limit)'");
+                              "title 'not settled (not_settled, diverged, work_limit or singular_input)'");
     if (wc.worst.ic.size() == n) {
       const double wx = wc.worst.ic[a], wy = one_d ? 0.0 : wc.worst.ic[b];
       if (wx >= xlo && wx <= xhi && wy >= ylo && wy <= yhi) {

@@ -99,6 +99,10 @@ void CarPlant::actuator_from_chain(double /*t*/, const double* x, const double* 
   CarModel::actuator(model_, nullptr, local(x), x, v, u);
 }
 
+std::string CarPlant::singular_input_map(double t, const double* x) const {
+  return singular_where("g1", local(x).g1, t, x);
+}
+
 void CarPlant::rhs(double t, const double* x, const double* u, double* dx) const {
   const double d = d_(t, x);
   CarModel::rhs(model_, nullptr, local(x), x, u, &d, dx);

@@ -52,6 +52,8 @@ void ChainPlant::actuator_from_chain(double t, const double* x, const double* v,
   u[0] = ChainEquations::actuator(g_(t, x), v[0], ref(n_, t));
 }
 
+std::string ChainPlant::singular_input_map(double t, const double* x) const { return singular_where("g", g_(t, x), t, x); }
+
 void ChainPlant::rhs(double t, const double* x, const double* u, double* dx) const {
   ChainEquations::rhs(n_, ChainEquations::Local<double>{f_(t, x), g_(t, x), d_(t, x)}, x, u, dx);
 }

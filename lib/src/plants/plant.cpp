@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,17 @@ std::vector<std::string> Plant::state_names() const {
     names.push_back(std::move(name));
   }
   return names;
+}
+
+std::string Plant::singular_where(const std::string& what, double value, double t, const double* x) const {
+  if (value != 0.0) return {};  // a NaN coefficient is a non-finite value (diverged), not a zero
+  std::ostringstream s;
+  s.precision(6);
+  s << "singular input map, " << what << " = " << value << " at t = " << t << ", (";
+  const std::vector<std::string> names = state_names();
+  for (std::size_t i = 0; i < names.size(); ++i) s << (i ? ", " : "") << names[i] << " = " << x[i];
+  s << ")";
+  return s.str();
 }
 
 // F_l = e_{n_l}' − v_l along the true flow when the actuator applies actuator_from_chain(v).

@@ -506,15 +506,8 @@ void StateSpacePlant::lumped_disturbance(double t, const double* x, const double
   F[0] = form_.phi[static_cast<std::size_t>(r_)](t, x) + form_.b(t, x) * form_.d(t, x);
 }
 
-std::string StateSpacePlant::nonfinite_input_reason(double t, const double* x) const {
-  const double b = form_.b(t, x);
-  if (std::isfinite(b) && b != 0.0) return {};
-  std::ostringstream s;
-  s.precision(6);
-  s << "singular input map, L_g L_f^" << r_ - 1 << " h = " << b << " at t = " << t << ", (";
-  for (int i = 0; i < n_; ++i) s << (i ? ", " : "") << states_[static_cast<std::size_t>(i)] << " = " << x[i];
-  s << ")";
-  return s.str();
+std::string StateSpacePlant::singular_input_map(double t, const double* x) const {
+  return singular_where("L_g L_f^" + std::to_string(r_ - 1) + " h", form_.b(t, x), t, x);
 }
 
 std::string StateSpacePlant::describe() const {

@@ -160,7 +160,7 @@ void saturate(const std::vector<double>& u_limit, int nu, double* u) {
 }
 
 bool state_ok(const Layout& L, const double* x, const double* z, const double* u, double limit,
-              std::string* why, double t) {
+              std::string* why) {
   for (int i = 0; i < L.nx; ++i) {
     if (!std::isfinite(x[i])) {
       *why = "state x" + std::to_string(i + 1) + " is not finite";
@@ -180,13 +180,23 @@ bool state_ok(const Layout& L, const double* x, const double* z, const double* u
   for (int j = 0; j < L.nu; ++j)
     if (!std::isfinite(u[j])) {
       *why = "actuator input u" + std::to_string(j + 1) + " is not finite";
-      if (!std::isnan(t)) {
-        const std::string reason = L.plant->nonfinite_input_reason(t, x);
-        if (!reason.empty()) *why += ": " + reason;
-      }
       return false;
     }
   return true;
+}
+
+void stop_failed_run(const Layout& L, double t, const double* x, const double* z, const double* u,
+                     double limit, SimResult* r) {
+  std::string why;
+  state_ok(L, x, z, u, limit, &why);
+  // Only a non-finite input from a finite state can be the input map's fault.
+  bool input_finite = true, state_finite = true;
+  for (int j = 0; j < L.nu; ++j) input_finite = input_finite && std::isfinite(u[j]);
+  for (int i = 0; i < L.nx; ++i) state_finite = state_finite && std::isfinite(x[i]);
+  const std::string singular = input_finite || !state_finite ? std::string() : L.plant->singular_input_map(t, x);
+  r->status = singular.empty() ? SimStatus::diverged : SimStatus::singular_input;
+  r->message = singular.empty() ? "diverged at t = " + std::to_string(t) + ": " + why
+                                : "stopped at t = " + std::to_string(t) + ": " + why + ": " + singular;
 }
 
 // ---- metrics ----------------------------------------------------------------------------------

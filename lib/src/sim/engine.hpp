@@ -82,10 +82,15 @@ void sliding_errors(const Layout& L, const double* sigma, const double* z, const
 /// Clamps u to ±u_limit where a limit is set (0 = none).
 void saturate(const std::vector<double>& u_limit, int nu, double* u);
 
-/// True when x, z, u are finite and max |x| ≤ limit; otherwise fills `why` (for a non-finite
-/// input with the plant's nonfinite_input_reason at time t, when t is given).
+/// True when x, z, u are finite and max |x| ≤ limit; otherwise fills `why`.
 bool state_ok(const Layout& L, const double* x, const double* z, const double* u, double limit,
-              std::string* why, double t = std::numeric_limits<double>::quiet_NaN());
+              std::string* why);
+
+/// Ends a run at t whose x, z or u failed state_ok: SimStatus::singular_input when u is not
+/// finite where the plant's input map is singular (Plant::singular_input_map says what and where),
+/// else `diverged`, with the message.
+void stop_failed_run(const Layout& L, double t, const double* x, const double* z, const double* u,
+                     double limit, SimResult* r);
 
 /// What MetricsAccumulator has gathered, and what the vector engine keeps per lane.
 struct MetricSums {

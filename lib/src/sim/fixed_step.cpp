@@ -95,10 +95,7 @@ class FixedStepLane {
     plant.actuator_from_chain(t, x_, vchain_, u_);
     saturate(opt_.settings.u_limit, L_.nu, u_);
     if (!finite_and_bounded()) {
-      std::string why;
-      state_ok(L_, x_, z_, u_, opt_.divergence_limit, &why, t);
-      r_.status = SimStatus::diverged;
-      r_.message = "diverged at t = " + std::to_string(t) + ": " + why;
+      stop_failed_run(L_, t, x_, z_, u_, opt_.divergence_limit, &r_);
       return end(k, false);
     }
     plant.rhs(t, x_, u_, dx_);

@@ -212,9 +212,8 @@ SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimO
       if (ode && k < grid.K) ode->restart(t, t_next, x.data(), u.data());
     }
     std::string why;
-    if (!state_ok(L, x.data(), z.data(), u.data(), opt.divergence_limit, &why, t)) {
-      r.status = SimStatus::diverged;
-      r.message = "diverged at t = " + std::to_string(t) + ": " + why;
+    if (!state_ok(L, x.data(), z.data(), u.data(), opt.divergence_limit, &why)) {
+      stop_failed_run(L, t, x.data(), z.data(), u.data(), opt.divergence_limit, &r);
       break;
     }
     // σ of the true state with the controller's current I (equal to the controller's σ at the

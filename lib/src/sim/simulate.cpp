@@ -26,6 +26,7 @@ std::string_view to_string(SimStatus s) {
     case SimStatus::not_settled: return "not_settled";
     case SimStatus::diverged: return "diverged";
     case SimStatus::work_limit: return "work_limit";
+    case SimStatus::singular_input: return "singular_input";
   }
   return "unknown";
 }
@@ -41,7 +42,7 @@ std::string_view to_string(SimEngine e) {
 
 bool parse_sim_status(std::string_view text, SimStatus* out) {
   for (SimStatus s : {SimStatus::settled, SimStatus::not_settled, SimStatus::diverged,
-                      SimStatus::work_limit})
+                      SimStatus::work_limit, SimStatus::singular_input})
     if (text == to_string(s)) {
       *out = s;
       return true;

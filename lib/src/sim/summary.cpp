@@ -7,6 +7,7 @@ namespace uchosma {
 
 int severity(SimStatus s) {
   switch (s) {
+    case SimStatus::singular_input: return 4;
     case SimStatus::diverged: return 3;
     case SimStatus::work_limit: return 2;
     case SimStatus::not_settled: return 1;

@@ -11,7 +11,7 @@
 //   value = max_j c_j + T · (fraction of jobs not settled), with per job
 //     c_j = t_s                         settled
 //     c_j = T (1 + r_j/2)               not_settled / work_limit, r_j = ITAE_j / (ITAE_j + T²/2)
-//     c_j = 2 T                         diverged
+//     c_j = 2 T                         diverged / singular_input
 //   so every unsettled candidate scores above the horizon T, and among those fewer unsettled
 //   jobs and smaller remaining error (ITAE = ∫ t max_i |e_i| dt, small when the error is small)
 //   rank better.

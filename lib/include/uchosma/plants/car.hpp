@@ -18,7 +18,7 @@
 //   path integrated with RK4.) chain_rate uses the exact partial derivatives of (e1, e2, e3).
 // Actuator map (feedback linearisation, paper "u1 = (−f + u)/g1"): u = (v − f) / g1; NaN when
 // g1 = 0 or is not finite (A = 0: the car is perpendicular to the path's tangent, or |θ| = π/2),
-// so the simulation reports divergence instead of throwing in the hot path.
+// so the run stops as singular_input (Plant::singular_input_map) instead of throwing in the hot path.
 // Disturbance (key disturbance_channel):
 //   "chain" (default, the paper's "x3' = u + d"): matched in chain coordinates, e3' = v + d, i.e.
 //       θ' = u + d / g1;  lumped disturbance F = d exactly.
@@ -64,6 +64,7 @@ class CarPlant final : public Plant {
   void state_from_chain(double t, const double* e, double* x) const override;
   void chain_from_state(double t, const double* x, double* e) const override;
   void actuator_from_chain(double t, const double* x, const double* v, double* u) const override;
+  std::string singular_input_map(double t, const double* x) const override;
   void rhs(double t, const double* x, const double* u, double* dx) const override;
   void chain_rate(double t, const double* x, const double* dx, double* de) const override;
   std::string describe() const override;

@@ -40,6 +40,7 @@ class ChainPlant final : public Plant {
   void state_from_chain(double t, const double* e, double* x) const override;
   void chain_from_state(double t, const double* x, double* e) const override;
   void actuator_from_chain(double t, const double* x, const double* v, double* u) const override;
+  std::string singular_input_map(double t, const double* x) const override;
   void rhs(double t, const double* x, const double* u, double* dx) const override;
   void chain_rate(double t, const double* x, const double* dx, double* de) const override;
   /// F = f + g d (closed form, independent of v).

@@ -5,7 +5,7 @@
 // expr/codegen.hpp); the time-only terms tt are the reference r, r', ..., r^(n) at t (zeros
 // without a reference).
 //   e_i = x_i − r^(i−1)                                  i = 1..n
-//   u   = (v + r^(n)) / g        (NaN where g = 0 or g is not finite: reported as divergence)
+//   u   = (v + r^(n)) / g        (NaN where g = 0 or g is not finite: the run stops as singular_input)
 //   x'  = (x2, ..., xn, f + g (u + d))
 //   e'_i = x'_i − r^(i)
 #include <limits>

@@ -76,9 +76,19 @@ class Plant {
   int ic_dim() const { return physical_initial_conditions() ? state_dim() : chain_dim(); }
   /// Names of the physical state's entries (default x1..x{state_dim}).
   virtual std::vector<std::string> state_names() const;
-  /// Why the actuator map gave a non-finite input at (t, x), when the plant knows (e.g. a
-  /// singular input map and where); "" otherwise. The engines add it to a `diverged` message.
-  virtual std::string nonfinite_input_reason(double /*t*/, const double* /*x*/) const { return {}; }
+  /// Where the input map is singular at (t, x), so that no input gives the law's chain input
+  /// (the actuator map's NaN): what vanished, with t and x; "" where it is regular. A run whose
+  /// input is not finite there stops as SimStatus::singular_input with this message, any other
+  /// non-finite input as `diverged`.
+  virtual std::string singular_input_map(double /*t*/, const double* /*x*/) const { return {}; }
+
+ protected:
+  /// singular_input_map's text where the input coefficient `what` = value is 0 at (t, x):
+  /// "singular input map, what = 0 at t = ..., (x1 = ..., ...)"; "" otherwise (a NaN or infinite
+  /// coefficient is a non-finite value of the plant: the run is `diverged`).
+  std::string singular_where(const std::string& what, double value, double t, const double* x) const;
+
+ public:
 
   /// Physical state for chain coordinates e at time t (initial conditions are given in chain
   /// coordinates). Throws PlantDomainError when e is not reachable.

@@ -98,7 +98,7 @@ class StateSpacePlant final : public Plant {
   void chain_rate(double t, const double* x, const double* dx, double* de) const override;
   /// F = a + b d (closed form, independent of v).
   void lumped_disturbance(double t, const double* x, const double* v, double* F) const override;
-  std::string nonfinite_input_reason(double t, const double* x) const override;
+  std::string singular_input_map(double t, const double* x) const override;
   std::string describe() const override;
 
   int relative_degree() const { return r_; }

@@ -15,6 +15,9 @@ enum class SimStatus {
                 ///< entered_at says since when): no settling time; other metrics usable
   diverged,     ///< non-finite value or |x| above the divergence limit: metrics up to that point
   work_limit,   ///< step budget spent before T_end: metrics up to that point, no settling time
+  singular_input,  ///< the plant's input map is 0 at a finite state (no input gives the law's chain input:
+                   ///< a chain's g = 0, a state_space plant's L_g L_f^(r-1) h = 0, the car's
+                   ///< g1 = 0): stopped there, `message` says what and where; metrics up to it
 };
 std::string_view to_string(SimStatus s);
 bool parse_sim_status(std::string_view text, SimStatus* out);
@@ -51,7 +54,7 @@ struct SimResult {
   double itae = 0.0;                    ///< ∫ t · max_i |e_i| dt
   double sup_sigma_after_settling = 0.0;       ///< sup |σ| over [t_s, T_end] (0 if not settled)
   double disturbance_error_after_settling = 0.0;  ///< sup |(−v) − F| over [t_s, T_end]
-  std::string message;                  ///< why it stopped, for diverged / work_limit / errors
+  std::string message;                  ///< why it stopped, for diverged / work_limit / singular_input / errors
   std::optional<Trajectory> trajectory; ///< when requested
 };
 
@@ -61,7 +64,8 @@ std::string entry_note(const SimResult& r);
 /// "settled at t s", "not settled (<entry_note>)", or the status.
 std::string describe_settling(const SimResult& r);
 
-/// Severity of an outcome: settled 0 < not_settled 1 < work_limit 2 < diverged 3.
+/// Severity of an outcome: settled 0 < not_settled 1 < work_limit 2 < diverged 3 < singular_input 4
+/// (the law cannot be applied at all).
 int severity(SimStatus s);
 
 /// True when a is a worse outcome than b: the more severe status, or both settled and a later.

@@ -359,11 +359,8 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
       if (!all_ok && at(M.ok, col) == 0.0) {
         gather(col, x.data(), z.data(), nullptr);
         for (int j = 0; j < nu; ++j) us[j] = at(M.u + j, col);
-        std::string why;
-        state_ok(L, x.data(), z.data(), us.data(), opt.divergence_limit, &why);
         SimResult& r = jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])].r;
-        r.status = SimStatus::diverged;
-        r.message = "diverged at t = " + std::to_string(t) + ": " + why;
+        stop_failed_run(L, t, x.data(), z.data(), us.data(), opt.divergence_limit, &r);
         finish(col, k, false);
         ended[static_cast<std::size_t>(col)] = 1;
         continue;
