@@ -77,6 +77,14 @@ if(UCHOSMA_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)  # private to lib/src/sim/distribution.cpp
 endif()
 
+# pagmo2 (Debian libpagmo-dev): the tuner's population back ends pagmo:cmaes, pagmo:xnes and
+# pagmo:sade (tuner/README.md). ON when found, so a machine without it builds everything else.
+find_package(pagmo CONFIG QUIET)
+option(UCHOSMA_PAGMO "Build the tuner's pagmo2 population back ends (CMA-ES, xNES, self-adaptive DE)" ${pagmo_FOUND})
+if(UCHOSMA_PAGMO)
+  find_package(pagmo CONFIG REQUIRED)  # private to tuner/src/backend_pagmo.cpp
+endif()
+
 # The Python module (python/, docs/python.md): ON when pybind11 and the interpreter's headers
 # are found (Debian: pybind11-dev, python3-dev), so a machine without them builds everything
 # else. The interpreter is Debian's /usr/bin/python3 unless Python_EXECUTABLE says otherwise:

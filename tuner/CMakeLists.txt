@@ -1,12 +1,19 @@
-# uchosma-tune: gain search under Theorem 1 (NLopt, Ipopt, Ceres back ends). See tuner/README.md.
+# uchosma-tune: gain search under Theorem 1 (NLopt, Ipopt, Ceres back ends; pagmo2's when UCHOSMA_PAGMO). See tuner/README.md.
 # The pipeline lives in uchosma_tuner_lib (exported as uchosma::tune, entry point uchosma/tune.hpp).
 file(GLOB tuner_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(NOT UCHOSMA_PAGMO)
+  list(FILTER tuner_srcs EXCLUDE REGEX "backend_pagmo\\.cpp$")
+endif()
 if(tuner_srcs)
   add_library(uchosma_tuner_lib STATIC ${tuner_srcs})
   target_include_directories(uchosma_tuner_lib PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(uchosma_tuner_lib PUBLIC uchosma::uchosma uchosma_verify_lib
                         PRIVATE NLopt::nlopt Ceres::ceres PkgConfig::IPOPT fmt::fmt $<BUILD_INTERFACE:uchosma_warnings>)
+  if(UCHOSMA_PAGMO)
+    target_link_libraries(uchosma_tuner_lib PRIVATE Pagmo::pagmo)
+    target_compile_definitions(uchosma_tuner_lib PRIVATE UCHOSMA_HAVE_PAGMO=1)
+  endif()
   set_target_properties(uchosma_tuner_lib PROPERTIES EXPORT_NAME tune POSITION_INDEPENDENT_CODE ON)
   add_library(uchosma::tune ALIAS uchosma_tuner_lib)
   install(TARGETS uchosma_tuner_lib EXPORT uchosmaTargets

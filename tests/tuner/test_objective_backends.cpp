@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <tuple>
 
 #include "tuner_test_util.hpp"
@@ -179,7 +180,7 @@ TEST_P(EveryBackend, FindsTheToyOptimum) {
   ev.set_objective(&toy, 0);
   const std::vector<double> u0{0.2, 0.3};
   ev.evaluate(u0);
-  const std::string msg = run_backend(GetParam(), ev, u0, 2500, 7);
+  const std::string msg = run_backend(GetParam(), ev, u0, 2500, 7).message;
   ASSERT_TRUE(ev.best_feasible()) << msg;
   // Ceres solves a penalty problem: its optimum sits 0.0015 outside the constraint, so the
   // tracked feasible incumbent is close but not on it.
@@ -204,7 +205,7 @@ TEST_P(EveryBackend, LowersTheObjectiveOnTheTinyProblemWithinConstraints) {
   const std::vector<double> u0 = s.to_unit(s.start_theta());
   const Evaluation start = ev.evaluate(u0);
   ASSERT_LE(start.violation(), 0.0) << "the tiny problem's own gains are feasible";
-  const std::string msg = run_backend(GetParam(), ev, u0, 99, 3);
+  const std::string msg = run_backend(GetParam(), ev, u0, 99, 3).message;
   ASSERT_TRUE(ev.best_feasible()) << msg;
   EXPECT_LT(ev.best().value, start.value) << msg;
   const std::vector<double> theta = s.from_unit(ev.best_u());
@@ -221,6 +222,78 @@ INSTANTIATE_TEST_SUITE_P(Backends, EveryBackend, ::testing::ValuesIn(backend_nam
                              if (c == ':') c = '_';
                            return n;
                          });
+
+// ---- pagmo2's population back ends (built with UCHOSMA_PAGMO; EveryBackend above runs them on
+// the toy and the tiny problem too) -------------------------------------------------------------
+std::vector<std::string> population_backends() {
+  std::vector<std::string> out;
+  for (const auto& n : backend_names())
+    if (n.rfind("pagmo:", 0) == 0) out.push_back(n);
+  return out;
+}
+
+#define SKIP_WITHOUT_PAGMO()                                                                           \
+  if (population_backends().empty())                                                                   \
+  GTEST_SKIP() << "built without pagmo2 (UCHOSMA_PAGMO off: CMake did not find libpagmo-dev), so there " \
+                  "is no population back end to test"
+
+TEST(PopulationBackends, AreGlobalStages) {
+  SKIP_WITHOUT_PAGMO();
+  EXPECT_EQ(population_backends(), (std::vector<std::string>{"pagmo:cmaes", "pagmo:sade", "pagmo:xnes"}));
+  for (const auto& n : population_backends()) EXPECT_TRUE(is_global_backend(n)) << n;
+  TuneOptions o;
+  o.optimizer = "pagmo:cmaes+nlopt:LN_COBYLA";
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.optimizer = "nlopt:LN_COBYLA+pagmo:cmaes";
+  EXPECT_FALSE(o.IsValid(&why));
+}
+
+// The whole evaluation sequence, as the checkpoint's replay relies on it.
+std::vector<std::vector<double>> path_of(const std::string& name, std::uint64_t seed, long long budget,
+                                         StageOutcome* outcome = nullptr) {
+  ToyObjective toy;
+  EvaluatorOptions eo;
+  eo.budget = budget + 1;
+  eo.feasibility_tolerance = 1e-4;
+  Evaluator ev(eo);
+  ev.set_objective(&toy, 0);
+  const std::vector<double> u0{0.2, 0.3};
+  ev.evaluate(u0);
+  const StageOutcome o = run_backend(name, ev, u0, budget, seed);
+  if (outcome) *outcome = o;
+  std::vector<std::vector<double>> path;
+  for (const auto& e : ev.log()) path.push_back(e.u);
+  return path;
+}
+
+TEST(PopulationBackends, SameSeedSamePathAnotherSeedAnother) {
+  SKIP_WITHOUT_PAGMO();
+  for (const auto& n : population_backends()) {
+    const auto a = path_of(n, 11, 200), b = path_of(n, 11, 200), c = path_of(n, 12, 200);
+    EXPECT_GT(a.size(), 20u) << n;
+    EXPECT_EQ(a, b) << n;
+    EXPECT_NE(a, c) << n << ": the seed draws the initial population";
+  }
+}
+
+TEST(PopulationBackends, SayWhetherTheyConvergedOrRanOutOfGenerations) {
+  SKIP_WITHOUT_PAGMO();
+  for (const auto& n : population_backends()) {
+    StageOutcome small, large;
+    (void)path_of(n, 3, 20, &small);
+    EXPECT_EQ(small.stop, StageStop::budget) << small.message;
+    EXPECT_THAT(small.message, ::testing::HasSubstr("not converged"));
+    // With room to spare the population contracts onto the optimum (0.5, 0.5) and stops by its
+    // own tolerance, before the budget.
+    const auto path = path_of(n, 3, 20000, &large);
+    EXPECT_EQ(large.stop, StageStop::converged) << large.message;
+    EXPECT_THAT(large.message, ::testing::HasSubstr("converged"));
+    EXPECT_LT(path.size(), 20000u) << large.message;
+    const auto& last = path.back();
+    EXPECT_NEAR(last[0] + last[1], 1.0, 0.02) << n << ": the last sample lies on the active constraint";
+  }
+}
 
 TEST(Backends, UnknownNameIsRejected) {
   ToyObjective toy;

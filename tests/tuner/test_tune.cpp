@@ -6,11 +6,13 @@
 #include <atomic>
 #include <cmath>
 
+#include "sanitized_build.hpp"
 #include "tuner_test_util.hpp"
 #include "uchosma/controllers/uchosma.hpp"
 #include "uchosma/problem/gains_json.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/sim/simulate.hpp"
+#include "uchosma_tuner/backends.hpp"
 #include "uchosma_tuner/tuner.hpp"
 
 namespace uchosma::tuner {
@@ -249,6 +251,90 @@ TEST(Tune, ReducedScenarioIsCornersCentreAndIcs) {
   EXPECT_EQ(red[3], (std::vector<double>{2.0, 2.0}));
   EXPECT_EQ(red[4], (std::vector<double>{0.0, 0.0}));
   EXPECT_DOUBLE_EQ(automatic_tune_step(p), 1e-3);  // max(h, min(5h, 8/40000)) with h = 1e-3
+}
+
+TEST(Tune, SaysWhyTheSearchStopped) {
+  const Problem p = testing::tiny_problem();
+  TuneOptions o = small_options();
+  o.budget = 5;
+  const TuneResult spent = tune(p, o);
+  EXPECT_EQ(spent.evaluations, 5);
+  EXPECT_EQ(spent.search_stop.reason, "budget");
+  EXPECT_THAT(spent.search_stop.detail, ::testing::HasSubstr("all 5 evaluations spent"));
+  EXPECT_THAT(spent.BriefReport(), ::testing::HasSubstr("search stopped: budget"));
+
+  std::atomic<bool> stop{false};
+  o = small_options();
+  o.stop = &stop;
+  o.after_evaluation = [&](long long count) {
+    if (count == 7) stop.store(true);
+  };
+  EXPECT_EQ(tune(p, o).search_stop.reason, "interrupted");
+
+  // With a budget to spare the rounds stop on their own: a round from the incumbent that gains
+  // less than 1 %, which the detail shows with the two values.
+  // (358 of 400 evaluations, 3 rounds, in the Release suite; a smaller budget under the
+  // sanitizers, where any of the three outcomes below may occur and each is checked.)
+  o = small_options();
+  o.budget = uchosma::testing::full_or_light(400, 60);
+  const TuneResult r = tune(p, o);
+  if (!uchosma::testing::kSanitizedBuild) {
+    ASSERT_LT(r.evaluations, o.budget);
+  }
+  if (r.evaluations >= o.budget) {
+    EXPECT_EQ(r.search_stop.reason, "budget") << r.search_stop.detail;
+  } else if (r.rounds < o.max_rounds) {
+    EXPECT_EQ(r.search_stop.reason, "converged") << r.search_stop.detail;
+    EXPECT_THAT(r.search_stop.detail, ::testing::HasSubstr("by less than 1 %"));
+  } else {
+    EXPECT_EQ(r.search_stop.reason, "round_limit") << r.search_stop.detail;
+  }
+  EXPECT_EQ(r.search_stop.stalled_evaluations, r.stalled_evaluations);
+}
+
+bool have_pagmo() {
+  for (const auto& n : backend_names())
+    if (n == "pagmo:cmaes") return true;
+  return false;
+}
+
+TEST(Tune, APopulationStageResumesWhereItWasInterruptedAndIgnoresTheThreadCount) {
+  if (!have_pagmo()) GTEST_SKIP() << "built without pagmo2 (UCHOSMA_PAGMO off: CMake did not find libpagmo-dev)";
+  const Problem p = tiny_problem();
+  for (const char* optimizer : {"pagmo:cmaes+nlopt:LN_COBYLA", "pagmo:sade+nlopt:LN_COBYLA"}) {
+    TuneOptions o = small_options();
+    o.optimizer = optimizer;
+    o.budget = 40;
+    const TuneResult full = tune(p, o);
+    EXPECT_TRUE(full.feasible) << optimizer;
+    EXPECT_LT(full.best_full.value, full.start_full.value) << optimizer;
+    const std::string global = std::string(optimizer).substr(0, std::string(optimizer).find('+'));
+    EXPECT_EQ(full.stages.at(1).rfind("round 0: " + global + ":", 0), 0u) << full.stages.at(1);
+
+    TuneOptions two = o;
+    two.threads = 2;
+    const TuneResult t = tune(p, two);
+    EXPECT_EQ(t.theta, full.theta) << optimizer;
+    EXPECT_EQ(t.evaluations, full.evaluations) << optimizer;
+
+    // Interrupted inside the population stage: evaluations 2-10 (the start, then a population of
+    // 5 for one generation: the stage's 11 of the round's 24 evaluations).
+    std::atomic<bool> stop{false};
+    TuneOptions part_o = o;
+    part_o.stop = &stop;
+    part_o.after_evaluation = [&](long long count) {
+      if (count == 6) stop.store(true);
+    };
+    const TuneResult part = tune(p, part_o);
+    ASSERT_EQ(part.termination, Termination::interrupted) << optimizer;
+    TuneOptions resume = o;
+    resume.resume = nlohmann::json::parse(part.checkpoint.dump());
+    const TuneResult resumed = tune(p, resume);
+    EXPECT_EQ(resumed.replayed, 6) << optimizer;
+    EXPECT_EQ(resumed.theta, full.theta) << optimizer;
+    ASSERT_EQ(resumed.log.size(), full.log.size()) << optimizer;
+    for (std::size_t i = 0; i < full.log.size(); ++i) EXPECT_EQ(resumed.log[i].u, full.log[i].u) << optimizer << " " << i;
+  }
 }
 
 }  // namespace

@@ -47,7 +47,7 @@ class StopCallback final : public ceres::IterationCallback {
 
 }  // namespace
 
-std::string run_ceres(Evaluator& ev, const std::vector<double>& u0, long long budget) {
+StageOutcome run_ceres(Evaluator& ev, const std::vector<double>& u0, long long budget) {
   const int d = static_cast<int>(u0.size());
   std::optional<EvaluationStop> stop;
   std::size_t count = 0;
@@ -55,9 +55,9 @@ std::string run_ceres(Evaluator& ev, const std::vector<double>& u0, long long bu
     count = ev.evaluate(u0, true).residuals.size();
   } catch (const EvaluationStop& s) {
     if (s.reason == EvaluationStop::Reason::interrupted) throw;
-    return "ceres: evaluation budget spent";
+    return {"ceres: evaluation budget spent", StageStop::budget};
   }
-  if (count == 0) return "ceres: the objective has no residuals";
+  if (count == 0) return {"ceres: the objective has no residuals", StageStop::other};
 
   std::vector<double> x = u0;
   ceres::NumericDiffOptions nd;
@@ -84,9 +84,12 @@ std::string run_ceres(Evaluator& ev, const std::vector<double>& u0, long long bu
   ceres::Solve(options, &problem, &summary);
   if (stop) {
     if (stop->reason == EvaluationStop::Reason::interrupted) throw *stop;
-    return "ceres: evaluation budget spent";
+    return {"ceres: evaluation budget spent", StageStop::budget};
   }
-  return "ceres: " + summary.message;
+  const StageStop kind = summary.termination_type == ceres::CONVERGENCE ? StageStop::converged
+                         : summary.termination_type == ceres::NO_CONVERGENCE ? StageStop::budget
+                                                                             : StageStop::other;
+  return {"ceres: " + summary.message, kind};
 }
 
 }  // namespace uchosma::tuner::detail

@@ -130,7 +130,7 @@ class EpigraphNlp final : public Ipopt::TNLP {
 
 }  // namespace
 
-std::string run_ipopt(Evaluator& ev, const std::vector<double>& u0, long long budget) {
+StageOutcome run_ipopt(Evaluator& ev, const std::vector<double>& u0, long long budget) {
   Ipopt::SmartPtr<EpigraphNlp> nlp = new EpigraphNlp(ev, u0);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");
@@ -140,13 +140,21 @@ std::string run_ipopt(Evaluator& ev, const std::vector<double>& u0, long long bu
   app->Options()->SetNumericValue("tol", 1e-4);
   const long long per_iteration = static_cast<long long>(u0.size()) + 2;
   app->Options()->SetIntegerValue("max_iter", static_cast<Index>(std::max<long long>(1, budget / per_iteration)));
-  if (app->Initialize() != Ipopt::Solve_Succeeded) return "ipopt: initialisation failed";
+  if (app->Initialize() != Ipopt::Solve_Succeeded) return {"ipopt: initialisation failed", StageStop::other};
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(nlp)));
   if (nlp->stop) {
     if (nlp->stop->reason == EvaluationStop::Reason::interrupted) throw *nlp->stop;
-    return "ipopt: evaluation budget spent";
+    return {"ipopt: evaluation budget spent", StageStop::budget};
   }
-  return fmt::format("ipopt: status {}", static_cast<int>(status));
+  const StageStop kind = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level
+                             ? StageStop::converged
+                         : status == Ipopt::Maximum_Iterations_Exceeded ? StageStop::budget
+                                                                        : StageStop::other;
+  return {fmt::format("ipopt: status {}{}", static_cast<int>(status),
+                      kind == StageStop::converged ? " (converged: tol 1e-4)"
+                      : kind == StageStop::budget  ? " (iteration limit, not converged)"
+                                                   : ""),
+          kind};
 }
 
 }  // namespace uchosma::tuner::detail

@@ -104,7 +104,7 @@ std::vector<std::string> nlopt_names() {
   return n;
 }
 
-std::string run_nlopt(const std::string& algorithm, Evaluator& ev, const std::vector<double>& u0,
+StageOutcome run_nlopt(const std::string& algorithm, Evaluator& ev, const std::vector<double>& u0,
                       long long budget, std::uint64_t seed, unsigned population) {
   const auto it = algorithms().find(algorithm);
   if (it == algorithms().end()) throw std::invalid_argument("unknown NLopt algorithm '" + algorithm + "'");
@@ -135,17 +135,21 @@ std::string run_nlopt(const std::string& algorithm, Evaluator& ev, const std::ve
   std::vector<double> x = u0;
   double f = 0.0;
   std::string outcome;
+  StageStop kind = StageStop::other;
   try {
     const nlopt::result r = opt.optimize(x, f);
     outcome = fmt::format("nlopt result {} ({})", static_cast<int>(r), stop_reason(r));
+    if (r == nlopt::FTOL_REACHED || r == nlopt::XTOL_REACHED) kind = StageStop::converged;
+    if (r == nlopt::MAXEVAL_REACHED || r == nlopt::MAXTIME_REACHED) kind = StageStop::budget;
   } catch (const std::exception& e) {
     outcome = e.what();
   }
   if (ctx.stop) {
     if (ctx.stop->reason == EvaluationStop::Reason::interrupted) throw *ctx.stop;
     outcome = "evaluation budget spent";
+    kind = StageStop::budget;
   }
-  return fmt::format("{}{}: {}", algorithm, auglag ? " (in AUGLAG)" : "", outcome);
+  return {fmt::format("{}{}: {}", algorithm, auglag ? " (in AUGLAG)" : "", outcome), kind};
 }
 
 }  // namespace uchosma::tuner::detail

@@ -36,6 +36,10 @@ nlohmann::json to_json(const Problem& problem, const TuneOptions& options, const
   summary["evaluations"] = ts.evaluations;
   summary["budget"] = ts.budget;
   summary["stalled_evaluations"] = ts.stalled_evaluations;  // at the end, without improvement
+  summary["search_stopped"] = {{"reason", r.search_stop.reason},
+                               {"detail", r.search_stop.detail},
+                               {"last_stage_converged", r.search_stop.last_stage_converged},
+                               {"stalled_evaluations", r.search_stop.stalled_evaluations}};
   summary["simulations"] = ts.simulations;
   summary["elapsed_seconds"] = ts.elapsed_seconds;
   summary["tune_step"] = r.tune_step;    // the objective's simulations and start_full

@@ -425,11 +425,13 @@ class Pipeline {
           const long long b = s + 1 < run.size() ? std::max<long long>(1, (left * kGlobalShare) / 100)
                                                  : left / static_cast<long long>(starts.size() - q);
           const long long before = ev_.evaluations();
-          const std::string msg = run_backend(run[s], ev_, starts[q], b, seed, {isres_population(d)});
+          // The population is the pipeline's choice for ISRES only; pagmo's keep their defaults.
+          const BackendSettings settings{run[s] == "nlopt:GN_ISRES" ? isres_population(d) : 0u};
+          last_stage_ = run_backend(run[s], ev_, starts[q], b, seed, settings);
           left -= ev_.evaluations() - before;
           result_.stages.push_back(fmt::format("round {}: {}{} ({} evaluations)", round_,
-                                               starts.size() > 1 ? fmt::format("start {}: ", q + 1) : "", msg,
-                                               ev_.evaluations() - before));
+                                               starts.size() > 1 ? fmt::format("start {}: ", q + 1) : "",
+                                               last_stage_.message, ev_.evaluations() - before));
         }
       }
     } catch (const EvaluationStop& s) {
@@ -576,7 +578,42 @@ class Pipeline {
   bool have_best_ = false, best_feasible_ = false;
   std::vector<Candidate> pending_;               ///< incumbents the exchange scan agreed with, in order
   std::vector<std::vector<double>> checked_;     ///< θ scanned at the problem's step, in order
+  StageOutcome last_stage_;                      ///< the last back end run's outcome
+  std::optional<std::pair<double, double>> stalled_round_;  ///< a round's start and best value when it
+                                                            ///< improved by less than 1 %
+
+  /// Why the search stopped (TuneResult::search_stop), from how the round loop ended.
+  void explain_stop(bool interrupted, bool round_limit);
 };
+
+void Pipeline::explain_stop(bool interrupted, bool round_limit) {
+  SearchStop& s = result_.search_stop;
+  const std::string last = last_stage_.message.empty() ? std::string("none") : last_stage_.message;
+  if (interrupted) {
+    s.reason = "interrupted";
+    s.detail = fmt::format("stopped by a signal after {} of {} evaluations; the best gains so far are kept",
+                           ev_.evaluations(), options_.budget);
+  } else if (ev_.evaluations() >= options_.budget) {
+    s.reason = "budget";
+    s.detail = fmt::format("all {} evaluations spent; the last stage: {}{}", options_.budget, last,
+                           last_stage_.stop == StageStop::converged ? "" : " (a larger --budget may find better gains)");
+  } else if (stalled_round_) {
+    s.reason = "converged";
+    s.detail = fmt::format("round {} improved the objective on the active set by less than 1 % ({:.6g} -> {:.6g}), "
+                           "with nothing new on the full grid; the last stage: {}",
+                           result_.rounds - 1, stalled_round_->first, stalled_round_->second, last);
+  } else if (round_limit) {
+    s.reason = "round_limit";
+    s.detail = fmt::format("max_rounds = {} reached after {} of {} evaluations; the last stage: {}",
+                           options_.max_rounds, ev_.evaluations(), options_.budget, last);
+  } else {
+    s.reason = "other";
+    s.detail = fmt::format("the search ended after {} of {} evaluations; the last stage: {}", ev_.evaluations(),
+                           options_.budget, last);
+  }
+  s.last_stage_converged = last_stage_.stop == StageStop::converged;
+  s.stalled_evaluations = result_.stalled_evaluations;
+}
 
 TuneResult Pipeline::run() {
   // The start gains on the full grid (at the tuning step: for the summary only).
@@ -587,10 +624,11 @@ TuneResult Pipeline::run() {
   scan_sims_ = result_.start_full.simulations;
   u_cur_ = space_.to_unit(theta0);
   check_all_.emplace(problem_, space_, full_, check_sim_, options_.threads);
-  bool interrupted = false, converged = false;
+  bool interrupted = false, converged = false, round_limit = false;
 
   for (round_ = 0; round_ < options_.max_rounds; ++round_) {
     if (ev_.remaining() <= 0) break;
+    stalled_round_.reset();
     SettlingObjective obj(problem_, space_, active_, sim_, options_.threads);
     const SettlingObjective check_obj(problem_, space_, active_, check_sim_, options_.threads);
     const double rho = problem_.tuning.u_max > 0 && two_steps_ ? peak_correction(obj, check_obj) : 1.0;
@@ -627,6 +665,7 @@ TuneResult Pipeline::run() {
     const double active_value = subset_value(cs, full_, active_, horizon());
     std::vector<std::vector<double>> to_add = exchange_step(cs, active_value, rho);
     const bool final_round = last || ev_.remaining() <= 0;
+    round_limit = last;
     if (!to_add.empty() && !final_round) {
       converged = false;
       for (auto& x : to_add) active_.push_back(std::move(x));
@@ -638,6 +677,7 @@ TuneResult Pipeline::run() {
     // local round from the incumbent while rounds still improve by more than 1 % (the
     // acceptance scan waits until the search stops: it costs h_tune/h full-grid scans).
     const bool improving = round_ == 0 || active_best.value < rs.start_value * 0.99;
+    if (!improving) stalled_round_ = std::pair{rs.start_value, active_best.value};
     if (agrees && improving && !final_round) {
       converged = true;
       continue;
@@ -671,6 +711,7 @@ TuneResult Pipeline::run() {
     while (k > 1 && lg[k - 1].round == lg[k - 2].round && lg[k - 1].best == lg[k - 2].best) --k;
     result_.stalled_evaluations = static_cast<long long>(lg.size() - k);
   }
+  explain_stop(interrupted, round_limit);
   result_.replayed = ev_.replayed();
   result_.simulations = scan_sims_;
   for (const auto& e : ev_.log()) result_.simulations += e.eval.simulations;
@@ -706,10 +747,11 @@ std::string TuneResult::BriefReport() const {
       "termination {}; on the full grid ({} ICs): start at step {:g}: worst-case settling time {}, peak |u| {:.4g} "
       "-> tuned at step {:g} (the problem's): worst-case settling time {}, peak |u| {:.4g} (objective {:.4g} -> "
       "{:.4g}); {} rounds, active set {} ICs, {} of {} evaluations ({} replayed; the last round's best unchanged "
-      "over its last {}), {} simulations, {:.1f} s",
+      "over its last {}), {} simulations, {:.1f} s; search stopped: {} ({})",
       to_string(termination), full_size, tune_step, num(start_full.worst_settling), start_full.peak_u, check_step,
       num(best_full.worst_settling), best_full.peak_u, start_full.value, best_full.value,
-      rounds, active_size, evaluations, budget, replayed, stalled_evaluations, simulations, elapsed_seconds);
+      rounds, active_size, evaluations, budget, replayed, stalled_evaluations, simulations, elapsed_seconds,
+      search_stop.reason, search_stop.detail);
 }
 
 std::string history_csv(const TuneResult& result) {

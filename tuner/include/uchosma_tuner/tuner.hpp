@@ -80,6 +80,21 @@ struct ScanResult {
   long long simulations = 0;
 };
 
+/// Why the search stopped, beside the exchange method's Termination (tuner/README.md, "Why the
+/// search stopped"): `reason` is
+///   "budget"       every evaluation of --budget spent
+///   "converged"    a round from the incumbent improved the active set's objective by < 1 % and
+///                  the full grid added nothing new
+///   "round_limit"  max_rounds reached before either
+///   "interrupted"  SIGINT/SIGTERM (or the stop flag)
+///   "other"        none of these (e.g. no incumbent)
+/// and `detail` one sentence with the figures and the last back end's own outcome.
+struct SearchStop {
+  std::string reason, detail;
+  bool last_stage_converged = false;  ///< the last back end met its own tolerance
+  long long stalled_evaluations = 0;  ///< TuneResult::stalled_evaluations
+};
+
 struct TuneResult {
   Termination termination = Termination::infeasible;
   std::vector<double> theta;                 ///< best gains (physical values, search-space order)
@@ -95,6 +110,7 @@ struct TuneResult {
   /// How long the search had stalled when it stopped: the evaluations at the end over which the
   /// last round's best did not improve.
   long long stalled_evaluations = 0;
+  SearchStop search_stop;
   double elapsed_seconds = 0.0;
   double tune_step = 0.0;                    ///< the objective's simulation step
   double check_step = 0.0;                   ///< the full-grid scans' step: the problem's
