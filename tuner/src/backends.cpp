@@ -30,7 +30,7 @@ bool is_global_backend(const std::string& name) {
 }
 
 StageOutcome run_backend(const std::string& name, Evaluator& evaluator, const std::vector<double>& u0,
-                        long long budget, std::uint64_t seed, const BackendSettings& settings) {
+                         long long budget, std::uint64_t seed, const BackendSettings& settings) {
   if (!is_backend(name)) throw std::invalid_argument("unknown optimizer '" + name + "'");
   evaluator.set_stage_budget(budget);
   StageOutcome outcome;

@@ -60,6 +60,6 @@ struct StageOutcome {
 /// (message and kind). Lets EvaluationStop{interrupted} through (after the solver returned); a spent
 /// budget ends the run normally. Throws std::invalid_argument for an unknown name.
 StageOutcome run_backend(const std::string& name, Evaluator& evaluator, const std::vector<double>& u0,
-                        long long budget, std::uint64_t seed, const BackendSettings& settings = {});
+                         long long budget, std::uint64_t seed, const BackendSettings& settings = {});
 
 }  // namespace uchosma::tuner
