@@ -63,6 +63,7 @@ TEST(DistributionWire, ResultComesBackBitForBit) {
   r.itae = std::nextafter(1.0, 2.0);
   r.sup_sigma_after_settling = -inf;
   r.disturbance_error_after_settling = 5e-324;
+  r.lumped_rate = LumpedRatePeak{8.0, -0.0, {nan, 1e300}};
   r.message = std::string("step budget\0spent", 17);
   Trajectory t;
   t.t = {0.0, 0.5, 1.0};
@@ -86,6 +87,10 @@ TEST(DistributionWire, ResultComesBackBitForBit) {
                       {b.disturbance_error_after_settling, r.disturbance_error_after_settling}})
     EXPECT_TRUE(same_bits(x, y)) << x << " vs " << y;
   EXPECT_EQ(b.steps, r.steps);
+  ASSERT_TRUE(b.lumped_rate.has_value());
+  EXPECT_TRUE(same_bits(b.lumped_rate->value, 8.0));
+  EXPECT_TRUE(same_bits(b.lumped_rate->t, -0.0));
+  EXPECT_TRUE(same_bits(b.lumped_rate->x, r.lumped_rate->x));
   EXPECT_EQ(b.message, r.message);
   ASSERT_TRUE(b.trajectory.has_value());
   EXPECT_TRUE(same_bits(b.trajectory->t, t.t));
@@ -104,6 +109,7 @@ TEST(DistributionWire, ResultComesBackBitForBit) {
   ASSERT_TRUE(c.settling_time.has_value());
   EXPECT_EQ(*c.settling_time, 1.5);
   EXPECT_FALSE(c.entered_at.has_value());
+  EXPECT_FALSE(c.lumped_rate.has_value());
   EXPECT_FALSE(c.trajectory.has_value());
 }
 

@@ -19,6 +19,11 @@ CarPlant::CarPlant(const CarParams& params, Expression d) : p_(params), d_(std::
   model_.w = p_.path_frequency;
   model_.c = p_.path_offset;
   model_.chain_channel = p_.disturbance_channel == CarParams::DisturbanceChannel::chain;
+  // Channel "chain": F = d exactly (car.hpp); "steering_rate": F = g1 d, g1 a function of the
+  // state with no symbolic form here.
+  rate_ = model_.chain_channel
+              ? LumpedRateSlot::of(Expression(), Expression("1", 4), d_, 4)
+              : LumpedRateSlot::none("with disturbance_channel = \"steering_rate\" the car's lumped disturbance g1 d has no symbolic rate");
 }
 
 double CarPlant::path(double X, int k) const {

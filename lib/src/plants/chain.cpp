@@ -36,6 +36,7 @@ ChainPlant::ChainPlant(int order, Expression f, Expression g, Expression d,
       if (r.depends_on_state())
         throw std::invalid_argument("chain: reference '" + r.text() + "' must depend on t only");
   }
+  rate_ = LumpedRateSlot::of(f_, g_, d_, n_);  // F = f + g d
 }
 
 void ChainPlant::state_from_chain(double t, const double* e, double* x) const {

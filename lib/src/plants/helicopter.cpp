@@ -19,6 +19,7 @@ HelicopterPlant::HelicopterPlant(const HelicopterParams& params, Expression d)
             p.My * p.d2 * p.d2 + p.Mp * p.d1 * p.d1,
             2.0 * (p.Mp * p.d1 * p.d1 + p.My * p.d2 * p.d2),
             p.pitch_setpoint, p.yaw_setpoint};
+  rate_ = LumpedRateSlot::none("the helicopter's lumped disturbances depend on the chain inputs v (the cross torques K_py V_y, K_yp V_p)");
 }
 
 LanePlant HelicopterPlant::lane_plant() const {

@@ -1,10 +1,12 @@
 // `state_space` plant (lib/include/uchosma/plants/state_space.hpp): the normal form by GiNaC,
-// and the plant on the derived expressions.
+// and the plant on the derived expressions; the symbolic gradient of a lumped disturbance
+// (plants/lumped_rate.hpp), which every plant with F = f + g d uses.
 //
 // One pipeline: text → syntax tree (expr/syntax_tree.hpp, the whitelist, over the state names)
 // → GiNaC expression → Lie derivatives → syntax tree over t, x1..xN → text printed from that
 // tree → Expression (muparser, and the same tree for compiled code). GiNaC never parses text.
 #include "uchosma/plants/state_space.hpp"
+#include "uchosma/plants/lumped_rate.hpp"
 
 #include <ginac/ginac.h>
 
@@ -449,6 +451,7 @@ StateSpacePlant::StateSpacePlant(std::vector<std::string> states, StateSpaceNorm
     : states_(std::move(states)), n_(static_cast<int>(states_.size())), r_(form.relative_degree),
       form_(std::move(form)), reference_(std::move(reference)) {
   if (r_ < 1 || r_ > n_) throw std::invalid_argument("state_space: relative degree out of range");
+  rate_ = LumpedRateSlot::of(form_.phi[static_cast<std::size_t>(r_)], form_.b, form_.d, n_);  // F = a + b d
   if (!reference_.empty()) {
     if (static_cast<int>(reference_.size()) != r_ + 1)
       throw std::invalid_argument("state_space: reference needs " + std::to_string(r_ + 1) +
@@ -529,6 +532,74 @@ std::string StateSpacePlant::describe() const {
     << "); lumped disturbance F = f + g d";
   if (r_ < n_) s << "; internal dynamics of dimension " << n_ - r_ << " are not controlled";
   return s.str();
+}
+
+
+// ---------------------------------------------------------------------------------------------
+double LumpedRateForm::operator()(double t, const double* x, const double* dx) const {
+  double s = dt_zero ? 0.0 : dt(t, x);
+  for (int j : active) s += this->dx[static_cast<std::size_t>(j)](t, x) * dx[j];
+  return s;
+}
+
+LumpedRateSlot LumpedRateSlot::of(const Expression& f, const Expression& g, const Expression& d, int n) {
+  LumpedRateSlot s;
+  try {
+    s.form = std::make_shared<const LumpedRateForm>(lumped_rate_form(f, g, d, n));
+    s.why.clear();
+  } catch (const ExpressionError& e) {
+    s.why = e.what();
+  }
+  return s;
+}
+
+LumpedRateSlot LumpedRateSlot::none(std::string why) {
+  LumpedRateSlot s;
+  s.why = std::move(why);
+  return s;
+}
+
+LumpedRateForm lumped_rate_form(const Expression& f, const Expression& g, const Expression& d, int n) {
+  std::vector<std::string> names{"t"};
+  std::vector<GiNaC::realsymbol> vars{GiNaC::realsymbol("t")};
+  for (int i = 0; i < n; ++i) {
+    std::string x = "x";
+    x += std::to_string(i + 1);
+    names.push_back(x);
+    vars.emplace_back(x);
+  }
+  auto symbolic = [&](const Expression& e, const char* key) -> GiNaC::ex {
+    const Tree* tree = e.syntax_tree();
+    if (!tree)
+      throw ExpressionError("the lumped disturbance's rate: " + std::string(key) + " = '" + e.text() +
+                            "' has no syntax tree (" + e.not_compiled_reason() + ")");
+    try {
+      return ToGinac(vars, key, -1)(*tree);
+    } catch (const StateSpaceError& err) {
+      throw ExpressionError("the lumped disturbance's rate: " + std::string(key) + " = '" + e.text() + "': " + err.what());
+    }
+  };
+  const GiNaC::ex F = symbolic(f, "f") + symbolic(g, "g") * symbolic(d, "d");
+  FromGinac from(vars);
+  auto expression = [&](const GiNaC::ex& e) {
+    try {
+      return Expression(print(from(e), names), n);
+    } catch (const NotConvertible& c) {
+      throw ExpressionError("the lumped disturbance's rate contains " + c.what +
+                            ", which has no form in the expression grammar");
+    }
+  };
+  LumpedRateForm out;
+  const GiNaC::ex Ft = F.diff(vars[0]);
+  out.dt_zero = identically_zero(Ft);
+  out.dt = out.dt_zero ? Expression() : expression(Ft);
+  for (int j = 0; j < n; ++j) {
+    const GiNaC::ex Fx = F.diff(vars[static_cast<std::size_t>(j + 1)]);
+    const bool zero = identically_zero(Fx);
+    out.dx.push_back(zero ? Expression() : expression(Fx));
+    if (!zero) out.active.push_back(j);
+  }
+  return out;
 }
 
 }  // namespace uchosma

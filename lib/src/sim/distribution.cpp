@@ -35,7 +35,7 @@ namespace {
 
 // A field added to SimResult or Trajectory must be sent too: these fail to compile until it is
 // (append_slot / read_slot below).
-static_assert(sizeof(void*) != 8 || sizeof(SimResult) == 312, "SimResult changed: update append_slot/read_slot");
+static_assert(sizeof(void*) != 8 || sizeof(SimResult) == 360, "SimResult changed: update append_slot/read_slot");
 static_assert(sizeof(void*) != 8 || sizeof(Trajectory) == 168, "Trajectory changed: update append_slot/read_slot");
 
 template <class T>
@@ -130,6 +130,12 @@ void append_slot(std::string& out, const SimResult& r, const std::exception_ptr&
   put(out, r.itae);
   put(out, r.sup_sigma_after_settling);
   put(out, r.disturbance_error_after_settling);
+  put<std::uint8_t>(out, r.lumped_rate ? 1 : 0);
+  if (r.lumped_rate) {
+    put(out, r.lumped_rate->value);
+    put(out, r.lumped_rate->t);
+    put_doubles(out, r.lumped_rate->x);
+  }
   put_string(out, r.message);
   put<std::uint8_t>(out, r.trajectory ? 1 : 0);
   if (r.trajectory) {
@@ -162,6 +168,13 @@ void read_slot(const char*& p, const char* end, SimResult* result, std::exceptio
   r.itae = in.get<double>();
   r.sup_sigma_after_settling = in.get<double>();
   r.disturbance_error_after_settling = in.get<double>();
+  if (in.get<std::uint8_t>() != 0) {
+    LumpedRatePeak peak;
+    peak.value = in.get<double>();
+    peak.t = in.get<double>();
+    peak.x = in.doubles();
+    r.lumped_rate = std::move(peak);
+  }
   r.message = in.string();
   if (in.get<std::uint8_t>() != 0) {
     Trajectory t;

@@ -37,6 +37,7 @@ struct Layout {
   int n_aug = 0;  ///< Σ augmented_dim: the initial condition has ne + n_aug entries
   std::vector<LoopSlot> loops;
   bool need_disturbance = false;  ///< F is needed at every step
+  bool track_rate = false;        ///< SimOptions::lumped_rate on a plant with Plant::has_lumped_rate
   /// SimOptions::measured_loops resolved: measure_all, or 1/0 per loop (and so per input: input l
   /// belongs to loop l, checked in make_layout) and per settling coordinate.
   bool measure_all = true;
@@ -122,6 +123,30 @@ class MetricsAccumulator {
   MetricLanes<double> m_;
   std::vector<double> u_prev_;
   std::vector<char> u_measured_;
+};
+
+/// The running sup of |dF/dt| along one run and where (SimResult::lumped_rate); NaN never wins.
+class RateTracker {
+ public:
+  explicit RateTracker(const Layout& L) : active_(L.track_rate), nx_(L.nx) {}
+  bool active() const { return active_; }
+  /// The value that a new point has to exceed to be recorded.
+  double best() const { return peak_.x.empty() ? -1.0 : peak_.value; }
+  void observe(double t, const double* x, double rate) {
+    const double a = std::abs(rate);
+    if (!(a > best())) return;
+    peak_.value = a;
+    peak_.t = t;
+    peak_.x.assign(x, x + nx_);
+  }
+  void finish(SimResult* r) const {
+    if (active_) r->lumped_rate = peak_;
+  }
+
+ private:
+  bool active_ = false;
+  int nx_ = 0;
+  LumpedRatePeak peak_;
 };
 
 /// Records every `stride`-th grid point (and the last) when requested.

@@ -43,7 +43,7 @@ class FixedStepLane {
   FixedStepLane(FixedStepLane&&) = default;  // moving buf_ keeps its heap block
   FixedStepLane& operator=(FixedStepLane&&) = delete;
   FixedStepLane(const Layout& L, const SimOptions& opt, const TimeGrid& grid, bool implicit)
-      : L_(L), opt_(opt), grid_(grid), metrics_(opt.eps, opt.effective_dwell(), L.n_err(), L.nu, L.loop_measured), rec_(L, opt, grid.h) {
+      : L_(L), opt_(opt), grid_(grid), metrics_(opt.eps, opt.effective_dwell(), L.n_err(), L.nu, L.loop_measured), rec_(L, opt, grid.h), rate_(L) {
     bool any_split = false;
     for (const LoopSlot& s : L.loops) any_split = any_split || s.split != nullptr;
     implicit_ = implicit && any_split;
@@ -103,6 +103,11 @@ class FixedStepLane {
     }
     plant.rhs(t, x_, u_, dx_);
     if (L_.need_disturbance && !implicit_) disturbance_from_flow(L_, t, x_, dx_, vchain_, de_, F_);
+    if (rate_.active()) {
+      double dF = 0.0;
+      plant.lumped_rate(t, x_, dx_, &dF);
+      rate_.observe(t, x_, dF);
+    }
 
     settling_coordinates(L_, e_, z_, F_, err_);
     double sigma_abs = 0.0, dist_err = 0.0;
@@ -129,6 +134,7 @@ class FixedStepLane {
   SimResult finish() {
     metrics_.finish(&r_, reached_end_);
     rec_.finish(&r_);
+    rate_.finish(&r_);
     return std::move(r_);
   }
 
@@ -180,6 +186,7 @@ class FixedStepLane {
   double* dx_ex_ = nullptr;
   MetricsAccumulator metrics_;
   TrajectoryRecorder rec_;
+  RateTracker rate_;
   SimResult r_;
   bool reached_end_ = false;
 };

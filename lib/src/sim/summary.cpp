@@ -71,4 +71,18 @@ ScenarioOutcome summarize_runs(const std::vector<SimResult>& runs, double horizo
   return summarize_runs(p, horizon);
 }
 
+std::optional<RunsRatePeak> lumped_rate_peak(const std::vector<const SimResult*>& runs) {
+  std::optional<RunsRatePeak> out;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const auto& r = runs[i]->lumped_rate;
+    if (!r || r->x.empty()) continue;
+    if (!out) out.emplace();
+    ++out->runs;
+    if (out->index >= 0 && !(r->value > out->peak.value)) continue;
+    out->peak = *r;
+    out->index = static_cast<int>(i);
+  }
+  return out;
+}
+
 }  // namespace uchosma

@@ -18,6 +18,7 @@
 #include "uchosma/plants/car_model.hpp"
 #include "uchosma/plants/chain_model.hpp"
 #include "uchosma/plants/helicopter_model.hpp"
+#include "uchosma/plants/lumped_rate.hpp"
 #include "uchosma/plants/robot_arm_model.hpp"
 
 namespace uchosma {
@@ -96,6 +97,20 @@ class Plant {
   /// inputs v through actuator_from_chain (true dynamics). Default: through rhs and chain_rate.
   virtual void lumped_disturbance(double t, const double* x, const double* v, double* F) const;
 
+  /// dF_l/dt = ∂F_l/∂t + ∇_x F_l · dx at (t, x) along the flow dx, exactly (plants/lumped_rate.hpp),
+  /// for the plant's one loop into dF[0]. False (dF untouched) when the plant has no form of it:
+  /// lumped_rate_unavailable() says why.
+  bool lumped_rate(double t, const double* x, const double* dx, double* dF) const {
+    if (!rate_.form) return false;
+    dF[0] = (*rate_.form)(t, x, dx);
+    return true;
+  }
+  bool has_lumped_rate() const { return rate_.form != nullptr; }
+  /// dF/dt depends on t alone (the same for every state): engines evaluate it once per step.
+  bool lumped_rate_time_only() const { return rate_.form && rate_.form->time_only(); }
+  /// Why there is no lumped_rate ("" when there is one).
+  const std::string& lumped_rate_unavailable() const { return rate_.why; }
+
   /// A bound A ≥ |e_n'| on the rate of loop `loop`'s last chain coordinate over every state and
   /// every t in [0, horizon] when every actuator input obeys |u_j| ≤ u_max, the disturbance
   /// included: what the minimum-time bound needs (theory/minimum_time.hpp, docs/theory.md §12).
@@ -108,6 +123,10 @@ class Plant {
 
   /// Human-readable summary: orders, actuator map, lumped disturbance.
   virtual std::string describe() const = 0;
+
+ protected:
+  /// Set by the plants whose lumped disturbance is F = f + g d of expressions (one loop).
+  LumpedRateSlot rate_;
 };
 
 /// max |f(t)| over [0, horizon] sampled at 20001 points, times 1 + 10⁻³ (a sampled sup, not a

@@ -36,6 +36,14 @@ struct Trajectory {
   std::vector<std::vector<double>> disturbance_estimate;  ///< −v per loop (NaN where none)
 };
 
+/// The largest |dF/dt| of the lumped disturbance along one run (Plant::lumped_rate, exact at every
+/// grid point the run observed) and where: its time and physical state.
+struct LumpedRatePeak {
+  double value = 0.0;      ///< sup over the grid points of |dF/dt|
+  double t = 0.0;          ///< where: time
+  std::vector<double> x;   ///< where: physical state (empty when no point had a finite rate)
+};
+
 struct SimResult {
   SimStatus status = SimStatus::not_settled;
   SimEngine engine = SimEngine::scalar_fixed_step;  ///< the engine that ran it
@@ -51,6 +59,9 @@ struct SimResult {
   double itae = 0.0;                    ///< ∫ t · max_i |e_i| dt
   double sup_sigma_after_settling = 0.0;       ///< sup |σ| over [t_s, T_end] (0 if not settled)
   double disturbance_error_after_settling = 0.0;  ///< sup |(−v) − F| over [t_s, T_end]
+  /// sup |dF/dt| and where, when SimOptions::lumped_rate asked for it and the plant has the form
+  /// (Plant::has_lumped_rate) and the engine tracks it (fixed-step scalar and vector engines).
+  std::optional<LumpedRatePeak> lumped_rate;
   std::string message;                  ///< why it stopped, for diverged / work_limit / errors
   std::optional<Trajectory> trajectory; ///< when requested
 };

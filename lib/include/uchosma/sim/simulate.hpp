@@ -39,6 +39,11 @@ struct SimOptions {
   /// Needed for disturbance_error_after_settling, the trajectory's disturbance column and the
   /// settling of z2 = v + F on first-order super-twisting loops (always on for those).
   bool disturbance_metrics = true;
+  /// Track sup |dF/dt| of the lumped disturbance and where (SimResult::lumped_rate) along every
+  /// run of the fixed-step engines, where the plant has the form (Plant::has_lumped_rate): one
+  /// evaluation of its symbolic gradient per step (per step for all lanes at once when the rate
+  /// depends on t alone). Off by default: the verifier turns it on.
+  bool lumped_rate = false;
   /// `sampled`: integrate chain plants with CVODE even when they could be propagated exactly
   /// (tests compare the two).
   bool force_ode_solver = false;

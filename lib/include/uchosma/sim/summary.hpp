@@ -33,6 +33,16 @@ struct ScenarioOutcome {
   std::optional<double> disturbance_error;
 };
 
+/// The largest SimResult::lumped_rate over runs, the index of its run (ties to the lowest) and how
+/// many runs had one.
+struct RunsRatePeak {
+  LumpedRatePeak peak;
+  int index = -1;
+  int runs = 0;
+};
+/// Empty when no run (none null) has a lumped_rate with a finite point.
+std::optional<RunsRatePeak> lumped_rate_peak(const std::vector<const SimResult*>& runs);
+
 /// The time a run covered: t_end, or `horizon` for a run that reports no time (t_end ≤ 0, e.g. an
 /// initial condition that could not be simulated).
 double time_run(const SimResult& r, double horizon);

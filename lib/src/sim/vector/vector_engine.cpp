@@ -170,6 +170,7 @@ lanes::RowMap row_map(const PlantDims& p, int nz) {
 struct Job {
   SimResult r;
   TrajectoryRecorder rec;
+  RateTracker rate;
   bool running = false;
 };
 
@@ -237,7 +238,7 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
   std::vector<int> col_job;  // running lanes: column → job
   std::vector<double> x(static_cast<std::size_t>(nx)), z(static_cast<std::size_t>(nz));
   for (std::size_t i = 0; i < n; ++i) {
-    jobs.push_back({SimResult{}, TrajectoryRecorder(L, opt, grid.h), false});
+    jobs.push_back({SimResult{}, TrajectoryRecorder(L, opt, grid.h), RateTracker(L), false});
     try {
       initial_state(L, ics[i], x.data(), z.data());
     } catch (...) {
@@ -290,6 +291,7 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
     m.itae = at(M.m + 7, col);
     finish_metrics(m, &job.r, reached_end, opt.effective_dwell());
     job.rec.finish(&job.r);
+    job.rate.finish(&job.r);
     job.running = false;
     *results[col_job[col]] = std::move(job.r);
   };
@@ -304,6 +306,36 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
         col_job[static_cast<std::size_t>(col)] = col_job.back();
       }
       col_job.pop_back();
+    }
+  };
+
+  // sup |dF/dt| (RateTracker) after each step kernel, from the lanes' x and dx. A rate of t alone
+  // is evaluated once per step: the lanes run in lockstep from t = 0, so each lane's sup is the
+  // block's up to its end, and the lanes are visited only when that sup grows.
+  const bool rate_time_only = L.track_rate && L.plant->lumped_rate_time_only();
+  double block_rate = -1.0;
+  std::vector<double> dxs(static_cast<std::size_t>(nx));
+  auto track_rates = [&](double t, int active, bool all_ok) {
+    auto lane_ok = [&](int col) { return !ended[static_cast<std::size_t>(col)] && (all_ok || at(M.ok, col) != 0.0); };
+    if (rate_time_only) {
+      double dF = 0.0;
+      L.plant->lumped_rate(t, x.data(), dxs.data(), &dF);
+      if (!(std::abs(dF) > block_rate)) return;
+      block_rate = std::abs(dF);
+      for (int col = 0; col < active; ++col)
+        if (lane_ok(col)) {
+          gather(col, x.data(), z.data(), nullptr);
+          jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])].rate.observe(t, x.data(), dF);
+        }
+      return;
+    }
+    for (int col = 0; col < active; ++col) {
+      if (!lane_ok(col)) continue;
+      gather(col, x.data(), z.data(), nullptr);
+      for (int j = 0; j < nx; ++j) dxs[static_cast<std::size_t>(j)] = at(M.dx + j, col);
+      double dF = 0.0;
+      L.plant->lumped_rate(t, x.data(), dxs.data(), &dF);
+      jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])].rate.observe(t, x.data(), dF);
     }
   };
 
@@ -345,6 +377,7 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
     }
 
     const bool all_ok = step(dims.params, laws.params(), in, M, soa.data(), cap, active);
+    if (L.track_rate) track_rates(t, active, all_ok);
     // The common step: every lane goes on, nothing to record.
     if (all_ok && !any_ended && !recording && k < grid.K && k < opt.settings.max_steps) {
       advance(M, soa.data(), cap, active, h, implicit);
