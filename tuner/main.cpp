@@ -149,7 +149,11 @@ int run(const Options& opt) {
   // A law no analytic result covers (Theorem 1, Lemma 1, docs/theory.md §13 for fixed_time) can
   // be tuned (the search is the same), but never ends "verified": say so before the search, not
   // only after it.
-  if (const verifier::ConditionsCheck start = verifier::check_conditions(problem);
+  // Which result covers a law does not depend on Δ: with Delta = "estimate" (not yet known) the
+  // check runs at Δ = 1.
+  Problem coverage = problem;
+  if (coverage.disturbance.Delta_estimate) coverage.disturbance.Delta = 1.0;
+  if (const verifier::ConditionsCheck start = verifier::check_conditions(coverage);
       start.verdict() == verifier::ConditionsVerdict::not_covered) {
     std::cerr << "uchosma-tune: warning: no analytic result covers " << start.uncovered()
               << "; the tuned gains cannot be verified (exit 1 at best)\n";
@@ -164,6 +168,9 @@ int run(const Options& opt) {
   nlohmann::json summary = to_json(problem, to, ts);
   const std::string gap_text = ts.MinimumTimeReport();
   if (!opt.quiet) std::cout << "uchosma-tune: " << ts.BriefReport() << "\n";
+  if (!opt.quiet && ts.Delta_estimate) std::cout << "uchosma-tune: " << ts.DeltaEstimateReport() << "\n";
+  if (ts.Delta_estimate && !ts.Delta_estimate->consistent)
+    std::cerr << "uchosma-tune: warning: " << ts.Delta_estimate->message << "\n";
   for (const auto& s : ts.stages)
     if (!opt.quiet) std::cout << "  " << s << "\n";
   // What binds at the result, so that a user knows whether more search or a wider box can help.

@@ -115,7 +115,9 @@ int run(const Options& opt) {
   const int code = exit_code(summary.verdict);
   if (opt.conditions_only) {
     const ConditionsCheck& check = summary.details.conditions;
-    if (!opt.json.empty()) write_file_atomically(opt.json, to_json(check).dump(2) + "\n");
+    nlohmann::json j = to_json(check);
+    if (problem.disturbance.Delta_estimate) j["Delta"]["scenario"] = to_json(summary.details.delta_scenario);
+    if (!opt.json.empty()) write_file_atomically(opt.json, j.dump(2) + "\n");
     if (!opt.quiet) std::cout << summary.FullReport() << std::flush;
     for (const auto& w : summary.warnings) std::cerr << "uchosma-verify: warning: " << w << "\n";
     if (summary.conditions == ConditionsVerdict::not_covered)

@@ -43,5 +43,13 @@ add_test(NAME cli.tune.not_covered
 add_test(NAME cli.tune.start
          COMMAND python3 ${UCHOSMA_CLI_TEST_DIR}/tune_start.py ${_t} ${UCHOSMA_TESTS_DIR}/tuner/tiny.toml
                  ${_tw}/start)
-set_tests_properties(cli.tune.tiny cli.tune.start cli.tune.bad_tuning cli.tune.missing_file cli.tune.bad_option
+# Delta = "estimate" through uchosma-tune and uchosma-verify (delta_estimate_check.cmake says why 0.75).
+file(READ ${UCHOSMA_TESTS_DIR}/tuner/tiny.toml _est_text)
+string(REPLACE "Delta = 0.5" "Delta = \"estimate\"" _est_text "${_est_text}")
+file(WRITE ${_tw}/tiny_estimate.toml "${_est_text}")
+add_test(NAME cli.tune.delta_estimate
+         COMMAND ${CMAKE_COMMAND} -DTUNE=${_t} -DVERIFY=$<TARGET_FILE:uchosma-verify>
+                 -DPROBLEM=${_tw}/tiny_estimate.toml -DOUT=${_tw}/estimate
+                 -P ${UCHOSMA_CLI_TEST_DIR}/delta_estimate_check.cmake)
+set_tests_properties(cli.tune.delta_estimate cli.tune.tiny cli.tune.start cli.tune.bad_tuning cli.tune.missing_file cli.tune.bad_option
                      cli.tune.infeasible cli.tune.not_covered PROPERTIES LABELS cli TIMEOUT 300)

@@ -32,6 +32,15 @@ nlohmann::json to_json(const Problem& problem, const TuneOptions& options, const
   for (const auto& b : ts.binding) summary["binding"].push_back(tuner::to_json(b));
   summary["worst_ic"] = ts.worst_ic;
   if (ts.minimum_time) summary["minimum_time"] = tuner::to_json(*ts.minimum_time);
+  if (ts.Delta_estimate) {
+    const DeltaEstimate& e = *ts.Delta_estimate;
+    nlohmann::json rounds = nlohmann::json::array();
+    for (const auto& r : e.rounds)
+      rounds.push_back({{"Delta", r.Delta}, {"observed", r.observed ? nlohmann::json(*r.observed) : nlohmann::json(nullptr)}});
+    summary["Delta_estimate"] = {{"margin", e.margin}, {"start_observed", e.start_observed}, {"rounds", rounds},
+                                 {"consistent", e.consistent}, {"message", e.message},
+                                 {"Delta", e.rounds.empty() ? nlohmann::json(nullptr) : nlohmann::json(e.rounds.back().Delta)}};
+  }
   summary["stages"] = ts.stages;
   summary["evaluations"] = ts.evaluations;
   summary["budget"] = ts.budget;

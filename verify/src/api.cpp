@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -51,11 +52,29 @@ void verify(const VerifyOptions& options, const Problem& problem, VerifySummary*
   s.conditions_only = options.conditions_only;
   if (options.conditions_only) {
     const auto t0 = std::chrono::steady_clock::now();
-    s.details.conditions = verifier::check_conditions(problem);
+    // Delta = "estimate": the scenario's grid and ics give sup |dF/dt| (no adversarial search here).
+    const bool estimate = problem.disturbance.Delta_estimate;
+    std::optional<Problem> estimated;
+    if (estimate) {
+      s.details.delta_scenario = verifier::observe_scenario_rate(problem, options.threads);
+      if (s.details.delta_scenario.observed) estimated = verifier::with_estimated_delta(problem, &s.details.delta_scenario);
+    }
+    s.details.conditions = verifier::check_conditions(estimated ? *estimated : problem);
+    if (estimated) {
+      const verifier::ScenarioRate& ds = s.details.delta_scenario;
+      s.details.conditions.warnings.push_back(fmt::format(
+          "Delta estimated: {:.6g} = {:.6g} x the |dF/dt| = {:.6g} observed on the scenario's grid and ics "
+          "(at t = {:.6g} s, from the {} case {})",
+          ds.declared, ds.margin, *ds.observed, ds.t, ds.source, nlohmann::json(ds.ic).dump()));
+    }
     s.conditions = s.details.conditions.verdict();
     s.verdict = s.conditions == ConditionsVerdict::holds   ? Verdict::verified
                 : s.conditions == ConditionsVerdict::fails ? Verdict::violated
                                                            : Verdict::inconclusive;
+    if (estimate && !estimated) {
+      s.verdict = Verdict::inconclusive;
+      s.reasons.push_back("Delta = \"estimate\" could not be estimated: " + s.details.delta_scenario.unavailable);
+    }
     s.details.verdict = s.verdict;
     s.warnings = s.details.conditions.warnings;
     if (s.conditions == ConditionsVerdict::fails) s.reasons.push_back("conditions fail: " + s.details.conditions.failing());

@@ -12,6 +12,7 @@
 #include "uchosma/controllers/uchosma.hpp"
 #include "uchosma/plants/state_space.hpp"
 #include "uchosma/problem/gains_json.hpp"
+#include "uchosma/sim/summary.hpp"
 #include "uchosma/theory/residuals.hpp"
 
 namespace uchosma::verifier {
@@ -103,6 +104,93 @@ DeltaObservation observe_delta(const Problem& problem, int samples) {
   obs.observed = worst;
   obs.samples = samples;
   return obs;
+}
+
+ScenarioRate scenario_rate(const Problem& problem, const ClosedLoop& loop, const std::vector<const SimResult*>& runs,
+                           const std::vector<const std::vector<double>*>& ics, const std::vector<const char*>& sources) {
+  ScenarioRate s;
+  s.declared = problem.disturbance.Delta;
+  if (!loop.plant->has_lumped_rate()) {
+    s.unavailable = loop.plant->lumped_rate_unavailable();
+    return s;
+  }
+  const std::optional<RunsRatePeak> peak = lumped_rate_peak(runs);
+  if (!peak) {
+    s.unavailable = "no run reported it (the sampled engine does not track the rate)";
+    return s;
+  }
+  const std::size_t i = static_cast<std::size_t>(peak->index);
+  s.observed = peak->peak.value;
+  s.t = peak->peak.t;
+  s.x = peak->peak.x;
+  s.ic = *ics[i];
+  s.source = sources[i];
+  s.runs = peak->runs;
+  if (!s.too_small()) return s;
+  const auto loops = problem.plant->loops();
+  for (std::size_t l = 0; l < loop.controllers.size(); ++l)
+    if (const SuperTwistingSplit* st = loop.controllers[l]->super_twisting())
+      s.sta_gain_observed.emplace_back(loops[l].name, check_lemma1(st->gains, *s.observed).conditions);
+  return s;
+}
+
+ScenarioRate observe_scenario_rate(const Problem& problem, int threads) {
+  const ClosedLoop loop = make_closed_loop(problem);
+  SimOptions o = sim_options_from_problem(problem);
+  o.lumped_rate = true;
+  const std::vector<std::vector<double>> ics = problem.scenario.initial_conditions();
+  std::vector<BatchJob> jobs;
+  for (const auto& ic : ics) jobs.push_back({ic, nullptr});
+  const BatchSummary batch = simulate_batch(loop, jobs, o, threads);
+  std::vector<const SimResult*> runs;
+  std::vector<const std::vector<double>*> from;
+  const std::size_t grid = problem.scenario.ic_box.empty() ? 0 : ics.size() - problem.scenario.ics.size();
+  std::vector<const char*> sources;
+  for (std::size_t i = 0; i < ics.size(); ++i) {
+    runs.push_back(&batch.results[i]);
+    from.push_back(&ics[i]);
+    sources.push_back(i < grid ? "grid" : "explicit ics");
+  }
+  return scenario_rate(problem, loop, runs, from, sources);
+}
+
+Problem with_estimated_delta(const Problem& problem, ScenarioRate* rate) {
+  if (!rate->observed)
+    throw std::runtime_error("Delta = \"estimate\": the lumped disturbance's rate was not observed: " + rate->unavailable);
+  Problem p = problem;
+  p.disturbance.Delta = *rate->observed * problem.disturbance.Delta_margin;
+  rate->estimated = true;
+  rate->margin = problem.disturbance.Delta_margin;
+  rate->declared = p.disturbance.Delta;
+  rate->sta_gain_observed.clear();
+  return p;
+}
+
+nlohmann::json to_json(const ScenarioRate& s) {
+  nlohmann::json j = {{"declared", s.declared},
+                      {"observed", s.observed ? nlohmann::json(*s.observed) : nlohmann::json(nullptr)},
+                      {"estimated", s.estimated},
+                      {"too_small", s.too_small()}};
+  if (s.estimated) j["margin"] = s.margin;
+  if (!s.observed) {
+    j["unavailable"] = s.unavailable;
+    return j;
+  }
+  j["t"] = s.t;
+  j["x"] = s.x;
+  j["ic"] = s.ic;
+  j["source"] = s.source;
+  j["runs"] = s.runs;
+  nlohmann::json loops = nlohmann::json::array();
+  for (const auto& [name, conds] : s.sta_gain_observed) {
+    nlohmann::json cs = nlohmann::json::array();
+    for (const Condition& c : conds)
+      cs.push_back({{"id", c.id}, {"holds", c.holds}, {"value", c.value}, {"bound", c.bound},
+                    {"margin", c.margin}, {"text", c.text}});
+    loops.push_back({{"loop", name}, {"conditions", cs}});
+  }
+  j["sta_gain_observed"] = loops;
+  return j;
 }
 
 namespace {

@@ -64,9 +64,11 @@ void verdict_section(Document& doc, const Problem& problem, const VerificationRe
   doc.list(r.reasons);
   std::string about;
   if (!problem.file.empty()) about += "Problem file " + problem.file.string() + ". ";
-  about += fmt::format("Declared Δ = {} (bound on the rate of the lumped disturbance), horizon {} s, "
+  const ScenarioRate& ds = r.delta_scenario;
+  about += fmt::format("{} Δ = {} (bound on the rate of the lumped disturbance), horizon {} s, "
                        "settling ball ε = {}.",
-                       num(problem.disturbance.Delta), num(problem.scenario.horizon), num(problem.scenario.eps));
+                       ds.estimated ? "Estimated" : "Declared", num(ds.estimated ? ds.declared : problem.disturbance.Delta),
+                       num(problem.scenario.horizon), num(problem.scenario.eps));
   if (!problem.scenario.measured_loops.empty()) {
     std::string names;
     for (const auto& n : problem.scenario.measured_loops) names += (names.empty() ? "" : ", ") + n;
@@ -117,6 +119,34 @@ void conditions_section(Document& doc, const ConditionsCheck& c) {
                             num(d.declared), num(d.observed), d.samples),
                 d.too_small() ? "warn" : "");
   doc.list(c.warnings, "warn");
+}
+
+void scenario_rate_section(Document& doc, const ScenarioRate& s) {
+  doc.heading(2, "Lumped-disturbance rate over the scenario");
+  if (!s.observed) {
+    doc.paragraph(fmt::format("Declared Δ = {}; |dF/dt| over the scenario is not observed: {}.", num(s.declared),
+                              s.unavailable),
+                  "note");
+    return;
+  }
+  const std::string declared = s.estimated ? fmt::format("Estimated Δ = {} (Delta = \"estimate\": the observed sup "
+                                                          "× Delta_margin {})", num(s.declared), num(s.margin))
+                                           : fmt::format("Declared Δ = {}", num(s.declared));
+  doc.paragraph(fmt::format("{}; sup |dF/dt| = {} over every step of the {} runs of the worst-case "
+                            "search (grid, explicit ics, adversarial), evaluated exactly from the plant's "
+                            "symbolic gradient, at t = {} s, x = {} (the {} case {}). Values on the runs: a lower "
+                            "bound of the supremum over every state.",
+                            declared, num(*s.observed), s.runs, num(s.t), vec(s.x), s.source, vec(s.ic)),
+                s.too_small() ? "warn" : "");
+  for (const auto& [name, conds] : s.sta_gain_observed) {
+    Table t;
+    t.header = {"condition (observed Δ)", "holds", "value", "bound", "margin", "meaning"};
+    for (const auto& cond : conds)
+      t.rows.push_back({Cell{cond.id + " (" + name + ")", true}, yes_no(cond.holds), Cell{num(cond.value)},
+                        Cell{num(cond.bound)}, Cell{num(cond.margin), false, cond.holds ? "" : "bad"},
+                        Cell{cond.text}});
+    doc.table(std::move(t));
+  }
 }
 
 void lemma1_section(Document& doc, const VerificationResult& r) {
@@ -390,6 +420,7 @@ ReportFiles write_report(const Problem& problem, const VerificationResult& resul
   conditions_section(doc, result.conditions);
   lemma1_section(doc, result);
   worst_case_section(doc, wc);
+  scenario_rate_section(doc, result.delta_scenario);
   doc.heading(2, "Settling-time map");
   if (maps.empty()) {
     doc.paragraph(no_map, "note");

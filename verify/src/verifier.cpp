@@ -421,6 +421,22 @@ nlohmann::json lemma1_json(const Lemma1Result& l, const std::string& loop) {
             {"tmax_scaled", l.scaling.tmax_scaled}}}};
 }
 
+/// ScenarioRate over the worst case's runs: grid, explicit ICs, adversarial.
+ScenarioRate worst_case_rate(const Problem& problem, const ClosedLoop& loop, const WorstCase& wc) {
+  std::vector<const SimResult*> runs;
+  std::vector<const std::vector<double>*> ics;
+  std::vector<const char*> sources;
+  const std::pair<const std::vector<CaseResult>*, const char*> parts[] = {
+      {&wc.grid, "grid"}, {&wc.explicit_ics, "explicit ics"}, {&wc.adversarial, "adversarial"}};
+  for (const auto& [cases, source] : parts)
+    for (const CaseResult& c : *cases) {
+      runs.push_back(&c.result);
+      ics.push_back(&c.ic);
+      sources.push_back(source);
+    }
+  return scenario_rate(problem, loop, runs, ics, sources);
+}
+
 nlohmann::json case_json(const CaseResult& c) {
   return {{"ic", c.ic},
           {"status", std::string(to_string(c.result.status))},
@@ -431,7 +447,7 @@ nlohmann::json case_json(const CaseResult& c) {
 
 }  // namespace
 
-VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o) {
+VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   VerificationResult res;
   auto stage_start = t0;
@@ -440,12 +456,34 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
     res.stage_seconds[name] += std::chrono::duration<double>(now - stage_start).count();
     stage_start = now;
   };
+  const ClosedLoop loop = make_closed_loop(given);  // the closed loop does not depend on Δ
+  SimOptions sim = sim_options_from_problem(given);
+  sim.record_trajectory = false;
+  // The worst case over the scenario; its runs also give sup |dF/dt| (ScenarioRate).
+  auto worst_case_stage = [&](const Problem& p) {
+    if (!stop_requested(o)) {
+      report_progress(o, "worst case: grid", 0.0);
+      SimOptions tracked = sim;
+      tracked.lumped_rate = true;
+      res.worst_case = closed_loop_worst_case(p, loop, tracked, o);
+    }
+    res.delta_scenario = worst_case_rate(p, loop, res.worst_case);
+    end_stage("worst_case");
+  };
+  // Delta = "estimate" (problems/README.md): the worst case first, and every later stage uses
+  // Δ = its observed sup × Delta_margin.
+  Problem estimated;
+  const bool estimate = given.disturbance.Delta_estimate;
+  if (estimate) {
+    worst_case_stage(given);
+    if (res.delta_scenario.observed) estimated = with_estimated_delta(given, &res.delta_scenario);
+  }
+  const Problem& problem = estimate && res.delta_scenario.observed ? estimated : given;
   report_progress(o, "conditions", 0.0);
   res.conditions = check_conditions(problem);
   end_stage("conditions");
 
   // Lemma 1 on every loop with a super-twisting part.
-  const ClosedLoop loop = make_closed_loop(problem);
   const auto loops = problem.plant->loops();
   for (std::size_t l = 0; l < loop.controllers.size() && o.lemma1; ++l) {
     const SuperTwistingSplit* st = loop.controllers[l]->super_twisting();
@@ -461,13 +499,7 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
   }
   end_stage("lemma1");
 
-  SimOptions sim = sim_options_from_problem(problem);
-  sim.record_trajectory = false;
-  if (!stop_requested(o)) {
-    report_progress(o, "worst case: grid", 0.0);
-    res.worst_case = closed_loop_worst_case(problem, loop, sim, o);
-  }
-  end_stage("worst_case");
+  if (!estimate) worst_case_stage(problem);
   UniformityOptions uo;
   uo.max_exponent = o.uniformity_max_exponent;
   uo.threads = o.threads;
@@ -513,6 +545,22 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
           l.max_time, l.witness.z0[0], l.witness.z0[1], to_string(l.witness.perturbation)));
     }
   }
+  // A declared Δ below the rate observed on the scenario's runs: Assumption 2 is false for it. A
+  // warning, with the super-twisting conditions at the observed value (a condition failing there
+  // fails at every valid Δ); the verdict stays that of the declared Δ (README.md).
+  const ScenarioRate& ds = res.delta_scenario;
+  if (ds.too_small()) {
+    std::string failing;
+    for (const auto& [name, conds] : ds.sta_gain_observed)
+      for (const Condition& c : conds)
+        if (!c.holds) failing += fmt::format("{}{} (loop {}, margin {:.4g})", failing.empty() ? "" : ", ", c.id, name, c.margin);
+    res.conditions.warnings.push_back(fmt::format(
+        "declared Delta = {:.6g} is below the lumped disturbance rate |dF/dt| = {:.6g} observed over the "
+        "scenario (at t = {:.6g} s, x = {}, from the {} case {}): Assumption 2 does not hold for it; at the "
+        "observed value {}",
+        ds.declared, *ds.observed, ds.t, nlohmann::json(ds.x).dump(), ds.source, nlohmann::json(ds.ic).dump(),
+        failing.empty() ? "the super-twisting conditions hold" : "these fail: " + failing));
+  }
   const bool violated = !res.reasons.empty();
   const WorstCase& wc = res.worst_case;
   const bool unsettled = wc.worst.result.status != SimStatus::settled;
@@ -526,9 +574,14 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
     res.reasons.push_back("no analytic result covers " + res.conditions.uncovered() +
                           ": the simulations stand alone, nothing is certified");
   }
+  if (estimate && !ds.observed)
+    res.reasons.push_back("Delta = \"estimate\" could not be estimated (" + ds.unavailable +
+                          "): the conditions used Delta = 0");
   if (res.interrupted) res.reasons.push_back("interrupted before every stage ran");
+  const bool not_estimated = estimate && !ds.observed;
   res.verdict = violated ? Verdict::violated
-                         : (unsettled || res.interrupted || uncovered ? Verdict::inconclusive : Verdict::verified);
+                         : (unsettled || res.interrupted || uncovered || not_estimated ? Verdict::inconclusive
+                                                                                       : Verdict::verified);
   res.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report_progress(o, "done", 1.0);
   return res;
@@ -568,6 +621,7 @@ nlohmann::json to_json(const VerificationResult& r) {
                      {"explicit_ics", explicit_ics},
                      {"grid_shape", wc.grid_shape},
                      {"settling_map", map}};
+  j["Delta"]["scenario"] = to_json(r.delta_scenario);
   j["uniformity"] = r.uniformity ? to_json(*r.uniformity) : nlohmann::json(nullptr);
   j["comparison"] = r.comparison ? to_json(*r.comparison) : nlohmann::json(nullptr);
   j["verdict"] = std::string(to_string(r.verdict));
@@ -608,6 +662,19 @@ std::string format_summary(const VerificationResult& r) {
                      wc.adversarial_evaluations);
   out += fmt::format("  peak |u| = {:.4g} at {}; chattering: total variation up to {:.4g} per s\n",
                      wc.peak_u, nlohmann::json(wc.peak_u_ic).dump(), wc.max_total_variation_rate);
+  const ScenarioRate& ds = r.delta_scenario;
+  if (ds.observed)
+    out += fmt::format("  Delta: {} {:.6g}, |dF/dt| observed over the scenario {:.6g} (at t = {:.6g} s, x = {}, "
+                       "{} case {}){}\n",
+                       ds.estimated ? fmt::format("estimated (observed x {:.6g})", ds.margin) : std::string("declared"),
+                       ds.declared, *ds.observed, ds.t, nlohmann::json(ds.x).dump(), ds.source,
+                       nlohmann::json(ds.ic).dump(), ds.too_small() ? " — WARNING: declared Delta is too small" : "");
+  else
+    out += fmt::format("  Delta: declared {:.6g}; |dF/dt| over the scenario not observed: {}\n", ds.declared, ds.unavailable);
+  for (const auto& [name, conds] : ds.sta_gain_observed)
+    for (const Condition& c : conds)
+      out += fmt::format("    with the observed Delta, {} ({}): {} (margin {:.4g})\n", c.id, name,
+                         c.holds ? "holds" : "FAILS", c.margin);
   if (r.uniformity) out += fmt::format("  uniformity: {} — {}\n", to_string(r.uniformity->verdict), r.uniformity->law);
   if (r.comparison) out += format_comparison(*r.comparison);
   out += fmt::format("verdict: {} ({:.1f} s)\n", to_string(r.verdict), r.elapsed_seconds);

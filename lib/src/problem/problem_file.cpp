@@ -106,6 +106,14 @@ class ProblemReader {
     read_scenario();
     read_simulation();
     read_tuning();
+    if (p_.disturbance.Delta_estimate) {  // what the estimate needs (ScenarioRate, verifier.hpp)
+      if (!p_.plant->has_lumped_rate())
+        disturbance_t_->fail("Delta", "\"estimate\" needs the rate of the lumped disturbance, and " +
+                                          p_.plant->lumped_rate_unavailable() + "; give a number");
+      if (p_.simulation.method == SimulationMethod::sampled)
+        disturbance_t_->fail("Delta", "\"estimate\" needs a fixed-step method (simulation.method = \"euler\" or "
+                                      "\"implicit\"): the sampled engine does not track the rate");
+    }
     // The checks every producer of a Problem passes (problem.hpp); the reader's own, above, have
     // already said where in the file a value is wrong.
     complete_problem(p_);
@@ -155,15 +163,30 @@ class ProblemReader {
     disturbance_t_ = root_.subtable("disturbance");
     if (disturbance_t_) {
       const TomlTable& d = *disturbance_t_;
-      d.check_keys({"d", "Delta"});
+      d.check_keys({"d", "Delta", "Delta_margin"});
       if (auto s = d.string("d")) {
         if (s->empty()) d.fail("d", "must not be empty (write \"0\" for no disturbance)");
         p_.disturbance.d = *s;
       }
-      if (auto D = d.number("Delta")) {
+      const toml::node* Dn = d.node("Delta");
+      if (Dn && Dn->is_string()) {
+        const std::string s = *d.string("Delta");
+        if (s != "estimate")
+          d.fail("Delta", "must be a number >= 0 or \"estimate\" (the scenario's observed rate times Delta_margin), "
+                          "got \"" + s + "\"");
+        p_.disturbance.Delta_estimate = true;
+        delta_given_ = true;
+      } else if (auto D = d.number("Delta")) {
         if (*D < 0) d.fail("Delta", "must be >= 0, got " + format_number(*D));
         p_.disturbance.Delta = *D;
         delta_given_ = true;
+      }
+      if (auto m = d.number("Delta_margin")) {
+        if (!p_.disturbance.Delta_estimate)
+          d.fail("Delta_margin", "is only used with Delta = \"estimate\"");
+        if (!(*m > 1.0))
+          d.fail("Delta_margin", "must be > 1 (the factor over the observed rate), got " + format_number(*m));
+        p_.disturbance.Delta_margin = *m;
       }
     }
     spec.disturbance = p_.disturbance.d;

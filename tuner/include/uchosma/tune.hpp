@@ -21,6 +21,23 @@
 
 namespace uchosma {
 
+/// `Delta = "estimate"` (problems/README.md): Δ = the sup of |dF/dt| over the scenario's grid and
+/// ics times the margin, observed at the start gains, then re-observed at each round's tuned gains
+/// (the rate depends on the closed loop) until the Δ a round was tuned for covers the estimate at
+/// its result, at most kDeltaRounds rounds.
+struct DeltaEstimate {
+  static constexpr int kDeltaRounds = 4;
+  double margin = 1.5;
+  double start_observed = 0.0;   ///< sup |dF/dt| at the start gains
+  struct Round {
+    double Delta = 0.0;          ///< the Δ this round tuned for
+    std::optional<double> observed;  ///< sup |dF/dt| at its tuned gains (empty: no usable gains)
+  };
+  std::vector<Round> rounds;
+  bool consistent = false;       ///< the last round's Δ ≥ margin × the rate at its gains
+  std::string message;           ///< why it stopped when not consistent
+};
+
 /// What a tune found. The scalar fields are those of summary.json under the same names;
 /// `details` holds everything (the log, the checkpoint, per-IC scans).
 struct TuneSummary {
@@ -47,6 +64,7 @@ struct TuneSummary {
   int rounds = 0;
   double elapsed_seconds = 0.0;
   tuner::TuneResult details;
+  std::optional<DeltaEstimate> Delta_estimate;  ///< when the problem says Delta = "estimate"
 
   /// The gains can be used: feasible, whether the run converged, ran out of budget or was stopped.
   bool usable() const { return feasible; }
@@ -56,6 +74,8 @@ struct TuneSummary {
   /// BriefReport, then each stage, what binds, the worst initial condition and the gap to any
   /// controller, one per line.
   std::string FullReport() const;
+  /// Delta = "estimate": the observed rates and each round's Δ in one line ("" otherwise).
+  std::string DeltaEstimateReport() const;
   /// The gap to any controller in one line ("" when no gains were evaluated).
   std::string MinimumTimeReport() const;
 };

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "uchosma/problem/problem.hpp"
+#include "uchosma/sim/result.hpp"
+#include "uchosma/sim/simulate.hpp"
 #include "uchosma/theory/conditions.hpp"
 
 namespace uchosma::verifier {
@@ -25,6 +27,47 @@ struct DeltaObservation {
   int samples = 0;
   bool too_small() const { return declared < observed * (1.0 - 1e-6); }
 };
+
+/// The lumped disturbance's rate over the whole scenario (docs/theory.md §1: Δ bounds |dF/dt|):
+/// the sup of |dF/dt| = |∂F/∂t + ∇_x F · x'| over every step of every run of the worst-case
+/// search (grid, explicit ICs, adversarial runs), evaluated exactly from the plant's symbolic
+/// gradient (Plant::lumped_rate), where it happened, and the declared Δ beside it. Values taken
+/// on the runs, so a lower bound of the sup over every state: a declared Δ below it is too small.
+struct ScenarioRate {
+  double declared = 0.0;
+  std::optional<double> observed;  ///< empty when unavailable
+  std::string unavailable;         ///< why there is no observed value
+  double t = 0.0;                  ///< where: time
+  std::vector<double> x;           ///< where: physical state
+  std::vector<double> ic;          ///< the run's initial condition
+  std::string source;              ///< "grid", "explicit ics" or "adversarial"
+  int runs = 0;                    ///< runs that reported a rate
+  /// Lemma 1's sta_gain_* conditions recomputed with Δ = observed, per loop with a super-twisting
+  /// part (filled when too_small()).
+  std::vector<std::pair<std::string, std::vector<Condition>>> sta_gain_observed;
+  /// `Delta = "estimate"`: declared is observed × margin (with_estimated_delta).
+  bool estimated = false;
+  double margin = 0.0;
+  bool too_small() const { return observed && declared < *observed * (1.0 - 1e-6); }
+};
+
+/// ScenarioRate of `runs` (run i from initial condition ics[i], part sources[i]): the largest
+/// SimResult::lumped_rate, ties to the first run; `unavailable` says why when there is none.
+/// sta_gain_observed is filled when the declared Δ is too small.
+ScenarioRate scenario_rate(const Problem& problem, const ClosedLoop& loop, const std::vector<const SimResult*>& runs,
+                           const std::vector<const std::vector<double>*>& ics, const std::vector<const char*>& sources);
+
+/// The scenario's grid and `ics` simulated with the rate tracked (SimOptions::lumped_rate), at the
+/// problem's controllers: the estimate where the full verifier's worst case does not run (the
+/// conditions-only check, the tuner).
+ScenarioRate observe_scenario_rate(const Problem& problem, int threads);
+
+/// `Delta = "estimate"`: `problem` with Delta = rate's observed value × Delta_margin; marks `rate`
+/// as the estimate (declared = that Δ). Throws std::runtime_error when nothing was observed.
+Problem with_estimated_delta(const Problem& problem, ScenarioRate* rate);
+
+/// report.json's Delta.scenario (README.md).
+nlohmann::json to_json(const ScenarioRate& rate);
 
 /// What the analytic conditions say, all loops together (README.md, "What Theorem 1 covers"):
 ///   holds        every loop's law is covered by Theorem 1, Lemma 1 or (variant fixed_time, n ≤ 2)

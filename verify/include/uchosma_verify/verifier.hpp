@@ -71,6 +71,7 @@ struct VerificationResult {
   /// does). The test still runs, for reference; its verdict then decides nothing.
   std::vector<std::string> lemma1_not_covered;
   WorstCase worst_case;
+  ScenarioRate delta_scenario;
   std::optional<UniformityStudy> uniformity;
   std::optional<Comparison> comparison;  ///< when a comparison was asked for (not in the verdict)
   Verdict verdict = Verdict::inconclusive;

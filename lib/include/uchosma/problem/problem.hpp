@@ -39,6 +39,10 @@ class ProblemError : public std::runtime_error {
 struct DisturbanceSettings {
   std::string d = "0";            ///< matched disturbance d(t, x) (expression)
   double Delta = 0.0;             ///< declared bound on |d/dt (f + g d)| (Assumption 2)
+  /// `Delta = "estimate"`: Delta is the sup of |dF/dt| observed over the scenario's runs times
+  /// Delta_margin, which uchosma-verify and uchosma-tune find before they use it (0 until then).
+  bool Delta_estimate = false;
+  double Delta_margin = 1.5;      ///< > 1; only with Delta_estimate
 };
 
 struct ScenarioSettings {
