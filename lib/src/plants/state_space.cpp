@@ -549,6 +549,8 @@ LumpedRateSlot LumpedRateSlot::of(const Expression& f, const Expression& g, cons
     s.why.clear();
   } catch (const ExpressionError& e) {
     s.why = e.what();
+  } catch (const std::exception& e) {  // GiNaC's own (e.g. a constant 1/0): the plant reports it
+    s.why = std::string("the lumped disturbance's rate: ") + e.what();
   }
   return s;
 }

@@ -33,7 +33,8 @@ LumpedRateForm lumped_rate_form(const Expression& f, const Expression& g, const 
 struct LumpedRateSlot {
   std::shared_ptr<const LumpedRateForm> form;
   std::string why = "the plant states no form of its lumped disturbance's rate";
-  /// lumped_rate_form(f, g, d, n), or `why` from its ExpressionError.
+  /// lumped_rate_form(f, g, d, n), or `why` from its ExpressionError (or GiNaC's error, e.g. on a
+  /// constant 1/0, which the plant's own checks then report as bad input).
   static LumpedRateSlot of(const Expression& f, const Expression& g, const Expression& d, int n);
   static LumpedRateSlot none(std::string why);
 };
