@@ -69,7 +69,10 @@ void verify(const VerifyOptions& options, const Problem& problem, VerifySummary*
       s.details.delta_scenario = verifier::observe_scenario_rate(problem, options.threads);
       if (s.details.delta_scenario.observed) estimated = verifier::with_estimated_delta(problem, &s.details.delta_scenario);
     }
-    s.details.conditions = verifier::check_conditions(estimated ? *estimated : problem);
+    if (estimate && !estimated)
+      s.details.conditions.problem = problem.name;  // no Δ to check with (the verdict says why)
+    else
+      s.details.conditions = verifier::check_conditions(estimated ? *estimated : problem);
     if (estimated) {
       const verifier::ScenarioRate& ds = s.details.delta_scenario;
       s.details.conditions.warnings.push_back(fmt::format(

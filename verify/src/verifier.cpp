@@ -480,12 +480,18 @@ VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) 
   }
   const Problem& problem = estimate && res.delta_scenario.observed ? estimated : given;
   report_progress(o, "conditions", 0.0);
-  res.conditions = check_conditions(problem);
+  // Without an estimate (interrupted first, no run reported a rate) there is no Δ to check with:
+  // no conditions and no Lemma 1 test, and the verdict says why (below).
+  const bool no_delta = estimate && !res.delta_scenario.observed;
+  if (no_delta)
+    res.conditions.problem = given.name;
+  else
+    res.conditions = check_conditions(problem);
   end_stage("conditions");
 
   // Lemma 1 on every loop with a super-twisting part.
   const auto loops = problem.plant->loops();
-  for (std::size_t l = 0; l < loop.controllers.size() && o.lemma1; ++l) {
+  for (std::size_t l = 0; l < loop.controllers.size() && o.lemma1 && !no_delta; ++l) {
     const SuperTwistingSplit* st = loop.controllers[l]->super_twisting();
     if (st == nullptr || stop_requested(o)) continue;
     report_progress(o, "lemma 1: " + loops[l].name, 0.0);
@@ -574,13 +580,12 @@ VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) 
     res.reasons.push_back("no analytic result covers " + res.conditions.uncovered() +
                           ": the simulations stand alone, nothing is certified");
   }
-  if (estimate && !ds.observed)
+  if (no_delta)
     res.reasons.push_back("Delta = \"estimate\" could not be estimated (" + ds.unavailable +
-                          "): the conditions used Delta = 0");
+                          "): the conditions and Lemma 1 were not checked");
   if (res.interrupted) res.reasons.push_back("interrupted before every stage ran");
-  const bool not_estimated = estimate && !ds.observed;
   res.verdict = violated ? Verdict::violated
-                         : (unsettled || res.interrupted || uncovered || not_estimated ? Verdict::inconclusive
+                         : (unsettled || res.interrupted || uncovered || no_delta ? Verdict::inconclusive
                                                                                        : Verdict::verified);
   res.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report_progress(o, "done", 1.0);
