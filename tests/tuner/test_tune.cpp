@@ -281,13 +281,18 @@ TEST(Tune, SaysWhyTheSearchStopped) {
   if (!uchosma::testing::kSanitizedBuild) {
     ASSERT_LT(r.evaluations, o.budget);
   }
+  // A stalled last round is `converged` even when it was also the last round allowed.
   if (r.evaluations >= o.budget) {
     EXPECT_EQ(r.search_stop.reason, "budget") << r.search_stop.detail;
-  } else if (r.rounds < o.max_rounds) {
-    EXPECT_EQ(r.search_stop.reason, "converged") << r.search_stop.detail;
+  } else if (r.search_stop.reason == "converged") {
     EXPECT_THAT(r.search_stop.detail, ::testing::HasSubstr("by less than 1 %"));
   } else {
     EXPECT_EQ(r.search_stop.reason, "round_limit") << r.search_stop.detail;
+    EXPECT_EQ(r.rounds, o.max_rounds);
+  }
+  if (!uchosma::testing::kSanitizedBuild) {
+    EXPECT_EQ(r.search_stop.reason, "converged") << r.search_stop.detail;
+    EXPECT_LT(r.rounds, o.max_rounds);
   }
   EXPECT_EQ(r.search_stop.stalled_evaluations, r.stalled_evaluations);
 }
