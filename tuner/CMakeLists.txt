@@ -13,6 +13,13 @@ if(tuner_srcs)
   if(UCHOSMA_PAGMO)
     target_link_libraries(uchosma_tuner_lib PRIVATE Pagmo::pagmo)
     target_compile_definitions(uchosma_tuner_lib PRIVATE UCHOSMA_HAVE_PAGMO=1)
+    # Eigen allocates with its own aligned malloc when __SANITIZE_ADDRESS__ is defined, and with
+    # plain malloc otherwise: the sanitizer build would free pagmo's (uninstrumented) vectors the
+    # other way. Say what libpagmo was built with (glibc's malloc is 16-byte aligned).
+    if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+      set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/backend_pagmo.cpp PROPERTIES
+                                  COMPILE_DEFINITIONS EIGEN_MALLOC_ALREADY_ALIGNED=1)
+    endif()
   endif()
   set_target_properties(uchosma_tuner_lib PROPERTIES EXPORT_NAME tune POSITION_INDEPENDENT_CODE ON)
   add_library(uchosma::tune ALIAS uchosma_tuner_lib)
