@@ -54,13 +54,23 @@ ref_time = time.monotonic() - t0
 ref_gains = open(os.path.join(ref, "gains.json"), "rb").read()
 print(f"reference: exit {ref_rc} in {ref_time:.1f} s")
 
+# A signal before the program has loaded its libraries and installed its handlers gets the
+# system's default action (killed by SIGINT), which no program can change: the moments are drawn
+# after twice the slowest of three start-ups (`--help`: the same loading and static set-up).
+startup = 0.0
+for _ in range(3):
+    t1 = time.monotonic()
+    subprocess.run([tune, "--help"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=60)
+    startup = max(startup, time.monotonic() - t1)
+print(f"start-up (--help): {startup:.2f} s at most")
+
 rng = random.Random(20261213)
 failures = []
 for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
     for k in range(trials):
         label = f"{sig.name}#{k}"
         out = os.path.join(work, label)
-        delay = rng.uniform(0.05, 0.9) * ref_time
+        delay = 2.0 * startup + rng.uniform(0.05, 0.9) * ref_time
         p = subprocess.Popen(cmd(out), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         time.sleep(delay)
         finished_first = p.poll() is not None
