@@ -1,4 +1,5 @@
-# cmake -DTUNE=... -DVERIFY=... -DPROBLEM=... -DOUT=... -P delta_estimate_check.cmake
+# cmake -DTUNE=... -DVERIFY=... -DPROBLEM=... -DOUT=... [-DVERIFY_ARGS=...] -P delta_estimate_check.cmake
+# (VERIFY_ARGS: options added to the full verification, lighter searches under the sanitizers)
 # Delta = "estimate" end to end on tests/tuner/tiny.toml's double integrator with d = 0.5 sin t:
 # F = d, |dF/dt| = |0.5 cos t|, whose sup 0.5 is attained at t = 0 (every run's first step) at any
 # gains, so the tuner's estimate is 1.5 x 0.5 = 0.75 and consistent after one round; then
@@ -44,7 +45,7 @@ if(NOT estimated)
 endif()
 
 execute_process(COMMAND ${VERIFY} ${PROBLEM} --gains ${OUT}/gains.json --json ${OUT}/full.json --quiet
-                        --threads 1 --uniformity-max 0
+                        --threads 1 --uniformity-max 0 ${VERIFY_ARGS}
                 RESULT_VARIABLE frc OUTPUT_VARIABLE fout ERROR_VARIABLE ferr)
 if(frc EQUAL 2 OR NOT EXISTS ${OUT}/full.json)
   message(FATAL_ERROR "uchosma-verify: exit ${frc}:\n${ferr}")

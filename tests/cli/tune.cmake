@@ -50,6 +50,7 @@ file(WRITE ${_tw}/tiny_estimate.toml "${_est_text}")
 add_test(NAME cli.tune.delta_estimate
          COMMAND ${CMAKE_COMMAND} -DTUNE=${_t} -DVERIFY=$<TARGET_FILE:uchosma-verify>
                  -DPROBLEM=${_tw}/tiny_estimate.toml -DOUT=${_tw}/estimate
+                 "-DVERIFY_ARGS=${UCHOSMA_TEST_VERIFY_LIGHT}"
                  -P ${UCHOSMA_CLI_TEST_DIR}/delta_estimate_check.cmake)
 set_tests_properties(cli.tune.delta_estimate cli.tune.tiny cli.tune.start cli.tune.bad_tuning cli.tune.missing_file cli.tune.bad_option
                      cli.tune.infeasible cli.tune.not_covered PROPERTIES LABELS cli TIMEOUT 300)
