@@ -134,6 +134,21 @@ TEST(ScenarioRate, EstimateUsesTheObservedSupTimesTheMargin) {
   EXPECT_NE(format_summary(r).find("estimated (observed x 2)"), std::string::npos) << format_summary(r);
 }
 
+// The sampled engine observes the rate too: dF/dt = 6 cos 3t does not depend on the state, so
+// the sup is 6 at t = 0 whatever the method, and the estimate is 2 × 6 again.
+TEST(ScenarioRate, TheSampledMethodObservesTheSameRate) {
+  Problem p = chain("\"estimate\"\nDelta_margin = 2.0");
+  p.simulation.method = SimulationMethod::sampled;
+  p.simulation.sample_period = 1e-3;
+  const VerificationResult r = verify_problem(p, scenario_only());
+  ASSERT_EQ(r.worst_case.worst.result.engine, SimEngine::sampled);
+  const ScenarioRate& s = r.delta_scenario;
+  ASSERT_TRUE(s.observed.has_value()) << s.unavailable;
+  EXPECT_NEAR(*s.observed, 6.0, 1e-12);
+  EXPECT_EQ(s.t, 0.0);
+  EXPECT_NEAR(s.declared, 12.0, 1e-11);
+}
+
 TEST(ScenarioRate, APlantWithoutAFormSaysWhy) {
   Problem p = load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/helicopter.toml");
   p.scenario.grid = std::vector<int>(p.scenario.grid.size(), 2);

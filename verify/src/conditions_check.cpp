@@ -116,7 +116,7 @@ ScenarioRate scenario_rate(const Problem& problem, const ClosedLoop& loop, const
   }
   const std::optional<RunsRatePeak> peak = lumped_rate_peak(runs);
   if (!peak) {
-    s.unavailable = "no run reported it (the sampled engine does not track the rate)";
+    s.unavailable = "no run observed it (none was simulated, or none reached a finite point)";
     return s;
   }
   const std::size_t i = static_cast<std::size_t>(peak->index);

@@ -110,9 +110,6 @@ class ProblemReader {
       if (!p_.plant->has_lumped_rate())
         disturbance_t_->fail("Delta", "\"estimate\" needs the rate of the lumped disturbance, and " +
                                           p_.plant->lumped_rate_unavailable() + "; give a number");
-      if (p_.simulation.method == SimulationMethod::sampled)
-        disturbance_t_->fail("Delta", "\"estimate\" needs a fixed-step method (simulation.method = \"euler\" or "
-                                      "\"implicit\"): the sampled engine does not track the rate");
     }
     // The checks every producer of a Problem passes (problem.hpp); the reader's own, above, have
     // already said where in the file a value is wrong.

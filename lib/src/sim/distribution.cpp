@@ -35,7 +35,7 @@ namespace {
 
 // A field added to SimResult or Trajectory must be sent too: these fail to compile until it is
 // (append_slot / read_slot below).
-static_assert(sizeof(void*) != 8 || sizeof(SimResult) == 360, "SimResult changed: update append_slot/read_slot");
+static_assert(sizeof(void*) != 8 || sizeof(SimResult) == 432, "SimResult changed: update append_slot/read_slot");
 static_assert(sizeof(void*) != 8 || sizeof(Trajectory) == 168, "Trajectory changed: update append_slot/read_slot");
 
 template <class T>
@@ -136,6 +136,13 @@ void append_slot(std::string& out, const SimResult& r, const std::exception_ptr&
     put(out, r.lumped_rate->t);
     put_doubles(out, r.lumped_rate->x);
   }
+  put<std::uint8_t>(out, r.state_bounds ? 1 : 0);
+  if (r.state_bounds) {
+    put(out, r.state_bounds->late_from);
+    put_doubles(out, r.state_bounds->sup_early);
+    put_doubles(out, r.state_bounds->sup_late);
+    put<std::uint8_t>(out, r.state_bounds->reached_late ? 1 : 0);
+  }
   put_string(out, r.message);
   put<std::uint8_t>(out, r.trajectory ? 1 : 0);
   if (r.trajectory) {
@@ -174,6 +181,14 @@ void read_slot(const char*& p, const char* end, SimResult* result, std::exceptio
     peak.t = in.get<double>();
     peak.x = in.doubles();
     r.lumped_rate = std::move(peak);
+  }
+  if (in.get<std::uint8_t>() != 0) {
+    StateBounds b;
+    b.late_from = in.get<double>();
+    b.sup_early = in.doubles();
+    b.sup_late = in.doubles();
+    b.reached_late = in.get<std::uint8_t>() != 0;
+    r.state_bounds = std::move(b);
   }
   r.message = in.string();
   if (in.get<std::uint8_t>() != 0) {

@@ -84,6 +84,7 @@ Layout make_layout(const ClosedLoop& loop, const SimOptions& opt) {
   }
   L.need_disturbance = opt.disturbance_metrics || opt.record_trajectory || L.n_aug > 0;
   L.track_rate = opt.lumped_rate && L.plant->has_lumped_rate() && L.nloops == 1;
+  L.track_bounds = opt.state_bounds;
   L.vector = resolve_vector_models(L, opt);
   return L;
 }

@@ -2,6 +2,7 @@
 // Internals shared by the simulation engines (not installed): the layout of one closed loop, the
 // explicit evaluation of the laws (Controller::evaluate), the metric accumulator and the
 // trajectory recorder. The implicit step is the controller's own (Controller::implicit_step).
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -38,6 +39,7 @@ struct Layout {
   std::vector<LoopSlot> loops;
   bool need_disturbance = false;  ///< F is needed at every step
   bool track_rate = false;        ///< SimOptions::lumped_rate on a plant with Plant::has_lumped_rate
+  bool track_bounds = false;      ///< SimOptions::state_bounds
   /// SimOptions::measured_loops resolved: measure_all, or 1/0 per loop (and so per input: input l
   /// belongs to loop l, checked in make_layout) and per settling coordinate.
   bool measure_all = true;
@@ -152,6 +154,33 @@ class RateTracker {
   bool active_ = false;
   int nx_ = 0;
   LumpedRatePeak peak_;
+};
+
+/// sup |x_j| per state before and after SimOptions::state_bounds_late_from (SimResult::state_bounds),
+/// over the points a run observed as finite and bounded.
+class BoundsTracker {
+ public:
+  BoundsTracker(const Layout& L, const SimOptions& opt) : active_(L.track_bounds) {
+    if (!active_) return;
+    b_.late_from = opt.state_bounds_late_from();
+    b_.sup_early.assign(static_cast<std::size_t>(L.nx), 0.0);
+    b_.sup_late.assign(static_cast<std::size_t>(L.nx), 0.0);
+  }
+  bool active() const { return active_; }
+  /// x_j = x[j * stride] (stride: the vector engine's row length).
+  void observe(double t, const double* x, std::size_t stride = 1) {
+    const bool late = t >= b_.late_from;
+    b_.reached_late = b_.reached_late || late;
+    std::vector<double>& sup = late ? b_.sup_late : b_.sup_early;
+    for (std::size_t j = 0; j < sup.size(); ++j) sup[j] = std::max(sup[j], std::abs(x[j * stride]));
+  }
+  void finish(SimResult* r) const {
+    if (active_) r->state_bounds = b_;
+  }
+
+ private:
+  bool active_ = false;
+  StateBounds b_;
 };
 
 /// Records every `stride`-th grid point (and the last) when requested.

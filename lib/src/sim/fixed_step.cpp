@@ -43,7 +43,7 @@ class FixedStepLane {
   FixedStepLane(FixedStepLane&&) = default;  // moving buf_ keeps its heap block
   FixedStepLane& operator=(FixedStepLane&&) = delete;
   FixedStepLane(const Layout& L, const SimOptions& opt, const TimeGrid& grid, bool implicit)
-      : L_(L), opt_(opt), grid_(grid), metrics_(opt.eps, opt.effective_dwell(), L.n_err(), L.nu, L.loop_measured), rec_(L, opt, grid.h), rate_(L) {
+      : L_(L), opt_(opt), grid_(grid), metrics_(opt.eps, opt.effective_dwell(), L.n_err(), L.nu, L.loop_measured), rec_(L, opt, grid.h), rate_(L), bounds_(L, opt) {
     bool any_split = false;
     for (const LoopSlot& s : L.loops) any_split = any_split || s.split != nullptr;
     implicit_ = implicit && any_split;
@@ -105,6 +105,7 @@ class FixedStepLane {
       plant.lumped_rate(t, x_, dx_, &dF);
       rate_.observe(t, x_, dF);
     }
+    if (bounds_.active()) bounds_.observe(t, x_);
 
     settling_coordinates(L_, e_, z_, F_, err_);
     double sigma_abs = 0.0, dist_err = 0.0;
@@ -132,6 +133,7 @@ class FixedStepLane {
     metrics_.finish(&r_, reached_end_);
     rec_.finish(&r_);
     rate_.finish(&r_);
+    bounds_.finish(&r_);
     return std::move(r_);
   }
 
@@ -184,6 +186,7 @@ class FixedStepLane {
   MetricsAccumulator metrics_;
   TrajectoryRecorder rec_;
   RateTracker rate_;
+  BoundsTracker bounds_;
   SimResult r_;
   bool reached_end_ = false;
 };

@@ -186,6 +186,8 @@ SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimO
   const std::vector<double>& counts = opt.settings.encoder_counts;
   MetricsAccumulator metrics(opt.eps, opt.effective_dwell(), L.n_err(), L.nu, L.loop_measured);
   TrajectoryRecorder rec(L, opt, grid.h);
+  RateTracker rate(L);
+  BoundsTracker bounds(L, opt);
   SimResult r;
   long long k = 0;
   bool reached_end = false;
@@ -222,10 +224,15 @@ SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimO
       const LoopSlot& s = L.loops[l];
       sigma[l] = s.split ? e[s.sigma_e] - (s.integral_z >= 0 ? z[s.integral_z] : 0.0) : kNaN;
     }
-    if (L.need_disturbance) {
-      plant.rhs(t, x.data(), u.data(), dx.data());
-      disturbance_from_flow(L, t, x.data(), dx.data(), vchain.data(), de.data(), F.data());
+    if (L.need_disturbance || rate.active()) plant.rhs(t, x.data(), u.data(), dx.data());
+    if (L.need_disturbance) disturbance_from_flow(L, t, x.data(), dx.data(), vchain.data(), de.data(), F.data());
+    // The rate along the flow with the held input, the one the plant sees.
+    if (rate.active()) {
+      double dF = 0.0;
+      plant.lumped_rate(t, x.data(), dx.data(), &dF);
+      rate.observe(t, x.data(), dF);
     }
+    if (bounds.active()) bounds.observe(t, x.data());
     settling_coordinates(L, e.data(), z.data(), F.data(), err.data());
     double sigma_abs = 0.0, dist_err = 0.0;
     sliding_errors(L, sigma.data(), z.data(), F.data(), &sigma_abs, &dist_err);
@@ -258,6 +265,8 @@ SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimO
   r.t_end = grid.t(k);
   metrics.finish(&r, reached_end);
   rec.finish(&r);
+  rate.finish(&r);
+  bounds.finish(&r);
   return r;
 }
 

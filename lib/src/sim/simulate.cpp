@@ -50,6 +50,13 @@ bool parse_sim_status(std::string_view text, SimStatus* out) {
   return false;
 }
 
+int StateBounds::growing_state() const {
+  if (!reached_late) return -1;
+  for (std::size_t j = 0; j < sup_late.size() && j < sup_early.size(); ++j)
+    if (sup_late[j] > (1.0 + kStateGrowth) * sup_early[j] + kStateFloor) return static_cast<int>(j);
+  return -1;
+}
+
 std::string entry_note(const SimResult& r) {
   if (!r.entered_at) return "";
   char buf[80];

@@ -47,6 +47,22 @@ struct LumpedRatePeak {
   std::vector<double> x;   ///< where: physical state (empty when no point had a finite rate)
 };
 
+/// sup |x_j| of every physical state along one run (SimOptions::state_bounds), over the grid
+/// points before `late_from` and from it on (the last quarter of the horizon): whether the
+/// directions the controller does not act on (a state_space plant's internal dynamics when its
+/// relative degree is below its state dimension, docs/new-plant.md §7) stayed bounded, and whether
+/// they were still growing at the end.
+struct StateBounds {
+  double late_from = 0.0;         ///< start of the late window (SimOptions::state_bounds_late_from)
+  std::vector<double> sup_early;  ///< per state: sup over t < late_from of |x_j|
+  std::vector<double> sup_late;   ///< per state: sup over t ≥ late_from (0 when not reached)
+  bool reached_late = false;      ///< the run observed a point at t ≥ late_from
+  /// The first state j whose late sup exceeds (1 + kStateGrowth) × its early sup + kStateFloor,
+  /// or −1: the run was still growing in that direction at the end of the horizon.
+  int growing_state() const;
+  static constexpr double kStateGrowth = 0.01, kStateFloor = 1e-9;
+};
+
 struct SimResult {
   SimStatus status = SimStatus::not_settled;
   SimEngine engine = SimEngine::scalar_fixed_step;  ///< the engine that ran it
@@ -63,8 +79,11 @@ struct SimResult {
   double sup_sigma_after_settling = 0.0;       ///< sup |σ| over [t_s, T_end] (0 if not settled)
   double disturbance_error_after_settling = 0.0;  ///< sup |(−v) − F| over [t_s, T_end]
   /// sup |dF/dt| and where, when SimOptions::lumped_rate asked for it and the plant has the form
-  /// (Plant::has_lumped_rate) and the engine tracks it (fixed-step scalar and vector engines).
+  /// (Plant::has_lumped_rate; one loop): every engine tracks it.
   std::optional<LumpedRatePeak> lumped_rate;
+  /// sup |x_j| per state before and in the last quarter of the horizon, when
+  /// SimOptions::state_bounds asked for it (every engine tracks it).
+  std::optional<StateBounds> state_bounds;
   std::string message;                  ///< why it stopped, for diverged / work_limit / singular_input / errors
   std::optional<Trajectory> trajectory; ///< when requested
 };

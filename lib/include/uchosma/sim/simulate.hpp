@@ -40,10 +40,16 @@ struct SimOptions {
   /// settling of z2 = v + F on first-order super-twisting loops (always on for those).
   bool disturbance_metrics = true;
   /// Track sup |dF/dt| of the lumped disturbance and where (SimResult::lumped_rate) along every
-  /// run of the fixed-step engines, where the plant has the form (Plant::has_lumped_rate): one
+  /// run of every engine (the sampled one along the flow with the held input), where the plant has the form (Plant::has_lumped_rate): one
   /// evaluation of its symbolic gradient per step (per step for all lanes at once when the rate
   /// depends on t alone). Off by default: the verifier turns it on.
   bool lumped_rate = false;
+  /// Track sup |x_j| of every physical state before and in the last quarter of the horizon
+  /// (SimResult::state_bounds), on every engine: one pass over x per step. Off by default: the
+  /// verifier turns it on for plants with internal dynamics (Plant::internal_dynamics_dim).
+  bool state_bounds = false;
+  /// Where the late window of state_bounds starts: 3/4 of the horizon.
+  double state_bounds_late_from() const { return 0.75 * horizon; }
   /// `sampled`: integrate chain plants with CVODE even when they could be propagated exactly
   /// (tests compare the two).
   bool force_ode_solver = false;

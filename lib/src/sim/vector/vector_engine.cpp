@@ -171,6 +171,7 @@ struct Job {
   SimResult r;
   TrajectoryRecorder rec;
   RateTracker rate;
+  BoundsTracker bounds;
   bool running = false;
 };
 
@@ -238,7 +239,7 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
   std::vector<int> col_job;  // running lanes: column → job
   std::vector<double> x(static_cast<std::size_t>(nx)), z(static_cast<std::size_t>(nz));
   for (std::size_t i = 0; i < n; ++i) {
-    jobs.push_back({SimResult{}, TrajectoryRecorder(L, opt, grid.h), RateTracker(L), false});
+    jobs.push_back({SimResult{}, TrajectoryRecorder(L, opt, grid.h), RateTracker(L), BoundsTracker(L, opt), false});
     try {
       initial_state(L, ics[i], x.data(), z.data());
     } catch (...) {
@@ -292,6 +293,7 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
     finish_metrics(m, &job.r, reached_end, opt.effective_dwell());
     job.rec.finish(&job.r);
     job.rate.finish(&job.r);
+    job.bounds.finish(&job.r);
     job.running = false;
     *results[col_job[col]] = std::move(job.r);
   };
@@ -378,6 +380,11 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
 
     const bool all_ok = step(dims.params, laws.params(), in, M, soa.data(), cap, active);
     if (L.track_rate) track_rates(t, active, all_ok);
+    if (L.track_bounds)  // sup |x_j| (BoundsTracker) of the lanes whose point is ok, read in place
+      for (int col = 0; col < active; ++col)
+        if (!ended[static_cast<std::size_t>(col)] && (all_ok || at(M.ok, col) != 0.0))
+          jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])].bounds.observe(
+              t, &at(M.x, col), static_cast<std::size_t>(cap));
     // The common step: every lane goes on, nothing to record.
     if (all_ok && !any_ended && !recording && k < grid.K && k < opt.settings.max_steps) {
       advance(M, soa.data(), cap, active, h, implicit);
