@@ -149,6 +149,22 @@ void scenario_rate_section(Document& doc, const ScenarioRate& s) {
   }
 }
 
+void internal_dynamics_section(Document& doc, const std::optional<InternalDynamics>& d) {
+  if (!d) return;
+  doc.heading(2, "Internal dynamics");
+  doc.paragraph(fmt::format("The chain coordinates leave {} direction(s) of the physical state free; no loop "
+                            "controls them. Every run of the worst-case search tracked sup |x_j| before and after "
+                            "t = {} s (the last quarter of the horizon): a run is still growing when a state's late "
+                            "sup exceeds 1.01 × its sup before. Bounded here means over the simulated horizon.",
+                            d->dim, num(d->late_from)));
+  Table t;
+  t.header = {"state", "sup |x| over the scenario", "sup |x| in the last quarter"};
+  for (std::size_t j = 0; j < d->states.size(); ++j)
+    t.rows.push_back({Cell{d->states[j], true}, Cell{num(d->sup[j])}, Cell{num(d->sup_late[j])}});
+  doc.table(std::move(t));
+  doc.paragraph("Verdict: " + d->describe() + ".", d->verdict == InternalVerdict::bounded ? "" : "warn");
+}
+
 void lemma1_section(Document& doc, const VerificationResult& r) {
   doc.heading(2, "Lemma 1 test (σ-subsystem)");
   if (r.lemma1.empty()) {
@@ -421,6 +437,7 @@ ReportFiles write_report(const Problem& problem, const VerificationResult& resul
   lemma1_section(doc, result);
   worst_case_section(doc, wc);
   scenario_rate_section(doc, result.delta_scenario);
+  internal_dynamics_section(doc, result.internal_dynamics);
   doc.heading(2, "Settling-time map");
   if (maps.empty()) {
     doc.paragraph(no_map, "note");

@@ -421,21 +421,22 @@ nlohmann::json lemma1_json(const Lemma1Result& l, const std::string& loop) {
             {"tmax_scaled", l.scaling.tmax_scaled}}}};
 }
 
-/// ScenarioRate over the worst case's runs: grid, explicit ICs, adversarial.
-ScenarioRate worst_case_rate(const Problem& problem, const ClosedLoop& loop, const WorstCase& wc) {
+/// The worst case's runs (grid, explicit ICs, adversarial), their initial conditions and parts.
+struct ScenarioRuns {
   std::vector<const SimResult*> runs;
   std::vector<const std::vector<double>*> ics;
   std::vector<const char*> sources;
-  const std::pair<const std::vector<CaseResult>*, const char*> parts[] = {
-      {&wc.grid, "grid"}, {&wc.explicit_ics, "explicit ics"}, {&wc.adversarial, "adversarial"}};
-  for (const auto& [cases, source] : parts)
-    for (const CaseResult& c : *cases) {
-      runs.push_back(&c.result);
-      ics.push_back(&c.ic);
-      sources.push_back(source);
-    }
-  return scenario_rate(problem, loop, runs, ics, sources);
-}
+  explicit ScenarioRuns(const WorstCase& wc) {
+    const std::pair<const std::vector<CaseResult>*, const char*> parts[] = {
+        {&wc.grid, "grid"}, {&wc.explicit_ics, "explicit ics"}, {&wc.adversarial, "adversarial"}};
+    for (const auto& [cases, source] : parts)
+      for (const CaseResult& c : *cases) {
+        runs.push_back(&c.result);
+        ics.push_back(&c.ic);
+        sources.push_back(source);
+      }
+  }
+};
 
 nlohmann::json case_json(const CaseResult& c) {
   return {{"ic", c.ic},
@@ -465,9 +466,12 @@ VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) 
       report_progress(o, "worst case: grid", 0.0);
       SimOptions tracked = sim;
       tracked.lumped_rate = true;
+      tracked.state_bounds = p.plant->internal_dynamics_dim() > 0;
       res.worst_case = closed_loop_worst_case(p, loop, tracked, o);
     }
-    res.delta_scenario = worst_case_rate(p, loop, res.worst_case);
+    const ScenarioRuns runs(res.worst_case);
+    res.delta_scenario = scenario_rate(p, loop, runs.runs, runs.ics, runs.sources);
+    res.internal_dynamics = internal_dynamics(p, runs.runs, runs.ics, runs.sources);
     end_stage("worst_case");
   };
   // Delta = "estimate" (problems/README.md): the worst case first, and every later stage uses
@@ -568,6 +572,17 @@ VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) 
         failing.empty() ? "the super-twisting conditions hold" : "these fail: " + failing));
   }
   const bool violated = !res.reasons.empty();
+  // Internal dynamics the controller does not act on (docs/new-plant.md §7): a run still growing
+  // at the end of the horizon makes the verdict inconclusive (a run that diverged already does,
+  // as an unsettled worst case).
+  const bool internal_growing =
+      res.internal_dynamics && res.internal_dynamics->verdict == InternalVerdict::growing;
+  if (res.internal_dynamics && res.internal_dynamics->verdict != InternalVerdict::bounded)
+    res.conditions.warnings.push_back(res.internal_dynamics->describe());
+  if (internal_growing)
+    res.reasons.push_back(fmt::format("the internal dynamics were still growing at the end of the horizon in {} of {} "
+                                      "runs (see the internal dynamics line)",
+                                      res.internal_dynamics->growing_runs, res.internal_dynamics->runs));
   const WorstCase& wc = res.worst_case;
   const bool unsettled = wc.worst.result.status != SimStatus::settled;
   if (unsettled) {
@@ -585,7 +600,7 @@ VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) 
                           "): the conditions and Lemma 1 were not checked");
   if (res.interrupted) res.reasons.push_back("interrupted before every stage ran");
   res.verdict = violated ? Verdict::violated
-                         : (unsettled || res.interrupted || uncovered || no_delta ? Verdict::inconclusive
+                         : (unsettled || res.interrupted || uncovered || no_delta || internal_growing ? Verdict::inconclusive
                                                                                        : Verdict::verified);
   res.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report_progress(o, "done", 1.0);
@@ -627,6 +642,7 @@ nlohmann::json to_json(const VerificationResult& r) {
                      {"grid_shape", wc.grid_shape},
                      {"settling_map", map}};
   j["Delta"]["scenario"] = to_json(r.delta_scenario);
+  j["internal_dynamics"] = r.internal_dynamics ? to_json(*r.internal_dynamics) : nlohmann::json(nullptr);
   j["uniformity"] = r.uniformity ? to_json(*r.uniformity) : nlohmann::json(nullptr);
   j["comparison"] = r.comparison ? to_json(*r.comparison) : nlohmann::json(nullptr);
   j["verdict"] = std::string(to_string(r.verdict));
@@ -680,6 +696,7 @@ std::string format_summary(const VerificationResult& r) {
     for (const Condition& c : conds)
       out += fmt::format("    with the observed Delta, {} ({}): {} (margin {:.4g})\n", c.id, name,
                          c.holds ? "holds" : "FAILS", c.margin);
+  if (r.internal_dynamics) out += "  " + r.internal_dynamics->describe() + "\n";
   if (r.uniformity) out += fmt::format("  uniformity: {} — {}\n", to_string(r.uniformity->verdict), r.uniformity->law);
   if (r.comparison) out += format_comparison(*r.comparison);
   out += fmt::format("verdict: {} ({:.1f} s)\n", to_string(r.verdict), r.elapsed_seconds);

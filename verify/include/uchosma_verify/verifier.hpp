@@ -19,6 +19,7 @@
 #include "uchosma/verify_options.hpp"
 #include "uchosma_verify/comparison.hpp"
 #include "uchosma_verify/conditions_check.hpp"
+#include "uchosma_verify/internal_dynamics.hpp"
 #include "uchosma_verify/lemma1_test.hpp"
 #include "uchosma_verify/uniformity.hpp"
 
@@ -72,6 +73,9 @@ struct VerificationResult {
   std::vector<std::string> lemma1_not_covered;
   WorstCase worst_case;
   ScenarioRate delta_scenario;
+  /// Whether the physical state stayed bounded over the worst case's runs, for plants with
+  /// internal dynamics (Plant::internal_dynamics_dim > 0); empty otherwise.
+  std::optional<InternalDynamics> internal_dynamics;
   std::optional<UniformityStudy> uniformity;
   std::optional<Comparison> comparison;  ///< when a comparison was asked for (not in the verdict)
   Verdict verdict = Verdict::inconclusive;

@@ -75,6 +75,12 @@ class Plant {
   /// The length of an initial condition without the laws' own states: state_dim() when
   /// physical_initial_conditions(), else chain_dim().
   int ic_dim() const { return physical_initial_conditions() ? state_dim() : chain_dim(); }
+  /// Dimension of the internal dynamics: directions of the physical state that the chain
+  /// coordinates do not fix and no loop controls (a state_space plant of relative degree r < N:
+  /// N − r). The verifier reports whether the physical state stayed bounded when it is > 0. 0 by
+  /// default: the built-in plants have none, or, for the car, only the distance X travelled
+  /// along the path, which grows by design.
+  virtual int internal_dynamics_dim() const { return 0; }
   /// Names of the physical state's entries (default x1..x{state_dim}).
   virtual std::vector<std::string> state_names() const;
   /// Where the input map is singular at (t, x), so that no input gives the law's chain input

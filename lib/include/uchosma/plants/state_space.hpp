@@ -86,6 +86,7 @@ class StateSpacePlant final : public Plant {
   std::vector<LoopInfo> loops() const override { return {{"x", r_}}; }
   bool physical_initial_conditions() const override { return true; }
   std::vector<std::string> state_names() const override { return states_; }
+  int internal_dynamics_dim() const override { return n_ - r_; }
 
   /// A physical state with chain coordinates e: Gauss–Newton from x = 0 on φ(t, x) = e + r(t)
   /// (the smallest step each time, so for r < N the internal directions stay near 0).
