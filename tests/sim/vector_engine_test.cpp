@@ -735,10 +735,11 @@ TEST_F(VectorEngine, ChainPlantsAgreeWithTheScalarEngine) {
         // the compiled d(t) is evaluated per lane, where the arm's d(t) is one muparser value
         // for all lanes), so from the first flip the two chatter apart: TV to 1e-2 relative
         // (observed ≤ 2.3e-3), sup σ after settling — the chattering band, ~2e-7 — to 20 %
-        // (observed ≤ 7.6 %). Under `implicit` σ is 0 after settling up to rounding (~1e-19):
-        // an absolute 1e-15 there.
+        // (observed ≤ 7.6 %), and ∫u², ITAE, which integrate that band, to 5e-6 relative
+        // (observed ≤ 8.1e-7, mass_spring_friction's λ2 = 125). Under `implicit` σ is 0 after
+        // settling up to rounding (~1e-19): an absolute 1e-15 there, and 1e-8 for ∫u², ITAE.
         const bool euler = m == SimulationMethod::euler;
-        ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, h, 1e-8, what, euler ? 1e-2 : 1e-3));
+        ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, h, euler ? 5e-6 : 1e-8, what, euler ? 1e-2 : 1e-3));
         EXPECT_LE(std::abs(a.sup_sigma_after_settling - b.sup_sigma_after_settling),
                   0.2 * std::max(a.sup_sigma_after_settling, b.sup_sigma_after_settling) + 1e-15)
             << what << " sup_sigma " << a.sup_sigma_after_settling << " vs " << b.sup_sigma_after_settling;
