@@ -38,7 +38,7 @@ endfunction()
 
 uchosma_test_folder(theory      LINKS uchosma::control)
 uchosma_test_folder(controllers LINKS uchosma::control)
-uchosma_test_folder(plants      LINKS uchosma::plants)
+uchosma_test_folder(plants      LINKS uchosma::plants uchosma::problem)
 uchosma_test_folder(problem     LINKS uchosma::problem nlohmann_json::nlohmann_json)
 # sim/lane_math_test.cpp tests lib/src/sim/vector/lane_math.hpp through lane_math_probe.cpp, the
 # one file compiled with lane_kernels.cpp's SIMD flags (lib/CMakeLists.txt); both only in a build

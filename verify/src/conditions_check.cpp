@@ -262,6 +262,56 @@ std::optional<std::string> relative_degree_warning(const Problem& problem) {
 
 }  // namespace
 
+std::optional<DeltaBoxCheck> check_delta_box(const Problem& problem) {
+  const DisturbanceSettings& ds = problem.disturbance;
+  if (ds.Delta_box.empty()) return std::nullopt;
+  DeltaBoxCheck c;
+  c.box = ds.Delta_box;
+  c.states = problem.plant->state_names();
+  c.t_hi = problem.scenario.horizon;
+  c.u_max = ds.Delta_u_max;
+  c.is_Delta = ds.Delta_bound;
+  RateBox box;
+  box.x = c.box;
+  box.t_hi = c.t_hi;
+  box.u_max = c.u_max;
+  c.bound = lumped_rate_box_bound(problem.plant->lumped_rate_slot(), box, &c.unavailable);
+  return c;
+}
+
+void check_runs_inside(DeltaBoxCheck* box, const std::vector<const SimResult*>& runs, double peak_u) {
+  const std::size_t n = box->box.size();
+  std::vector<double> sup(n, 0.0);
+  bool tracked = false;
+  for (const SimResult* r : runs)
+    if (r->state_bounds && r->state_bounds->sup_early.size() == n) {
+      tracked = true;
+      for (std::size_t j = 0; j < n; ++j)
+        sup[j] = std::max({sup[j], r->state_bounds->sup_early[j], r->state_bounds->sup_late[j]});
+    }
+  if (!tracked) return;
+  box->runs_inside = "yes";
+  box->runs_note.clear();
+  if (peak_u > box->u_max) {
+    box->runs_inside = "no";
+    box->runs_note = fmt::format("peak |u| = {:.6g} exceeds Delta_u_max = {:.6g}", peak_u, box->u_max);
+    return;
+  }
+  for (std::size_t j = 0; j < n; ++j) {
+    const auto [lo, hi] = box->box[j];
+    const std::string name = j < box->states.size() ? box->states[j] : fmt::format("x{}", j + 1);
+    if (sup[j] > std::max(std::abs(lo), std::abs(hi))) {
+      box->runs_inside = "no";
+      box->runs_note = fmt::format("sup |{}| = {:.6g} over the runs, outside [{:.6g}, {:.6g}]", name, sup[j], lo, hi);
+      return;
+    }
+    if (!(lo <= 0.0 && 0.0 <= hi && sup[j] <= std::min(std::abs(lo), std::abs(hi))) && box->runs_inside == "yes") {
+      box->runs_inside = "unknown";
+      box->runs_note = fmt::format("sup |{}| = {:.6g} over the runs cannot tell for [{:.6g}, {:.6g}]", name, sup[j], lo, hi);
+    }
+  }
+}
+
 ConditionsCheck check_conditions(const Problem& problem) {
   ConditionsCheck check;
   check.problem = problem.name;
@@ -293,6 +343,20 @@ ConditionsCheck check_conditions(const Problem& problem) {
   if (dynamic_cast<const StateSpacePlant*>(problem.plant.get())) check.normal_form = problem.plant->describe();
   if (auto w = relative_degree_warning(problem)) check.warnings.push_back(*w);
   check.delta = observe_delta(problem);
+  check.delta_box = check_delta_box(problem);
+  if (const auto& b = check.delta_box; b && b->bound && !b->is_Delta) {
+    const RateBoxBound& rb = *b->bound;
+    if (problem.disturbance.Delta < rb.attained * (1.0 - 1e-9))
+      check.warnings.push_back(fmt::format(
+          "declared Delta = {:.6g} is below |dF/dt| = {:.6g}, a value the rate takes in Delta_box (t = {:.6g}, x = {}, "
+          "u = {:.6g}): Assumption 2 fails wherever the loop comes near it",
+          problem.disturbance.Delta, rb.attained, rb.attained_t, nlohmann::json(rb.attained_x).dump(), rb.attained_u));
+    else if (problem.disturbance.Delta < rb.bound)
+      check.warnings.push_back(fmt::format(
+          "declared Delta = {:.6g} is below the interval bound {:.6g} of |dF/dt| over Delta_box (the rate reaches "
+          "{:.6g} there): the box does not prove it",
+          problem.disturbance.Delta, rb.bound, rb.attained));
+  }
   if (check.delta.too_small()) {
     check.warnings.push_back(fmt::format(
         "declared Delta = {:.6g} is below the disturbance rate observed on the reference "
@@ -350,6 +414,24 @@ nlohmann::json to_json(const ConditionsCheck& check) {
   }
   j["Delta"] = {{"declared", check.delta.declared}, {"observed", check.delta.observed},
                 {"samples", check.delta.samples}};
+  if (const auto& b = check.delta_box) {
+    nlohmann::json jb = {{"box", b->box},
+                         {"t", {0.0, b->t_hi}},
+                         {"u_max", b->u_max},
+                         {"is_Delta", b->is_Delta},
+                         {"runs_inside", b->runs_inside.empty() ? nlohmann::json(nullptr) : nlohmann::json(b->runs_inside)},
+                         {"runs_note", b->runs_note}};
+    if (b->bound)
+      jb.update({{"bound", b->bound->bound},
+                 {"cells", b->bound->cells},
+                 {"splits", b->bound->splits},
+                 {"attained", b->bound->attained},
+                 {"attained_at", {{"t", b->bound->attained_t}, {"x", b->bound->attained_x}, {"u", b->bound->attained_u}}},
+                 {"unavailable", nullptr}});
+    else
+      jb.update({{"bound", nullptr}, {"unavailable", b->unavailable}});
+    j["Delta"]["box"] = jb;
+  }
   j["loops"] = loops;
   j["warnings"] = check.warnings;
   if (!check.normal_form.empty()) j["normal_form"] = check.normal_form;
@@ -358,6 +440,22 @@ nlohmann::json to_json(const ConditionsCheck& check) {
                              [](const LoopConditions& l) { return l.applies(); });
   j["verdict"] = std::string(to_string(check.verdict()));
   return j;
+}
+
+std::string describe(const DeltaBoxCheck& b) {
+  std::string box;
+  for (std::size_t j = 0; j < b.box.size(); ++j)
+    box += fmt::format("{}{} in [{:.6g}, {:.6g}]", j ? ", " : "", j < b.states.size() ? b.states[j] : fmt::format("x{}", j + 1),
+                       b.box[j].first, b.box[j].second);
+  std::string out = fmt::format("Delta box ({}, t in [0, {:.6g}], |u| <= {:.6g}): ", box, b.t_hi, b.u_max);
+  if (!b.bound) return out + "no interval bound: " + b.unavailable;
+  const RateBoxBound& r = *b.bound;
+  out += fmt::format("|dF/dt| <= {:.6g} by interval arithmetic over {} cells{}; it reaches {:.6g} (t = {:.6g}, x = {}, u = {:.6g})",
+                     r.bound, r.cells, b.is_Delta ? " (the declared Delta = \"bound\")" : "", r.attained, r.attained_t,
+                     nlohmann::json(r.attained_x).dump(), r.attained_u);
+  if (!b.runs_inside.empty())
+    out += "; the runs stayed in the box: " + b.runs_inside + (b.runs_note.empty() ? "" : " (" + b.runs_note + ")");
+  return out;
 }
 
 std::string format_table(const ConditionsCheck& check) {
@@ -396,6 +494,7 @@ std::string format_table(const ConditionsCheck& check) {
   out << fmt::format(
       "\nDelta: declared {:.6g}, observed on the reference trajectory {:.6g} ({} samples)\n",
       check.delta.declared, check.delta.observed, check.delta.samples);
+  if (const auto& b = check.delta_box) out << describe(*b) << "\n";
   for (const auto& w : check.warnings) out << "warning: " << w << "\n";
   switch (check.verdict()) {
     case ConditionsVerdict::holds: out << "verdict: every analytic condition holds\n"; break;

@@ -437,6 +437,10 @@ ReportFiles write_report(const Problem& problem, const VerificationResult& resul
   lemma1_section(doc, result);
   worst_case_section(doc, wc);
   scenario_rate_section(doc, result.delta_scenario);
+  if (result.conditions.delta_box)
+    doc.paragraph("Interval bound over Delta_box: " + describe(*result.conditions.delta_box) +
+                      ". A bound over that box only: it covers the runs where they stayed inside it.",
+                  result.conditions.delta_box->runs_inside == "no" ? "warn" : "");
   internal_dynamics_section(doc, result.internal_dynamics);
   doc.heading(2, "Settling-time map");
   if (maps.empty()) {

@@ -466,7 +466,7 @@ VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) 
       report_progress(o, "worst case: grid", 0.0);
       SimOptions tracked = sim;
       tracked.lumped_rate = true;
-      tracked.state_bounds = p.plant->internal_dynamics_dim() > 0;
+      tracked.state_bounds = p.plant->internal_dynamics_dim() > 0 || !p.disturbance.Delta_box.empty();
       res.worst_case = closed_loop_worst_case(p, loop, tracked, o);
     }
     const ScenarioRuns runs(res.worst_case);
@@ -570,6 +570,14 @@ VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) 
         "observed value {}",
         ds.declared, *ds.observed, ds.t, nlohmann::json(ds.x).dump(), ds.source, nlohmann::json(ds.ic).dump(),
         failing.empty() ? "the super-twisting conditions hold" : "these fail: " + failing));
+  }
+  // Whether the worst case's runs stayed in Delta_box, where the interval bound holds.
+  if (res.conditions.delta_box) {
+    const ScenarioRuns runs(res.worst_case);
+    check_runs_inside(&*res.conditions.delta_box, runs.runs, res.worst_case.peak_u);
+    if (res.conditions.delta_box->runs_inside == "no")
+      res.conditions.warnings.push_back("the runs left Delta_box, where the interval bound of |dF/dt| holds: " +
+                                        res.conditions.delta_box->runs_note);
   }
   const bool violated = !res.reasons.empty();
   // Internal dynamics the controller does not act on (docs/new-plant.md §7): a run still growing
@@ -696,6 +704,7 @@ std::string format_summary(const VerificationResult& r) {
     for (const Condition& c : conds)
       out += fmt::format("    with the observed Delta, {} ({}): {} (margin {:.4g})\n", c.id, name,
                          c.holds ? "holds" : "FAILS", c.margin);
+  if (r.conditions.delta_box) out += "  " + describe(*r.conditions.delta_box) + "\n";
   if (r.internal_dynamics) out += "  " + r.internal_dynamics->describe() + "\n";
   if (r.uniformity) out += fmt::format("  uniformity: {} — {}\n", to_string(r.uniformity->verdict), r.uniformity->law);
   if (r.comparison) out += format_comparison(*r.comparison);

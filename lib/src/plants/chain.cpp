@@ -37,6 +37,17 @@ ChainPlant::ChainPlant(int order, Expression f, Expression g, Expression d,
         throw std::invalid_argument("chain: reference '" + r.text() + "' must depend on t only");
   }
   rate_ = LumpedRateSlot::of(f_, g_, d_, n_);  // F = f + g d
+  if (rate_.form) {  // x' = (x2, ..., xn, f) + (0, ..., 0, g) (u + d)
+    auto flow = std::make_shared<LumpedRateFlow>();
+    for (int i = 0; i < n_; ++i) {
+      std::string next = "x";  // (not "x" + std::to_string: GCC 12's -Wrestrict false positive)
+      next += std::to_string(i + 2);
+      flow->drift.push_back(i + 1 < n_ ? Expression(next, n_) : f_);
+      flow->input.push_back(i + 1 < n_ ? Expression("0", n_) : g_);
+    }
+    flow->d = d_;
+    rate_.flow = std::move(flow);
+  }
 }
 
 void ChainPlant::state_from_chain(double t, const double* e, double* x) const {

@@ -452,6 +452,7 @@ StateSpacePlant::StateSpacePlant(std::vector<std::string> states, StateSpaceNorm
       form_(std::move(form)), reference_(std::move(reference)) {
   if (r_ < 1 || r_ > n_) throw std::invalid_argument("state_space: relative degree out of range");
   rate_ = LumpedRateSlot::of(form_.phi[static_cast<std::size_t>(r_)], form_.b, form_.d, n_);  // F = a + b d
+  if (rate_.form) rate_.flow = std::make_shared<const LumpedRateFlow>(LumpedRateFlow{form_.f, form_.g, form_.d});
   if (!reference_.empty()) {
     if (static_cast<int>(reference_.size()) != r_ + 1)
       throw std::invalid_argument("state_space: reference needs " + std::to_string(r_ + 1) +

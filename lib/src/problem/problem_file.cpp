@@ -111,6 +111,7 @@ class ProblemReader {
         disturbance_t_->fail("Delta", "\"estimate\" needs the rate of the lumped disturbance, and " +
                                           p_.plant->lumped_rate_unavailable() + "; give a number");
     }
+    if (!p_.disturbance.Delta_box.empty()) read_delta_box();
     // The checks every producer of a Problem passes (problem.hpp); the reader's own, above, have
     // already said where in the file a value is wrong.
     complete_problem(p_);
@@ -118,6 +119,37 @@ class ProblemReader {
   }
 
  private:
+  // Delta_box against the plant (one row per physical state) and its input bound; Delta =
+  // "bound" takes the interval bound (plants/lumped_rate.hpp) as Delta.
+  void read_delta_box() {
+    const TomlTable& d = *disturbance_t_;
+    DisturbanceSettings& ds = p_.disturbance;
+    const int n = p_.plant->state_dim();
+    if (static_cast<int>(ds.Delta_box.size()) != n)
+      d.fail("Delta_box", "expected " + std::to_string(n) + " rows [lo, hi], one per physical state (" +
+                              join(p_.plant->state_names()) + "), got " + std::to_string(ds.Delta_box.size()));
+    if (!delta_u_max_given_) {
+      if (!(p_.tuning.u_max > 0.0))
+        d.fail("Delta_box", "needs the input bound: give Delta_u_max, or tuning.u_max");
+      ds.Delta_u_max = p_.tuning.u_max;
+    }
+    if (!ds.Delta_bound) return;
+    RateBox box;
+    box.x = ds.Delta_box;
+    box.t_hi = p_.scenario.horizon;
+    box.u_max = ds.Delta_u_max;
+    std::string why;
+    const std::optional<RateBoxBound> b = lumped_rate_box_bound(p_.plant->lumped_rate_slot(), box, &why);
+    if (!b) d.fail("Delta", "\"bound\": no interval bound of |dF/dt| over Delta_box: " + why + "; give a number");
+    ds.Delta = b->bound;
+  }
+
+  static std::string join(const std::vector<std::string>& names) {
+    std::string out;
+    for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+  }
+
   [[noreturn]] void fail_missing_table(const std::string& name, const std::string& why) const {
     throw ProblemError(file_, 0, 0, name, "missing required table [" + name + "]: " + why);
   }
@@ -160,7 +192,7 @@ class ProblemReader {
     disturbance_t_ = root_.subtable("disturbance");
     if (disturbance_t_) {
       const TomlTable& d = *disturbance_t_;
-      d.check_keys({"d", "Delta", "Delta_margin"});
+      d.check_keys({"d", "Delta", "Delta_margin", "Delta_box", "Delta_u_max"});
       if (auto s = d.string("d")) {
         if (s->empty()) d.fail("d", "must not be empty (write \"0\" for no disturbance)");
         p_.disturbance.d = *s;
@@ -168,10 +200,10 @@ class ProblemReader {
       const toml::node* Dn = d.node("Delta");
       if (Dn && Dn->is_string()) {
         const std::string s = *d.string("Delta");
-        if (s != "estimate")
-          d.fail("Delta", "must be a number >= 0 or \"estimate\" (the scenario's observed rate times Delta_margin), "
-                          "got \"" + s + "\"");
-        p_.disturbance.Delta_estimate = true;
+        if (s != "estimate" && s != "bound")
+          d.fail("Delta", "must be a number >= 0, \"estimate\" (the scenario's observed rate times Delta_margin) "
+                          "or \"bound\" (the interval bound over Delta_box), got \"" + s + "\"");
+        (s == "estimate" ? p_.disturbance.Delta_estimate : p_.disturbance.Delta_bound) = true;
         delta_given_ = true;
       } else if (auto D = d.number("Delta")) {
         if (*D < 0) d.fail("Delta", "must be >= 0, got " + format_number(*D));
@@ -185,6 +217,29 @@ class ProblemReader {
           d.fail("Delta_margin", "must be > 1 (the factor over the observed rate), got " + format_number(*m));
         p_.disturbance.Delta_margin = *m;
       }
+      if (auto box = d.number_rows("Delta_box")) {
+        for (std::size_t i = 0; i < box->size(); ++i) {
+          const auto& row = (*box)[i];
+          if (row.size() != 2)
+            d.fail_at(d.element_pos("Delta_box", i), d.key_path("Delta_box"),
+                      "entry " + std::to_string(i + 1) + ": expected [lo, hi], got " + std::to_string(row.size()) +
+                          " numbers");
+          if (row[0] > row[1])
+            d.fail_at(d.element_pos("Delta_box", i), d.key_path("Delta_box"),
+                      "entry " + std::to_string(i + 1) + ": lo > hi (" + format_number(row[0]) + " > " +
+                          format_number(row[1]) + ")");
+          p_.disturbance.Delta_box.emplace_back(row[0], row[1]);
+        }
+        if (box->empty()) d.fail("Delta_box", "must not be empty (one [lo, hi] row per state)");
+      }
+      if (auto u = d.number("Delta_u_max")) {
+        if (p_.disturbance.Delta_box.empty()) d.fail("Delta_u_max", "is only used with Delta_box");
+        if (!(*u >= 0.0)) d.fail("Delta_u_max", "must be >= 0, got " + format_number(*u));
+        p_.disturbance.Delta_u_max = *u;
+        delta_u_max_given_ = true;
+      }
+      if (p_.disturbance.Delta_bound && p_.disturbance.Delta_box.empty())
+        d.fail("Delta", "\"bound\" needs Delta_box (the box of states the bound is taken over)");
     }
     spec.disturbance = p_.disturbance.d;
 
@@ -816,6 +871,7 @@ class ProblemReader {
   std::vector<std::unique_ptr<Controller>> controllers_;
   std::set<std::string> tunable_set_;
   bool delta_given_ = false;
+  bool delta_u_max_given_ = false;
   int ic_dim_ = 0;
   int augmented_ = 0;
 };

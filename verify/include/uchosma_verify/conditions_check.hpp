@@ -92,10 +92,28 @@ struct LoopConditions {
   std::string not_covered() const;
 };
 
+/// |dF/dt| bounded over the file's `Delta_box` (t in [0, horizon], |u| ≤ Delta_u_max) by interval
+/// arithmetic (lumped_rate_box_bound): a bound over that box only, with a value the rate takes
+/// there. The full verifier adds whether its runs stayed in the box.
+struct DeltaBoxCheck {
+  std::vector<std::pair<double, double>> box;
+  std::vector<std::string> states;
+  double t_hi = 0.0, u_max = 0.0;
+  std::optional<RateBoxBound> bound;  ///< empty when unavailable
+  std::string unavailable;            ///< why
+  bool is_Delta = false;              ///< Delta = "bound": the declared Δ is this bound
+  /// Set by the full verifier: "yes" (every run's sup |x_j| ≤ min(|lo_j|, |hi_j|) with lo_j ≤ 0 ≤ hi_j,
+  /// and peak |u| ≤ u_max), "no" (some sup |x_j| > max(|lo_j|, |hi_j|) or peak |u| > u_max), or
+  /// "unknown" (the sups cannot tell for an off-centre box); empty without the runs.
+  std::string runs_inside;
+  std::string runs_note;  ///< which state or input, when "no" or "unknown"
+};
+
 struct ConditionsCheck {
   std::string problem;
   std::vector<LoopConditions> loops;
   DeltaObservation delta;
+  std::optional<DeltaBoxCheck> delta_box;  ///< with `Delta_box` only
   std::vector<std::string> warnings;
   /// A state_space plant's normal form as derived (Plant::describe(): relative degree, the chain
   /// coordinates L_f^(k-1) h, f = L_f^r h and g = L_g L_f^(r-1) h); empty for the other kinds.
@@ -115,6 +133,16 @@ ConditionsCheck check_conditions(const Problem& problem);
 
 /// Samples the lumped disturbance rate as described at DeltaObservation.
 DeltaObservation observe_delta(const Problem& problem, int samples = 20001);
+
+/// The DeltaBoxCheck of a problem with `Delta_box` (empty without).
+std::optional<DeltaBoxCheck> check_delta_box(const Problem& problem);
+
+/// DeltaBoxCheck::runs_inside from the runs' state bounds (SimResult::state_bounds) and the
+/// scenario's peak |u|.
+void check_runs_inside(DeltaBoxCheck* box, const std::vector<const SimResult*>& runs, double peak_u);
+
+/// One line: the box, the bound, the value reached, and whether the runs stayed inside.
+std::string describe(const DeltaBoxCheck& box);
 
 /// JSON as documented in README.md: the first loop's fields at top level
 /// (problem, controller, conditions, hurwitz, tmax_lemma1, Delta), and "loops" with every loop.

@@ -126,6 +126,8 @@ class Plant {
   bool lumped_rate_time_only() const { return rate_.form && rate_.form->time_only(); }
   /// Why there is no lumped_rate ("" when there is one).
   const std::string& lumped_rate_unavailable() const { return rate_.why; }
+  /// The form and flow of the rate (lumped_rate_box_bound's input).
+  const LumpedRateSlot& lumped_rate_slot() const { return rate_; }
 
   /// A bound A ≥ |e_n'| on the rate of loop `loop`'s last chain coordinate over every state and
   /// every t in [0, horizon] when every actuator input obeys |u_j| ≤ u_max, the disturbance

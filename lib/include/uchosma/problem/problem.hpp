@@ -43,6 +43,13 @@ struct DisturbanceSettings {
   /// Delta_margin, which uchosma-verify and uchosma-tune find before they use it (0 until then).
   bool Delta_estimate = false;
   double Delta_margin = 1.5;      ///< > 1; only with Delta_estimate
+  /// `Delta_box` (problems/README.md): [lo, hi] per physical state, over which, for t in
+  /// [0, horizon] and |u| ≤ Delta_u_max, the tools bound |dF/dt| by interval arithmetic
+  /// (lumped_rate_box_bound); empty = no box.
+  std::vector<std::pair<double, double>> Delta_box = {};
+  double Delta_u_max = 0.0;       ///< the box's input bound (default: tuning.u_max)
+  /// `Delta = "bound"`: Delta is that bound, computed when the file is read.
+  bool Delta_bound = false;
 };
 
 struct ScenarioSettings {
