@@ -1,6 +1,7 @@
 #pragma once
 // Compiled expressions (problems/README.md "Compiled expressions"): C++ generated from the
-// syntax trees (expr/syntax_tree.hpp) of a chain plant's f, g and d, compiled at run time by the
+// syntax trees (expr/syntax_tree.hpp) of a chain plant's f, g and d, or of a state_space plant's
+// normal form (docs/new-plant.md §7), compiled at run time by the
 // system compiler into a shared object, cached on disk and loaded with dlopen. The generated
 // source is one template over the scalar type, instantiated for double and for the vector
 // engine's lane type. muparser stays the reference and the fallback.
@@ -14,6 +15,7 @@
 // Environment: UCHOSMA_EXPR_COMPILE=off forces the fallback (silently); UCHOSMA_CXX names the
 // compiler (default g++ on PATH).
 #include <string>
+#include <vector>
 
 #include "uchosma/expr/expression.hpp"
 #include "uchosma/expr/syntax_tree.hpp"
@@ -26,7 +28,21 @@ namespace uchosma::expr {
 /// O::name from the whitelist. Nothing of the expression's text reaches the source.
 std::string generate_function(const Tree& tree, const std::string& name);
 
-/// The full source of a chain plant of order n with these f, g, d (prelude included).
+/// A function's name in the generated source (a C++ identifier) and its tree.
+struct NamedTree {
+  std::string name;
+  const Tree* tree = nullptr;
+};
+
+/// The full source of a module (prelude included) computing `outputs`, trees over t, x1..xn, in
+/// their order: entry points uchosma_module_scalar(t, x, out) (out[k] = output k) and
+/// uchosma_module_lanes(t, x, out) (x in n rows of W doubles, out in outputs.size() rows of W),
+/// with uchosma_module_width, _states and _outputs. `what` heads the source as a comment.
+/// Every plant from expressions goes through it: a chain's f, g, d; a state_space plant's
+/// normal form (plants/state_space_model.hpp).
+std::string functions_source(const std::string& what, int n, const std::vector<NamedTree>& outputs);
+
+/// The full source of a chain plant of order n with these f, g, d (functions_source of the three).
 std::string chain_source(int n, const Tree& f, const Tree& g, const Tree& d);
 
 enum class CacheResult { hit, built, rebuilt };
@@ -48,7 +64,18 @@ struct ChainOutcome {
   std::string why;  ///< when !ok: why the plant stays on muparser
 };
 
-/// f, g, d of a chain plant of order n compiled, or why not. Never throws for a compiler or
+/// An expression over t, x1..xn and its function's name in the generated source.
+struct NamedExpression {
+  std::string name;
+  const Expression* expression = nullptr;
+};
+
+/// The expressions compiled into one module (functions_source), or why not: fn.scalar and
+/// fn.lanes compute all of them at once, in their order. Never throws for a compiler or cache
+/// problem: every failure is a reason, and the caller falls back to muparser.
+ChainOutcome compile_functions(const std::string& what, int n, const std::vector<NamedExpression>& outputs);
+
+/// f, g, d of a chain plant of order n compiled (compile_functions of the three), or why not. Never throws for a compiler or
 /// cache problem: every failure is a reason, and the caller falls back to muparser.
 ChainOutcome compile_chain(int n, const Expression& f, const Expression& g, const Expression& d);
 
