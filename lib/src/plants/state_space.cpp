@@ -14,12 +14,16 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <limits>
+#include <mutex>
 #include <set>
 #include <sstream>
 
+#include "uchosma/expr/codegen.hpp"
 #include "uchosma/expr/syntax_tree.hpp"
 #include "uchosma/plants/chain_model.hpp"
+#include "uchosma/plants/state_space_model.hpp"
 
 namespace uchosma {
 namespace {
@@ -446,10 +450,15 @@ StateSpaceNormalForm state_space_normal_form(const StateSpaceInput& in) {
 }
 
 // ---------------------------------------------------------------------------------------------
+struct StateSpacePlant::Compiled {
+  std::once_flag once;
+  expr::ChainOutcome outcome;
+};
+
 StateSpacePlant::StateSpacePlant(std::vector<std::string> states, StateSpaceNormalForm form,
                                  std::vector<Expression> reference)
     : states_(std::move(states)), n_(static_cast<int>(states_.size())), r_(form.relative_degree),
-      form_(std::move(form)), reference_(std::move(reference)) {
+      form_(std::move(form)), reference_(std::move(reference)), compiled_(std::make_shared<Compiled>()) {
   if (r_ < 1 || r_ > n_) throw std::invalid_argument("state_space: relative degree out of range");
   rate_ = LumpedRateSlot::of(form_.phi[static_cast<std::size_t>(r_)], form_.b, form_.d, n_);  // F = a + b d
   if (!reference_.empty()) {
@@ -463,7 +472,12 @@ StateSpacePlant::StateSpacePlant(std::vector<std::string> states, StateSpaceNorm
 }
 
 void StateSpacePlant::chain_from_state(double t, const double* x, double* e) const {
-  for (int k = 0; k < r_; ++k) e[k] = form_.phi[static_cast<std::size_t>(k)](t, x) - ref(k, t);
+  double phi[64], tt[64];
+  for (int k = 0; k < r_; ++k) {
+    phi[k] = form_.phi[static_cast<std::size_t>(k)](t, x);
+    tt[k] = ref(k, t);
+  }
+  ChainEquations::chain(r_, tt, phi, e);
 }
 
 void StateSpacePlant::state_from_chain(double t, const double* e, double* x) const {
@@ -489,20 +503,71 @@ void StateSpacePlant::actuator_from_chain(double t, const double* x, const doubl
 }
 
 void StateSpacePlant::rhs(double t, const double* x, const double* u, double* dx) const {
-  const double w = u[0] + form_.d(t, x);
+  double f[64], g[64];
   for (int i = 0; i < n_; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    dx[i] = form_.f[k](t, x) + form_.g[k](t, x) * w;
+    f[i] = form_.f[k](t, x);
+    g[i] = form_.g[k](t, x);
   }
+  StateSpaceEquations::rhs(n_, f, g, form_.d(t, x), u[0], dx);
 }
 
 void StateSpacePlant::chain_rate(double t, const double* x, const double* dx, double* de) const {
+  double grad[64];
   for (int k = 0; k < r_; ++k) {
     const std::size_t K = static_cast<std::size_t>(k);
-    double s = form_.dphi_dt[K](t, x);
-    for (int j = 0; j < n_; ++j) s += form_.dphi_dx[K][static_cast<std::size_t>(j)](t, x) * dx[j];
-    de[k] = s - ref(k + 1, t);
+    for (int j = 0; j < n_; ++j) grad[j] = form_.dphi_dx[K][static_cast<std::size_t>(j)](t, x);
+    de[k] = StateSpaceEquations::chain_rate(n_, form_.dphi_dt[K](t, x), grad, dx, ref(k + 1, t));
   }
+}
+
+LanePlant StateSpacePlant::lane_plant() const {
+  LanePlant l;
+  if (r_ < kMinLaneChainOrder || r_ > kMaxLaneChainOrder || n_ > kMaxLaneStateSpaceStates) return l;
+  Compiled& c = *compiled_;
+  std::call_once(c.once, [&] {
+    // One function for every value the lane model reads, in StateSpaceLayout's order.
+    const StateSpaceLayout L{n_, r_};
+    std::vector<expr::NamedExpression> out(static_cast<std::size_t>(L.count()));
+    auto put = [&](int at, std::string name, const Expression& e) {
+      out[static_cast<std::size_t>(at)] = {std::move(name), &e};
+    };
+    auto num = [](const char* base, int i) {
+      std::string s = base;  // not base + to_string(i): g++ 12 -Wrestrict false positive
+      s += std::to_string(i + 1);
+      return s;
+    };
+    for (int i = 0; i < n_; ++i) {
+      put(L.f(i), num("f", i), form_.f[static_cast<std::size_t>(i)]);
+      put(L.g(i), num("g", i), form_.g[static_cast<std::size_t>(i)]);
+    }
+    put(L.d(), "d", form_.d);
+    put(L.b(), "b", form_.b);
+    for (int k = 0; k < r_; ++k) {
+      const std::size_t K = static_cast<std::size_t>(k);
+      put(L.phi(k), num("phi", k), form_.phi[K]);
+      put(L.dphi_dt(k), num("phi", k) + "_dt", form_.dphi_dt[K]);
+      for (int j = 0; j < n_; ++j)
+        put(L.dphi_dx(k, j), num("phi", k) + num("_dx", j), form_.dphi_dx[K][static_cast<std::size_t>(j)]);
+    }
+    c.outcome = expr::compile_functions("the normal form of a state_space plant of " + std::to_string(n_) +
+                                            " states, relative degree " + std::to_string(r_),
+                                        n_, out);
+    if (c.outcome.ok || !expr::compilation_enabled()) return;
+    static std::mutex m;  // one notice per reason and process
+    static std::set<std::string> told;
+    std::lock_guard<std::mutex> lock(m);
+    if (told.insert(c.outcome.why).second)
+      std::cerr << "uchosma: state_space plant expressions run through muparser on the scalar engine ("
+                << c.outcome.why << ")\n";
+  });
+  if (!c.outcome.ok) return l;
+  l.kind = LanePlant::Kind::state_space;
+  l.state_space.fn = c.outcome.fn;
+  l.state_space.n = n_;
+  l.chain_order = r_;
+  for (const Expression& e : reference_) l.time_terms.push_back(&e);
+  return l;
 }
 
 void StateSpacePlant::lumped_disturbance(double t, const double* x, const double* /*v*/, double* F) const {

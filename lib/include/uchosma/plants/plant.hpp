@@ -20,6 +20,7 @@
 #include "uchosma/plants/helicopter_model.hpp"
 #include "uchosma/plants/lumped_rate.hpp"
 #include "uchosma/plants/robot_arm_model.hpp"
+#include "uchosma/plants/state_space_model.hpp"
 
 namespace uchosma {
 
@@ -31,15 +32,18 @@ class Expression;
 /// the model's tt; none: zeros) and the disturbance d(t, x) (once per step when it depends on t
 /// alone, else lane by lane). `none`: the plant runs on the scalar engines. `chain`: a chain of
 /// order chain_order (kMinLaneChainOrder..kMaxLaneChainOrder) whose f, g, d are compiled (ChainModel; its d is
-/// in the compiled functions, so `disturbance` is null).
+/// in the compiled functions, so `disturbance` is null). `state_space`: a state_space plant of
+/// relative degree chain_order (kMinLaneChainOrder..kMaxLaneChainOrder) and at most
+/// kMaxLaneStateSpaceStates states whose normal form is compiled (StateSpaceModel; d compiled too).
 struct LanePlant {
-  enum class Kind { none, robot_arm, car, helicopter, chain };
+  enum class Kind { none, robot_arm, car, helicopter, chain, state_space };
   Kind kind = Kind::none;
   RobotArmModel::Params robot_arm;
   CarModel::Params car;
   HelicopterModel::Params helicopter;
   ChainLaneParams chain;
-  int chain_order = 0;
+  StateSpaceLaneParams state_space;
+  int chain_order = 0;  ///< the one loop's order (chain, state_space)
   std::vector<const Expression*> time_terms;
   const Expression* disturbance = nullptr;
 };

@@ -22,8 +22,10 @@
 // The expressions are parsed once into syntax trees (expr/syntax_tree.hpp, the whitelist) over
 // the state names; the trees become GiNaC expressions, which are differentiated and turned back
 // into syntax trees over t, x1..xN, and from those into Expressions: every derived function
-// runs through the same evaluation code as a chain plant's f and g. No text of the file reaches
-// GiNaC's parser.
+// runs through the same evaluation code as a chain plant's f and g — muparser on the scalar
+// engine, and on the vector engine one compiled function of all of them (expr/codegen.hpp,
+// the chain's pipeline) for 2 ≤ r ≤ 4 and N ≤ 4. The equations are StateSpaceEquations
+// (state_space_model.hpp), shared by both engines. No text of the file reaches GiNaC's parser.
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -100,6 +102,10 @@ class StateSpacePlant final : public Plant {
   void lumped_disturbance(double t, const double* x, const double* v, double* F) const override;
   std::string singular_input_map(double t, const double* x) const override;
   std::string describe() const override;
+  /// The lane model (StateSpaceModel, plants/state_space_model.hpp) when 2 ≤ r ≤ 4, N ≤ 4 and
+  /// the normal form compiles (on the first call; a one-line notice on stderr when it does not,
+  /// and the plant stays on the scalar engine).
+  LanePlant lane_plant() const override;
 
   int relative_degree() const { return r_; }
   const StateSpaceNormalForm& normal_form() const { return form_; }
@@ -113,6 +119,8 @@ class StateSpacePlant final : public Plant {
   int n_, r_;
   StateSpaceNormalForm form_;
   std::vector<Expression> reference_;
+  struct Compiled;
+  std::shared_ptr<Compiled> compiled_;  ///< the compiled normal form, made once on first use
 };
 
 }  // namespace uchosma

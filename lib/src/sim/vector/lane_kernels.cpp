@@ -16,6 +16,7 @@
 #include "uchosma/plants/chain_model.hpp"
 #include "uchosma/plants/helicopter_model.hpp"
 #include "uchosma/plants/robot_arm_model.hpp"
+#include "uchosma/plants/state_space_model.hpp"
 
 namespace uchosma::sim_detail::lanes {
 
@@ -179,13 +180,13 @@ void advance(const RowMap& M, double* soa, int cap, int n, double h, bool implic
 
 }  // namespace
 
-// Chains from expressions (ChainModel<N>, f, g, d compiled: expr/codegen.hpp), with the laws
-// that exist for order N (N = 2..4: a first-order chain stays on the scalar engine): UCHOSMA,
-// Bhat–Bernstein's, linear and nested_hosm for every N; hostc for N = 2, 3; twisting, ctsmc and
-// quasi_continuous for N = 2.
-template <int N>
-StepKernel chain_kernel(int law_kind) {
-  using P = ChainModel<N>;
+// Plants of one loop of order N from expressions, with the laws that exist for order N (N = 2..4:
+// a first-order loop stays on the scalar engine): UCHOSMA, Bhat–Bernstein's, linear and
+// nested_hosm for every N; hostc for N = 2, 3; twisting, ctsmc and quasi_continuous for N = 2.
+// P is ChainModel<N> (f, g, d compiled: expr/codegen.hpp) or StateSpaceModel<N> (relative
+// degree N, the normal form compiled).
+template <class P, int N>
+StepKernel order_kernel(int law_kind) {
   if (law_kind == kLinear) return &step<P, LinearLoopModel>;
   if (law_kind == kNestedHosm) return &step<P, NestedHosmLoopModel>;
   if (law_kind == kUchosma) return &step<P, UchosmaLoopModel>;
@@ -202,9 +203,12 @@ StepKernel chain_kernel(int law_kind) {
 
 StepKernel step_kernel(int plant_kind, int law_kind) {
   static_assert(kMaxLaneChainOrder == 4);
-  if (plant_kind == kChain1 + 1) return chain_kernel<2>(law_kind);
-  if (plant_kind == kChain1 + 2) return chain_kernel<3>(law_kind);
-  if (plant_kind == kChain1 + 3) return chain_kernel<4>(law_kind);
+  if (plant_kind == kChain1 + 1) return order_kernel<ChainModel<2>, 2>(law_kind);
+  if (plant_kind == kChain1 + 2) return order_kernel<ChainModel<3>, 3>(law_kind);
+  if (plant_kind == kChain1 + 3) return order_kernel<ChainModel<4>, 4>(law_kind);
+  if (plant_kind == kStateSpace1 + 1) return order_kernel<StateSpaceModel<2>, 2>(law_kind);
+  if (plant_kind == kStateSpace1 + 2) return order_kernel<StateSpaceModel<3>, 3>(law_kind);
+  if (plant_kind == kStateSpace1 + 3) return order_kernel<StateSpaceModel<4>, 4>(law_kind);
   // One line per plant and law with a lane model.
   if (law_kind == kUchosma) {
     if (plant_kind == kRobotArm) return &step<RobotArmModel, UchosmaLoopModel>;

@@ -75,6 +75,11 @@ PlantDims plant_dims(const LanePlant& p) {
       if (p.chain_order == 3) return dims_of<ChainModel<3>>(p.chain);
       if (p.chain_order == 4) return dims_of<ChainModel<4>>(p.chain);
       break;
+    case LanePlant::Kind::state_space:  // nx: the padded state (StateSpaceModel)
+      if (p.chain_order == 2) return dims_of<StateSpaceModel<2>>(p.state_space);
+      if (p.chain_order == 3) return dims_of<StateSpaceModel<3>>(p.state_space);
+      if (p.chain_order == 4) return dims_of<StateSpaceModel<4>>(p.state_space);
+      break;
     case LanePlant::Kind::none: break;
   }
   return {};
@@ -194,18 +199,23 @@ std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const
   v->plant = L.plant->lane_plant();
   v->laws = loop_laws(L);
   v->dims = plant_dims(v->plant);
-  const int plant_id = v->plant.kind == LanePlant::Kind::chain
-                           ? lanes::kChain1 + v->plant.chain_order - 1
-                           : static_cast<int>(v->plant.kind);
+  const bool chain = v->plant.kind == LanePlant::Kind::chain;
+  const bool state_space = v->plant.kind == LanePlant::Kind::state_space;
+  const int plant_id = chain         ? lanes::kChain1 + v->plant.chain_order - 1
+                       : state_space ? lanes::kStateSpace1 + v->plant.chain_order - 1
+                                     : static_cast<int>(v->plant.kind);
   v->step = lanes::step_kernel(plant_id, static_cast<int>(v->laws.kind));
   if (!v->step) return nullptr;
   // The models must agree with the layout (a plant class and its model written apart).
   const PlantDims& d = v->dims;
-  const bool agree = d.nx == L.nx && d.ne == L.ne && d.nu == L.nu && d.nloops == L.nloops &&
+  // A state_space model's state is padded: its first L.nx rows are the plant's.
+  const bool nx_fits = state_space ? d.nx >= L.nx && v->plant.state_space.n == L.nx : d.nx == L.nx;
+  const bool agree = nx_fits && d.ne == L.ne && d.nu == L.nu && d.nloops == L.nloops &&
                      v->laws.nz * L.nloops == L.nz && (L.measure_all || L.nu == L.nloops) &&
                      static_cast<int>(v->plant.time_terms.size()) <= 8 &&
                      (v->plant.time_terms.empty() || static_cast<int>(v->plant.time_terms.size()) == d.n_time) &&
-                     (v->plant.kind != LanePlant::Kind::chain || v->plant.chain.fn.width == lanes::lane_width());
+                     (!chain || v->plant.chain.fn.width == lanes::lane_width()) &&
+                     (!state_space || v->plant.state_space.fn.width == lanes::lane_width());
   if (!agree) return nullptr;
   v->rows = row_map(d, v->laws.nz * L.nloops);
   return v;
