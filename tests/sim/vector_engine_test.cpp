@@ -773,5 +773,240 @@ TEST_F(VectorEngine, ChainBatchesGiveEveryJobItsLoneRunOnAnyThreadCount) {
     }
   }
 }
+
+// ---- state_space plants (plants/state_space_model.hpp): the normal form found by GiNaC and
+// compiled into one function (expr/codegen.hpp, the chain's pipeline), on StateSpaceModel<r>
+// with the state padded to 4 rows. The same equations and compiled arithmetic as the chain
+// plants, so the chain plants' tolerances apply. Plants: problems/pendulum_motor.toml (N = r = 3),
+// pendulum_chain restated as physics (N = r = 2), two with internal dynamics (N = 3 and 4,
+// r = 2) and a fourth-order cascade under the linear law (N = r = 4).
+Problem state_space_problem(const std::string& name, const std::string& plant, const std::string& d,
+                            const std::string& controller, const std::string& ic_box) {
+  std::string grid = "[2";  // two points along each row of the box
+  for (std::size_t rows = std::count(ic_box.begin(), ic_box.end(), '[') - 1; rows > 1; --rows) grid += ", 2";
+  return parse_problem("name = \"" + name + "\"\n[plant]\nkind = \"state_space\"\n" + plant +
+                           "\n[disturbance]\nd = \"" + d + "\"\nDelta = 20.0\n[controller]\n" + controller +
+                           "\n[scenario]\nic_box = " + ic_box + "\ngrid = " + grid + "]" +
+                           "\nhorizon = 10.0\neps = 1e-3\n[simulation]\nmethod = \"implicit\"\nstep = 1e-4\n",
+                       name + ".toml");
+}
+
+const char* const kOrder2Uchosma =
+    "kind = \"uchosma\"\nalpha = 0.75\nk = [6.0, 6.0]\nchi = [3.0, 3.0]\nlambda = [12.0, 40.0]\nmu = [1.0, 1.0]";
+
+Problem internal_dynamics_3() {  // w: one internal direction, driven by u
+  return state_space_problem("internal3",
+                             "states = [\"p\", \"v\", \"w\"]\n"
+                             "f = [\"v\", \"-2*p - 0.5*v + 0.3*sin(w)\", \"-w + 0.5*p\"]\n"
+                             "g = [\"0\", \"1 + 0.1*p^2\", \"0.5\"]\noutput = \"p\"",
+                             "0.5*sin(2*t) + 0.1*v", kOrder2Uchosma, "[[-1.0, 1.0], [-1.0, 1.0], [-0.5, 0.5]]");
+}
+
+Problem internal_dynamics_4() {  // w, q: two internal directions
+  return state_space_problem("internal4",
+                             "states = [\"p\", \"v\", \"w\", \"q\"]\n"
+                             "f = [\"v\", \"-2*p - 0.5*v + 0.3*sin(w) + 0.1*q\", \"-w + 0.5*p\", \"-q + 0.2*w*v\"]\n"
+                             "g = [\"0\", \"1\", \"0.5\", \"0\"]\noutput = \"p\"",
+                             "0.5*sin(2*t)", kOrder2Uchosma,
+                             "[[-1.0, 1.0], [-1.0, 1.0], [-0.5, 0.5], [-0.5, 0.5]]");
+}
+
+std::vector<std::pair<std::string, Problem>> state_space_problems() {
+  std::vector<std::pair<std::string, Problem>> out;
+  out.emplace_back("pendulum_motor", shipped("pendulum_motor"));
+  out.emplace_back("pendulum_state_space",
+                   state_space_problem("pendulum_state_space",
+                                       "states = [\"p\", \"v\"]\nf = [\"v\", \"-9.81*sin(p) - 0.2*v\"]\n"
+                                       "g = [\"0\", \"1/(1 + 0.1*p^2)\"]\noutput = \"p\"",
+                                       "0.5*sin(2*t) + 0.1*v", kOrder2Uchosma, "[[-1.0, 1.0], [-1.0, 1.0]]"));
+  out.emplace_back("internal3", internal_dynamics_3());
+  out.emplace_back("internal4", internal_dynamics_4());
+  out.emplace_back("cascade4_linear",
+                   state_space_problem("cascade4_linear",
+                                       "states = [\"q1\", \"q2\", \"q3\", \"q4\"]\n"
+                                       "f = [\"q2\", \"q3\", \"q4\", \"-sin(q1) - 0.1*q4\"]\n"
+                                       "g = [\"0\", \"0\", \"0\", \"1 + 0.2*cos(q2)\"]\noutput = \"q1\"",
+                                       "0", "kind = \"linear\"\nk = [16.0, 32.0, 24.0, 8.0]",
+                                       "[[-0.5, 0.5], [-0.5, 0.5], [-0.5, 0.5], [-0.5, 0.5]]"));
+  return out;
+}
+
+TEST_F(VectorEngine, RunsStateSpacePlantsOnEulerAndImplicit) {
+  for (const auto& [name, p] : state_space_problems()) {
+    const ClosedLoop loop = make_closed_loop(p);
+    ASSERT_EQ(p.plant->kind(), "state_space") << name;
+    for (SimulationMethod m : kMethods) {
+      const SimOptions o = options(p, m, 1e-3, 1.0);
+      ASSERT_TRUE(runs_on_vector_engine(loop, o)) << name << " " << method_name(m);
+      EXPECT_FALSE(runs_on_vector_engine(loop, scalar(o))) << name;
+    }
+    EXPECT_FALSE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << name;
+  }
+  // Relative degree 1 (a first-order loop) and five states stay on the scalar engine.
+  const Problem r1 = state_space_problem("r1", "states = [\"p\", \"v\"]\nf = [\"-p\", \"-v + p\"]\n"
+                                               "g = [\"1\", \"0\"]\noutput = \"p\"",
+                                         "0", "kind = \"linear\"\nk = [2.0]", "[[-1.0, 1.0], [-1.0, 1.0]]");
+  ASSERT_EQ(r1.plant->loops()[0].order, 1);
+  EXPECT_FALSE(runs_on_vector_engine(make_closed_loop(r1), options(r1, SimulationMethod::euler, 1e-3, 1.0)));
+  const Problem n5 = state_space_problem("n5", "states = [\"p\", \"v\", \"a\", \"b\", \"c\"]\n"
+                                               "f = [\"v\", \"-p\", \"-a\", \"-b\", \"-c\"]\n"
+                                               "g = [\"0\", \"1\", \"1\", \"1\", \"1\"]\noutput = \"p\"",
+                                         "0", kOrder2Uchosma,
+                                         "[[-1.0, 1.0], [-1.0, 1.0], [-0.1, 0.1], [-0.1, 0.1], [-0.1, 0.1]]");
+  ASSERT_EQ(n5.plant->loops()[0].order, 2);
+  EXPECT_FALSE(runs_on_vector_engine(make_closed_loop(n5), options(n5, SimulationMethod::euler, 1e-3, 1.0)));
+}
+
+TEST_F(VectorEngine, StateSpacePlantsAgreeWithTheScalarEngine) {
+  for (const auto& [name, p] : state_space_problems()) {
+    const ClosedLoop loop = make_closed_loop(p);
+    const double h = 1e-4;
+    for (SimulationMethod m : kMethods) {
+      SimOptions o = options(p, m, h, testing::full_or_light(10.0, 1.0));
+      o.record_trajectory = true;
+      o.output_rate = 50.0;
+      for (const auto& ic : ics_of(p, testing::full_or_light(2, 0))) {
+        const std::string what = name + " " + method_name(m) + " ic " + ::testing::PrintToString(ic);
+        const auto [a, b] = both(loop, ic, o);
+        // The chain plants' tolerances (ChainPlantsAgreeWithTheScalarEngine above, and why).
+        const bool euler = m == SimulationMethod::euler;
+        ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, h, 1e-8, what, euler ? 1e-2 : 1e-3));
+        EXPECT_LE(std::abs(a.sup_sigma_after_settling - b.sup_sigma_after_settling),
+                  0.2 * std::max(a.sup_sigma_after_settling, b.sup_sigma_after_settling) + 1e-15)
+            << what << " sup_sigma " << a.sup_sigma_after_settling << " vs " << b.sup_sigma_after_settling;
+        ASSERT_TRUE(a.trajectory && b.trajectory) << what;
+        const Trajectory &ta = *a.trajectory, &tb = *b.trajectory;
+        ASSERT_EQ(ta.t.size(), tb.t.size()) << what;
+        for (std::size_t k = 0; k < ta.t.size(); ++k) {
+          ASSERT_EQ(ta.x[k].size(), static_cast<std::size_t>(p.plant->state_dim())) << what;  // not the padding
+          for (std::size_t j = 0; j < ta.x[k].size(); ++j)
+            EXPECT_LE(std::abs(ta.x[k][j] - tb.x[k][j]), 1e-5 * std::max(1.0, std::abs(tb.x[k][j])))
+                << what << " x" << j + 1 << " at t = " << ta.t[k];
+          for (std::size_t j = 0; j < ta.e[k].size(); ++j)
+            EXPECT_LE(std::abs(ta.e[k][j] - tb.e[k][j]), 1e-5 * std::max(1.0, std::abs(tb.e[k][j])))
+                << what << " e" << j + 1 << " at t = " << ta.t[k];
+        }
+      }
+    }
+  }
+}
+
+// r < N: the internal directions are integrated on the lanes with the chain (the padding rows
+// past N are not). Their motion is not controlled, so it is checked against the scalar engine
+// and against its own closed form: w' = −w + 0.5 p + 0.5 (u + d) is driven by the input.
+TEST_F(VectorEngine, StateSpaceInternalDynamicsRunOnLanes) {
+  for (const Problem& p : {internal_dynamics_3(), internal_dynamics_4()}) {
+    ASSERT_LT(p.plant->loops()[0].order, p.plant->state_dim());
+    const ClosedLoop loop = make_closed_loop(p);
+    for (SimulationMethod m : kMethods) {
+      SimOptions o = options(p, m, 1e-4, testing::full_or_light(4.0, 1.0));
+      o.record_trajectory = true;
+      o.output_rate = 100.0;
+      std::vector<double> ic(static_cast<std::size_t>(p.plant->state_dim()), 0.0);
+      ic[0] = 0.8;
+      ic[2] = 0.4;  // w(0)
+      const auto [a, b] = both(loop, ic, o);
+      ASSERT_EQ(a.status, b.status) << p.name;
+      const Trajectory &ta = *a.trajectory, &tb = *b.trajectory;
+      ASSERT_EQ(ta.t.size(), tb.t.size());
+      double moved = 0.0;
+      for (std::size_t k = 0; k < ta.t.size(); ++k)
+        for (std::size_t j = 2; j < ta.x[k].size(); ++j) {
+          EXPECT_LE(std::abs(ta.x[k][j] - tb.x[k][j]), 1e-5 * std::max(1.0, std::abs(tb.x[k][j])))
+              << p.name << " " << method_name(m) << " internal x" << j + 1 << " at t = " << ta.t[k];
+          moved = std::max(moved, std::abs(ta.x[k][j] - ic[j]));
+        }
+      EXPECT_GT(moved, 0.05) << p.name << ": the internal state must move";
+      // w' from the recorded points (central differences at 100 Hz) against the equation at the
+      // recorded input, where u is smooth (the first second, before the sliding regime).
+      for (std::size_t k = 1; k + 1 < ta.t.size() && ta.t[k] < 0.5; ++k) {
+        const double dw = (ta.x[k + 1][2] - ta.x[k - 1][2]) / (ta.t[k + 1] - ta.t[k - 1]);
+        const double d = p.name == "internal3" ? 0.5 * std::sin(2 * ta.t[k]) + 0.1 * ta.x[k][1] : 0.5 * std::sin(2 * ta.t[k]);
+        const double rhs = -ta.x[k][2] + 0.5 * ta.x[k][0] + 0.5 * (ta.u[k][0] + d);
+        EXPECT_NEAR(dw, rhs, 0.05 * (1.0 + std::abs(rhs))) << p.name << " at t = " << ta.t[k];
+      }
+    }
+  }
+}
+
+TEST_F(VectorEngine, StateSpaceBatchesGiveEveryJobItsLoneRunOnAnyThreadCount) {
+  for (const Problem& p : {shipped("pendulum_motor"), internal_dynamics_4()}) {
+    const ClosedLoop loop = make_closed_loop(p);
+    for (SimulationMethod m : kMethods) {
+      SimOptions o = options(p, m, 1e-3, testing::full_or_light(2.0, 0.5));
+      o.divergence_limit = 3.0;  // starts of the wider box below beyond it end at once
+      std::vector<BatchJob> jobs;
+      for (auto ic : ics_of(p, 70)) {
+        for (double& c : ic) c *= 8.0;
+        jobs.push_back({ic, nullptr});
+      }
+      for (int threads : {1, 2}) {
+        const BatchSummary s = simulate_batch(loop, jobs, o, threads);
+        int ended_early = 0;
+        for (std::size_t i = 0; i < jobs.size(); ++i) {
+          const SimResult lone = simulate(loop, jobs[i].e0, o);
+          EXPECT_EQ(s.results[i].engine, SimEngine::vector_lanes) << i;
+          EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
+          ended_early += lone.status == SimStatus::diverged;
+          expect_same_run(s.results[i], lone, p.name + " " + method_name(m) + " " + std::to_string(i));
+        }
+        EXPECT_GT(ended_early, 0) << p.name << ": the case needs lanes that end early";
+      }
+    }
+  }
+}
+
+// The shipped problem's worst case over its grid (27 physical starts, 10 s, implicit 1e-4): the
+// same job and settling time within one step on both engines.
+TEST_F(VectorEngine, PendulumMotorsWorstCaseIsTheSameOnBothEngines) {
+  const Problem p = shipped("pendulum_motor");
+  const ClosedLoop loop = make_closed_loop(p);
+  SimOptions o = sim_options_from_problem(p);
+  o.horizon = testing::full_or_light(o.horizon, 2.0);
+  std::vector<BatchJob> jobs;
+  for (const auto& ic : p.scenario.initial_conditions()) jobs.push_back({ic, nullptr});
+  ASSERT_EQ(jobs.size(), 27u);
+  const BatchSummary v = simulate_batch(loop, jobs, o, 2), s = simulate_batch(loop, jobs, scalar(o), 2);
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    ASSERT_EQ(v.results[i].engine, SimEngine::vector_lanes) << i;
+    ASSERT_EQ(s.results[i].engine, SimEngine::scalar_fixed_step) << i;
+    EXPECT_EQ(v.results[i].status, s.results[i].status) << i;
+  }
+  EXPECT_EQ(v.worst_job, s.worst_job);
+  if (std::isfinite(s.worst_settling_time) || std::isfinite(v.worst_settling_time)) {
+    EXPECT_LE(std::abs(v.worst_settling_time - s.worst_settling_time), 1.0001 * o.settings.step)
+        << v.worst_settling_time << " vs " << s.worst_settling_time;
+  }
+  if (!testing::kSanitizedBuild) {
+    EXPECT_TRUE(std::isfinite(v.worst_settling_time)) << "every start settles within 10 s";
+  }
+}
+
+// b = L_g L_f h = p + 0.2 vanishes at p = −0.2 (from the start), and a b that vanishes at t = 1:
+// the lanes stop the run as singular_input with the scalar engine's message (stop_failed_run).
+TEST_F(VectorEngine, StateSpaceSingularInputMapOnLanesAsOnTheScalarEngine) {
+  struct Case {
+    const char* g2;
+    std::vector<double> ic;
+    double t_end;
+  };
+  for (const Case& c : {Case{"p + 0.2", {-0.2, 0.0}, 0.0},
+                        Case{"sign(1 - t) + abs(sign(1 - t))", {0.5, 0.5}, 1.0}}) {
+    const Problem p = state_space_problem("singular", std::string("states = [\"p\", \"v\"]\nf = [\"v\", \"-p\"]\n"
+                                                                  "g = [\"0\", \"") + c.g2 + "\"]\noutput = \"p\"",
+                                          "0", kOrder2Uchosma, "[[-1.0, 1.0], [-1.0, 1.0]]");
+    const ClosedLoop loop = make_closed_loop(p);
+    for (SimulationMethod m : kMethods) {
+      const SimOptions o = options(p, m, 1e-3, 2.0);
+      const auto [a, b] = both(loop, c.ic, o);
+      EXPECT_EQ(a.status, SimStatus::singular_input) << c.g2 << " " << method_name(m) << ": " << a.message;
+      EXPECT_EQ(a.status, b.status) << c.g2;
+      EXPECT_EQ(a.steps, b.steps) << c.g2;
+      EXPECT_NEAR(a.t_end, c.t_end, 1e-9) << c.g2;
+      EXPECT_EQ(a.message, b.message) << c.g2;
+      EXPECT_NE(a.message.find("singular input map, L_g L_f^1 h = 0 at t = "), std::string::npos) << a.message;
+    }
+  }
+}
 }  // namespace
 }  // namespace uchosma
