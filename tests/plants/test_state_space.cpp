@@ -234,5 +234,30 @@ TEST(StateSpaceBadInput, ReferenceNeedsRPlusOneEntries) {
   EXPECT_NEAR(e[1], -std::cos(1.0), 1e-15);
 }
 
+
+// GiNaC orders a sum's terms by hashes that change with every construction (and process); the
+// derived functions are put in an order of their own, so every construction gives the same
+// texts (the same rounding, and the same cache key for the compiled module, expr/codegen.hpp).
+TEST(StateSpace, TheDerivedFunctionsAreTheSameTextsOnEveryConstruction) {
+  StateSpaceInput in;
+  in.states = {"theta", "omega", "i"};
+  in.f = {"omega", "-9.81*sin(theta) - 0.1*omega + 2*i + 0.3*omega*i", "-5*i - 0.2*omega*theta"};
+  in.g = {"0", "0", "4 + theta^2"};
+  in.output = "theta + 0.1*omega";
+  in.disturbance = "0.3*sin(2*t)";
+  auto texts = [&] {
+    const StateSpaceNormalForm nf = state_space_normal_form(in);
+    std::vector<std::string> out{nf.b.text()};
+    for (const Expression& e : nf.phi) out.push_back(e.text());
+    for (const Expression& e : nf.dphi_dt) out.push_back(e.text());
+    for (const auto& row : nf.dphi_dx)
+      for (const Expression& e : row) out.push_back(e.text());
+    return out;
+  };
+  const std::vector<std::string> first = texts();
+  ASSERT_EQ(first.size(), 1u + 3u + 2u + 2u * 3u);  // r = 2: φ1..φ3, b, 2 ∂t and 2×3 ∂x
+  for (int k = 0; k < 8; ++k) EXPECT_EQ(texts(), first) << "construction " << k + 2;
+}
+
 }  // namespace
 }  // namespace uchosma

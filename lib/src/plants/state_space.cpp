@@ -11,6 +11,7 @@
 #include <ginac/ginac.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -125,14 +126,29 @@ struct NotConvertible {
   std::string what;
 };
 
+std::string print(const Tree& tree, const std::vector<std::string>& names, int digits);
+
 /// A GiNaC expression over (t, x1..xN) as a syntax tree (variables by index).
+///
+/// GiNaC orders the operands of a sum or a product by hash values that differ from one process
+/// to the next (they mix in type-information addresses), so the operands are put in an order of
+/// their own, by the text of their converted trees: the derived functions, their rounding and
+/// the cache key of their compiled module (expr/codegen.hpp) are the same in every process.
 class FromGinac {
  public:
-  explicit FromGinac(const std::vector<GiNaC::realsymbol>& vars) : vars_(vars) {}
+  explicit FromGinac(const std::vector<GiNaC::realsymbol>& vars) : vars_(vars) {
+    for (std::size_t i = 0; i < vars_.size(); ++i) {
+      std::string v = "v";  // not "v" + to_string(i): g++ 12 -Wrestrict false positive
+      v += std::to_string(i);
+      names_.push_back(std::move(v));
+    }
+  }
 
   Tree operator()(const GiNaC::ex& e) {
     tree_ = Tree{};
-    build(e);
+    // Expanded (function arguments too): GiNaC's factored forms, such as c·(A)·(B) against
+    // (−c)·(−A)·(B), depend on that order as well; a sum of products does not.
+    build(GiNaC::expand(e, GiNaC::expand_options::expand_function_args));
     return std::move(tree_);
   }
 
@@ -185,8 +201,11 @@ class FromGinac {
       throw NotConvertible{"an unknown symbol"};
     }
     if (GiNaC::is_a<GiNaC::add>(e)) {
-      int a = build(e.op(0));
-      for (std::size_t k = 1; k < e.nops(); ++k) a = op(Op::add, {a, build(e.op(k))});
+      std::vector<GiNaC::ex> terms;
+      for (std::size_t k = 0; k < e.nops(); ++k) terms.push_back(e.op(k));
+      terms = canonical(std::move(terms));
+      int a = build(terms[0]);
+      for (std::size_t k = 1; k < terms.size(); ++k) a = op(Op::add, {a, build(terms[k])});
       return a;
     }
     if (GiNaC::is_a<GiNaC::mul>(e)) {
@@ -197,13 +216,13 @@ class FromGinac {
         return op(Op::neg, {build(-e)});
       // The coefficient first; factors with a negative integer exponent go to a denominator:
       // c·a·b / (d·e).
-      std::vector<std::size_t> order;
-      if (GiNaC::is_a<GiNaC::numeric>(c)) order.push_back(e.nops() - 1);
-      for (std::size_t k = 0; k < e.nops(); ++k)
-        if (order.empty() || k != order.front()) order.push_back(k);
+      const bool has_coefficient = GiNaC::is_a<GiNaC::numeric>(c);
+      std::vector<GiNaC::ex> factors;
+      for (std::size_t k = 0; k + (has_coefficient ? 1 : 0) < e.nops(); ++k) factors.push_back(e.op(k));
+      factors = canonical(std::move(factors));
+      if (has_coefficient) factors.insert(factors.begin(), c);
       std::vector<GiNaC::ex> num, den;
-      for (std::size_t k : order) {
-        const GiNaC::ex& f = e.op(k);
+      for (const GiNaC::ex& f : factors) {
         if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
             GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative() &&
             GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_integer())
@@ -248,7 +267,20 @@ class FromGinac {
     throw NotConvertible{"a term GiNaC made that the expression grammar has no form for"};
   }
 
+  /// The operands in the order of their trees' texts (stable for equal texts).
+  std::vector<GiNaC::ex> canonical(std::vector<GiNaC::ex> operands) const {
+    std::vector<std::pair<std::string, GiNaC::ex>> keyed;
+    for (GiNaC::ex& o : operands) {
+      FromGinac sub(vars_);
+      keyed.emplace_back(print(sub(o), names_, 17), std::move(o));
+    }
+    std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t k = 0; k < keyed.size(); ++k) operands[k] = std::move(keyed[k].second);
+    return operands;
+  }
+
   const std::vector<GiNaC::realsymbol>& vars_;
+  std::vector<std::string> names_;
   Tree tree_;
 };
 
