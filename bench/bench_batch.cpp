@@ -5,8 +5,9 @@
 //   bench_batch [--arm N] [--car NX,NY,NZ] [--chain FILE,N] [--threads T] [--horizon S]
 //               [--method euler|implicit] [--scalar-engine] [--skip-baseline]
 // Defaults: robot_arm 32×32 (theorem variant, euler, h = 1e-4, 20 s), car 16×16×4, T = 2.
-// --chain: a chain plant from expressions on an N×N grid (problems/mass_spring_friction.toml and
-// bench/pendulum_chain.toml have hand-written baselines below).
+// --chain: a chain or state_space plant from expressions on a grid of N points along each row of
+// its ic_box (problems/mass_spring_friction.toml and bench/pendulum_chain.toml have hand-written
+// baselines below; a state_space plant such as problems/pendulum_motor.toml has none).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -178,7 +179,7 @@ void run(const char* name, const std::vector<int>& n, int threads, double horizo
   o.settings.step = 1e-4;
   o.horizon = horizon;
   const ClosedLoop loop = make_closed_loop(p);
-  const auto ics = grid(p.scenario, n);
+  const auto ics = grid(p.scenario, n.size() == 1 ? std::vector<int>(p.scenario.ic_box.size(), n[0]) : n);
   std::vector<BatchJob> jobs;
   for (const auto& ic : ics) jobs.push_back({ic, nullptr});
   const long long K = std::llround(o.horizon / o.settings.step);
@@ -204,7 +205,7 @@ void run(const char* name, const std::vector<int>& n, int threads, double horizo
   }
   // The baseline loop is Euler; against an `implicit` run it is a lower bound on the cost of a
   // hand-written implicit loop (which adds the super-twisting solve).
-  if (!baseline) return;
+  if (!baseline || loop.plant->kind() == "state_space") return;
   const auto* uc = dynamic_cast<const UchosmaController*>(loop.controllers[0].get());
   const Law law(uc->gains());
   const auto* car = dynamic_cast<const CarPlant*>(loop.plant.get());
@@ -276,6 +277,6 @@ int main(int argc, char** argv) {
   if (arm > 0) run("robot_arm", {arm, arm}, threads, horizon, baseline, method, scalar_engine);
   if (!car.empty() && car[0] > 0) run("car", car, threads, horizon, baseline, method, scalar_engine);
   if (!chain_file.empty())
-    run(chain_file.c_str(), {chain_n, chain_n}, threads, horizon, baseline, method, scalar_engine);
+    run(chain_file.c_str(), {chain_n}, threads, horizon, baseline, method, scalar_engine);
   return 0;
 }
