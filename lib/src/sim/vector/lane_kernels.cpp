@@ -55,8 +55,8 @@ void store_metrics(const Rows& R, int m, int c, const MetricLanes<Vec>& s) {
 }
 
 // UCHOSMA_LANE_FLATTEN (sim/vector/lane_flatten.hpp): every call into the models is inlined
-// into the chunk. In Release the file compiles in ~23 s of CPU with its 38 (plant, law) pairs (13.5 s
-// with 21; GCC 12, bench/README.md "Compile time of the lane kernels"), so one translation unit
+// into the chunk. In Release the file compiles in ~18 s of CPU with its 54 (plant, law) pairs (12.8 s
+// with 38; GCC 12, bench/README.md "Compile time of the lane kernels"), so one translation unit
 // still serves.
 
 // One chunk of W lanes at column c: FixedStepLane::step's point, on the models' templates.

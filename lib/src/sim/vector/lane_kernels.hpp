@@ -3,6 +3,7 @@
 // W lanes per instruction (W = 8 with AVX-512, 4 with AVX2), for a plant's lane model and a law's
 // lane model (LanePlant, LaneLaw): the same templates the scalar engines run on doubles
 // (plants/robot_arm_model.hpp, plants/car_model.hpp, plants/helicopter_model.hpp,
+// plants/chain_model.hpp, plants/state_space_model.hpp,
 // controllers/uchosma_loop.hpp, controllers/comparison_laws.hpp), here
 // instantiated for the lane type. Explicit Euler, or the implicit super-twisting step
 // (docs/theory.md §11), as FixedStepLane::step does, in the same order of operations.
