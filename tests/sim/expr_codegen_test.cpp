@@ -20,6 +20,8 @@
 #include "uchosma/expr/codegen.hpp"
 #include "uchosma/expr/syntax_tree.hpp"
 #include "uchosma/plants/chain.hpp"
+#include "uchosma/plants/state_space.hpp"
+#include "uchosma/plants/state_space_model.hpp"
 #include "uchosma/problem/problem_file.hpp"
 
 namespace uchosma {
@@ -194,6 +196,66 @@ TEST_F(Compiled, TranscendentalFunctionsAreWithinTwoUlps) {
   expect_matches_muparser("cos(x2)", "log(abs(x1))", "atan2(x1, x2)", 0, 2);
 }
 
+// A state_space plant's normal form compiled into one function (StateSpaceLayout's order)
+// against its own Expressions through muparser: the double instance to the bit (the same libm
+// calls), the lanes to the bit where a function has no sin or cos and within 1e-13 where it has
+// (SLEEF, as TranscendentalFunctionsAreWithinTwoUlps). N = 3, r = 2: every slot of the layout
+// is used, so a slot in the wrong place fails.
+TEST_F(Compiled, AStateSpaceNormalFormIsMuparsersInTheLayoutsOrder) {
+  StateSpaceInput in;
+  in.states = {"p", "v", "w"};
+  in.f = {"v", "-2*p - 0.5*v + 0.3*sin(w) + t", "-w + 0.5*p*v"};
+  in.g = {"0", "1 + 0.1*p^2", "0.5"};
+  in.output = "p";
+  in.disturbance = "0.5*cos(2*t) + 0.1*v";
+  const StateSpacePlant plant(in.states, state_space_normal_form(in));
+  const StateSpaceNormalForm& nf = plant.normal_form();
+  ASSERT_EQ(nf.relative_degree, 2);
+  const LanePlant lp = plant.lane_plant();
+  ASSERT_EQ(lp.kind, LanePlant::Kind::state_space);
+  ASSERT_EQ(lp.state_space.n, 3);
+  ASSERT_EQ(lp.chain_order, 2);
+  const ChainFunctions& fn = lp.state_space.fn;
+  const StateSpaceLayout L{3, 2};
+  std::vector<const Expression*> slot(static_cast<std::size_t>(L.count()), nullptr);
+  for (int i = 0; i < 3; ++i) {
+    slot[static_cast<std::size_t>(L.f(i))] = &nf.f[static_cast<std::size_t>(i)];
+    slot[static_cast<std::size_t>(L.g(i))] = &nf.g[static_cast<std::size_t>(i)];
+  }
+  slot[static_cast<std::size_t>(L.d())] = &nf.d;
+  slot[static_cast<std::size_t>(L.b())] = &nf.b;
+  for (int k = 0; k < 2; ++k) {
+    slot[static_cast<std::size_t>(L.phi(k))] = &nf.phi[static_cast<std::size_t>(k)];
+    slot[static_cast<std::size_t>(L.dphi_dt(k))] = &nf.dphi_dt[static_cast<std::size_t>(k)];
+    for (int j = 0; j < 3; ++j)
+      slot[static_cast<std::size_t>(L.dphi_dx(k, j))] = &nf.dphi_dx[static_cast<std::size_t>(k)][static_cast<std::size_t>(j)];
+  }
+  for (const Expression* e : slot) ASSERT_NE(e, nullptr) << "the layout leaves a slot unused";
+  const int W = fn.width, M = L.count();
+  std::mt19937_64 rng(20261222);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  std::vector<double> xs(3 * W), lanes(static_cast<std::size_t>(M * W)), s(static_cast<std::size_t>(M));
+  for (int k = 0; k < 100; ++k) {
+    const double t = std::abs(u(rng));
+    for (double& x : xs) x = u(rng);
+    fn.lanes(t, xs.data(), lanes.data());
+    for (int i = 0; i < W; ++i) {
+      const double x[3] = {xs[i], xs[W + i], xs[2 * W + i]};
+      fn.scalar(t, x, s.data());
+      for (int m = 0; m < M; ++m) {
+        const Expression& e = *slot[static_cast<std::size_t>(m)];
+        const bool transcendental = e.text().find("sin") != std::string::npos || e.text().find("cos") != std::string::npos;
+        EXPECT_EQ(ulps(s[m], e(t, x)), 0u) << "slot " << m << " " << e.text();
+        const double lane = lanes[static_cast<std::size_t>(m * W + i)];
+        if (transcendental)  // SLEEF's ≤ 1 ulp, magnified by the sums around it (values ~10)
+          EXPECT_LE(std::abs(lane - s[m]), 1e-13) << "slot " << m << " lane " << i << " " << e.text();
+        else
+          EXPECT_EQ(ulps(lane, s[m]), 0u) << "slot " << m << " lane " << i << " " << e.text();
+      }
+    }
+  }
+}
+
 // ---- the cache
 
 std::string probe_source(const std::string& tag) {
@@ -299,6 +361,13 @@ TEST(ExprCache, CompilationCanBeForcedOff) {
   EXPECT_FALSE(c.ok);
   EXPECT_EQ(c.why, "UCHOSMA_EXPR_COMPILE=off");
   EXPECT_EQ(ChainPlant(2, f, g, d).lane_plant().kind, LanePlant::Kind::none);
+  // A state_space plant stays on muparser too (the scalar engine).
+  StateSpaceInput in;
+  in.states = {"p", "v"};
+  in.f = {"v", "-p"};
+  in.g = {"0", "1"};
+  in.output = "p";
+  EXPECT_EQ(StateSpacePlant(in.states, state_space_normal_form(in)).lane_plant().kind, LanePlant::Kind::none);
 }
 
 // ---- input that tries to reach the generated source
