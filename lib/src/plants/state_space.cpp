@@ -11,15 +11,20 @@
 #include <ginac/ginac.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <limits>
+#include <mutex>
 #include <set>
 #include <sstream>
 
+#include "uchosma/expr/codegen.hpp"
 #include "uchosma/expr/syntax_tree.hpp"
 #include "uchosma/plants/chain_model.hpp"
+#include "uchosma/plants/state_space_model.hpp"
 
 namespace uchosma {
 namespace {
@@ -121,14 +126,29 @@ struct NotConvertible {
   std::string what;
 };
 
+std::string print(const Tree& tree, const std::vector<std::string>& names, int digits);
+
 /// A GiNaC expression over (t, x1..xN) as a syntax tree (variables by index).
+///
+/// GiNaC orders the operands of a sum or a product by hash values that differ from one process
+/// to the next (they mix in type-information addresses), so the operands are put in an order of
+/// their own, by the text of their converted trees: the derived functions, their rounding and
+/// the cache key of their compiled module (expr/codegen.hpp) are the same in every process.
 class FromGinac {
  public:
-  explicit FromGinac(const std::vector<GiNaC::realsymbol>& vars) : vars_(vars) {}
+  explicit FromGinac(const std::vector<GiNaC::realsymbol>& vars) : vars_(vars) {
+    for (std::size_t i = 0; i < vars_.size(); ++i) {
+      std::string v = "v";  // not "v" + to_string(i): g++ 12 -Wrestrict false positive
+      v += std::to_string(i);
+      names_.push_back(std::move(v));
+    }
+  }
 
   Tree operator()(const GiNaC::ex& e) {
     tree_ = Tree{};
-    build(e);
+    // Expanded (function arguments too): GiNaC's factored forms, such as c·(A)·(B) against
+    // (−c)·(−A)·(B), depend on that order as well; a sum of products does not.
+    build(GiNaC::expand(e, GiNaC::expand_options::expand_function_args));
     return std::move(tree_);
   }
 
@@ -181,8 +201,11 @@ class FromGinac {
       throw NotConvertible{"an unknown symbol"};
     }
     if (GiNaC::is_a<GiNaC::add>(e)) {
-      int a = build(e.op(0));
-      for (std::size_t k = 1; k < e.nops(); ++k) a = op(Op::add, {a, build(e.op(k))});
+      std::vector<GiNaC::ex> terms;
+      for (std::size_t k = 0; k < e.nops(); ++k) terms.push_back(e.op(k));
+      terms = canonical(std::move(terms));
+      int a = build(terms[0]);
+      for (std::size_t k = 1; k < terms.size(); ++k) a = op(Op::add, {a, build(terms[k])});
       return a;
     }
     if (GiNaC::is_a<GiNaC::mul>(e)) {
@@ -193,13 +216,13 @@ class FromGinac {
         return op(Op::neg, {build(-e)});
       // The coefficient first; factors with a negative integer exponent go to a denominator:
       // c·a·b / (d·e).
-      std::vector<std::size_t> order;
-      if (GiNaC::is_a<GiNaC::numeric>(c)) order.push_back(e.nops() - 1);
-      for (std::size_t k = 0; k < e.nops(); ++k)
-        if (order.empty() || k != order.front()) order.push_back(k);
+      const bool has_coefficient = GiNaC::is_a<GiNaC::numeric>(c);
+      std::vector<GiNaC::ex> factors;
+      for (std::size_t k = 0; k + (has_coefficient ? 1 : 0) < e.nops(); ++k) factors.push_back(e.op(k));
+      factors = canonical(std::move(factors));
+      if (has_coefficient) factors.insert(factors.begin(), c);
       std::vector<GiNaC::ex> num, den;
-      for (std::size_t k : order) {
-        const GiNaC::ex& f = e.op(k);
+      for (const GiNaC::ex& f : factors) {
         if (GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
             GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative() &&
             GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_integer())
@@ -244,7 +267,20 @@ class FromGinac {
     throw NotConvertible{"a term GiNaC made that the expression grammar has no form for"};
   }
 
+  /// The operands in the order of their trees' texts (stable for equal texts).
+  std::vector<GiNaC::ex> canonical(std::vector<GiNaC::ex> operands) const {
+    std::vector<std::pair<std::string, GiNaC::ex>> keyed;
+    for (GiNaC::ex& o : operands) {
+      FromGinac sub(vars_);
+      keyed.emplace_back(print(sub(o), names_, 17), std::move(o));
+    }
+    std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t k = 0; k < keyed.size(); ++k) operands[k] = std::move(keyed[k].second);
+    return operands;
+  }
+
   const std::vector<GiNaC::realsymbol>& vars_;
+  std::vector<std::string> names_;
   Tree tree_;
 };
 
@@ -446,10 +482,15 @@ StateSpaceNormalForm state_space_normal_form(const StateSpaceInput& in) {
 }
 
 // ---------------------------------------------------------------------------------------------
+struct StateSpacePlant::Compiled {
+  std::once_flag once;
+  expr::ChainOutcome outcome;
+};
+
 StateSpacePlant::StateSpacePlant(std::vector<std::string> states, StateSpaceNormalForm form,
                                  std::vector<Expression> reference)
     : states_(std::move(states)), n_(static_cast<int>(states_.size())), r_(form.relative_degree),
-      form_(std::move(form)), reference_(std::move(reference)) {
+      form_(std::move(form)), reference_(std::move(reference)), compiled_(std::make_shared<Compiled>()) {
   if (r_ < 1 || r_ > n_) throw std::invalid_argument("state_space: relative degree out of range");
   rate_ = LumpedRateSlot::of(form_.phi[static_cast<std::size_t>(r_)], form_.b, form_.d, n_);  // F = a + b d
   if (rate_.form) rate_.flow = std::make_shared<const LumpedRateFlow>(LumpedRateFlow{form_.f, form_.g, form_.d});
@@ -464,7 +505,12 @@ StateSpacePlant::StateSpacePlant(std::vector<std::string> states, StateSpaceNorm
 }
 
 void StateSpacePlant::chain_from_state(double t, const double* x, double* e) const {
-  for (int k = 0; k < r_; ++k) e[k] = form_.phi[static_cast<std::size_t>(k)](t, x) - ref(k, t);
+  double phi[64], tt[64];
+  for (int k = 0; k < r_; ++k) {
+    phi[k] = form_.phi[static_cast<std::size_t>(k)](t, x);
+    tt[k] = ref(k, t);
+  }
+  ChainEquations::chain(r_, tt, phi, e);
 }
 
 void StateSpacePlant::state_from_chain(double t, const double* e, double* x) const {
@@ -490,20 +536,71 @@ void StateSpacePlant::actuator_from_chain(double t, const double* x, const doubl
 }
 
 void StateSpacePlant::rhs(double t, const double* x, const double* u, double* dx) const {
-  const double w = u[0] + form_.d(t, x);
+  double f[64], g[64];
   for (int i = 0; i < n_; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    dx[i] = form_.f[k](t, x) + form_.g[k](t, x) * w;
+    f[i] = form_.f[k](t, x);
+    g[i] = form_.g[k](t, x);
   }
+  StateSpaceEquations::rhs(n_, f, g, form_.d(t, x), u[0], dx);
 }
 
 void StateSpacePlant::chain_rate(double t, const double* x, const double* dx, double* de) const {
+  double grad[64];
   for (int k = 0; k < r_; ++k) {
     const std::size_t K = static_cast<std::size_t>(k);
-    double s = form_.dphi_dt[K](t, x);
-    for (int j = 0; j < n_; ++j) s += form_.dphi_dx[K][static_cast<std::size_t>(j)](t, x) * dx[j];
-    de[k] = s - ref(k + 1, t);
+    for (int j = 0; j < n_; ++j) grad[j] = form_.dphi_dx[K][static_cast<std::size_t>(j)](t, x);
+    de[k] = StateSpaceEquations::chain_rate(n_, form_.dphi_dt[K](t, x), grad, dx, ref(k + 1, t));
   }
+}
+
+LanePlant StateSpacePlant::lane_plant() const {
+  LanePlant l;
+  if (r_ < kMinLaneChainOrder || r_ > kMaxLaneChainOrder || n_ > kMaxLaneStateSpaceStates) return l;
+  Compiled& c = *compiled_;
+  std::call_once(c.once, [&] {
+    // One function for every value the lane model reads, in StateSpaceLayout's order.
+    const StateSpaceLayout L{n_, r_};
+    std::vector<expr::NamedExpression> out(static_cast<std::size_t>(L.count()));
+    auto put = [&](int at, std::string name, const Expression& e) {
+      out[static_cast<std::size_t>(at)] = {std::move(name), &e};
+    };
+    auto num = [](const char* base, int i) {
+      std::string s = base;  // not base + to_string(i): g++ 12 -Wrestrict false positive
+      s += std::to_string(i + 1);
+      return s;
+    };
+    for (int i = 0; i < n_; ++i) {
+      put(L.f(i), num("f", i), form_.f[static_cast<std::size_t>(i)]);
+      put(L.g(i), num("g", i), form_.g[static_cast<std::size_t>(i)]);
+    }
+    put(L.d(), "d", form_.d);
+    put(L.b(), "b", form_.b);
+    for (int k = 0; k < r_; ++k) {
+      const std::size_t K = static_cast<std::size_t>(k);
+      put(L.phi(k), num("phi", k), form_.phi[K]);
+      put(L.dphi_dt(k), num("phi", k) + "_dt", form_.dphi_dt[K]);
+      for (int j = 0; j < n_; ++j)
+        put(L.dphi_dx(k, j), num("phi", k) + num("_dx", j), form_.dphi_dx[K][static_cast<std::size_t>(j)]);
+    }
+    c.outcome = expr::compile_functions("the normal form of a state_space plant of " + std::to_string(n_) +
+                                            " states, relative degree " + std::to_string(r_),
+                                        n_, out);
+    if (c.outcome.ok || !expr::compilation_enabled()) return;
+    static std::mutex m;  // one notice per reason and process
+    static std::set<std::string> told;
+    std::lock_guard<std::mutex> lock(m);
+    if (told.insert(c.outcome.why).second)
+      std::cerr << "uchosma: state_space plant expressions run through muparser on the scalar engine ("
+                << c.outcome.why << ")\n";
+  });
+  if (!c.outcome.ok) return l;
+  l.kind = LanePlant::Kind::state_space;
+  l.state_space.fn = c.outcome.fn;
+  l.state_space.n = n_;
+  l.chain_order = r_;
+  for (const Expression& e : reference_) l.time_terms.push_back(&e);
+  return l;
 }
 
 void StateSpacePlant::lumped_disturbance(double t, const double* x, const double* /*v*/, double* F) const {

@@ -3,6 +3,7 @@
 // W lanes per instruction (W = 8 with AVX-512, 4 with AVX2), for a plant's lane model and a law's
 // lane model (LanePlant, LaneLaw): the same templates the scalar engines run on doubles
 // (plants/robot_arm_model.hpp, plants/car_model.hpp, plants/helicopter_model.hpp,
+// plants/chain_model.hpp, plants/state_space_model.hpp,
 // controllers/uchosma_loop.hpp, controllers/comparison_laws.hpp), here
 // instantiated for the lane type. Explicit Euler, or the implicit super-twisting step
 // (docs/theory.md §11), as FixedStepLane::step does, in the same order of operations.
@@ -70,8 +71,9 @@ using AdvanceKernel = void (*)(const RowMap&, double* soa, int cap, int n, doubl
 
 /// Plant and law kinds as ints (the values of LanePlant::Kind and LaneLaw::Kind, checked by the
 /// driver), so this header needs neither the plant nor the controller classes.
-/// A chain of order n (ChainModel<n>, n = kMinLaneChainOrder..kMaxLaneChainOrder) is kChain1 + n − 1.
-enum PlantKindId : int { kRobotArm = 1, kCar = 2, kHelicopter = 3, kChain1 = 11 };
+/// A chain of order n (ChainModel<n>, n = kMinLaneChainOrder..kMaxLaneChainOrder) is kChain1 + n − 1,
+/// a state_space plant of relative degree r (StateSpaceModel<r>, the same range) kStateSpace1 + r − 1.
+enum PlantKindId : int { kRobotArm = 1, kCar = 2, kHelicopter = 3, kChain1 = 11, kStateSpace1 = 21 };
 enum LawKindId : int {
   kUchosma = 1, kNominal = 2, kLinear = 3, kTwisting = 4, kCtsmc = 5, kHostc = 6, kNestedHosm = 7,
   kQuasiContinuous = 8
