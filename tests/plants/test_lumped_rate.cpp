@@ -53,6 +53,16 @@ TEST(LumpedRate, EveryPlantKindHasItsFormOrSaysWhy) {
   EXPECT_FALSE(m->has_lumped_rate());
   EXPECT_NE(m->lumped_rate_unavailable().find("min"), std::string::npos) << m->lumped_rate_unavailable();
   EXPECT_FALSE(m->lumped_rate(0.0, x, dx, &dF));
+  // Nor has a comparison or ?: (compiled for the lanes, but piecewise): the reason names it.
+  for (const auto& [text, op] : {std::pair<std::string, std::string>{"x1 ? 1 : -1", "'?:'"},
+                                 {"2*(x1 >= 0.5)", "'>='"}, {"x1 && x2", "'&&'"}}) {
+    chain.params["f"] = text;
+    const auto q = make_plant(chain);
+    EXPECT_FALSE(q->has_lumped_rate()) << text;
+    EXPECT_NE(q->lumped_rate_unavailable().find(op + " has no symbolic derivative"), std::string::npos)
+        << text << ": " << q->lumped_rate_unavailable();
+    EXPECT_FALSE(q->lumped_rate(0.0, x, dx, &dF)) << text;
+  }
 
   PlantSpec arm;
   arm.kind = "robot_arm";

@@ -80,6 +80,27 @@ TEST(StateSpace, PendulumWithActuatorHasRelativeDegreeThree) {
   }
 }
 
+// The disturbance is not differentiated: a piecewise d (comparisons, ?:, &&) is taken, printed
+// back over x1..xN and evaluated as the file's text says; only the lumped rate has no form.
+TEST(StateSpace, APiecewiseDisturbanceIsTakenWithoutALumpedRate) {
+  PlantSpec s = pendulum("theta");
+  s.disturbance = "t > 0.5 ? (omega >= 0 && i != 1 ? 0.25 : -1) : 2*(theta < omega < i) - 3";
+  const auto p = build(s);
+  ASSERT_NE(p, nullptr);
+  EXPECT_FALSE(p->has_lumped_rate());
+  EXPECT_THAT(p->lumped_rate_unavailable(), HasSubstr("has no symbolic derivative"));
+  for (double t : {0.25, 0.75})
+    for (const auto& x : {std::vector<double>{0.1, 0.2, 0.3}, {0.3, 0.2, 0.1}, {0.1, 0.2, 1.0}, {0.0, -0.2, 5.0}}) {
+      const double th = x[0], om = x[1], i = x[2];
+      const double d = t > 0.5 ? (om >= 0 && i != 1 ? 0.25 : -1.0) : 2.0 * ((th < om) < i) - 3.0;
+      const double a = -9.81 * om * std::cos(th) + 0.981 * std::sin(th) + 0.01 * om - 10.2 * i;
+      EXPECT_DOUBLE_EQ(p->normal_form().d(t, x.data()), d) << t << " " << th << " " << om << " " << i;
+      double F = 0;
+      p->lumped_disturbance(t, x.data(), nullptr, &F);
+      EXPECT_NEAR(F, a + 8.0 * d, rel(a + 8.0 * d));
+    }
+}
+
 // y = ω: L_g ω = 0, L_g L_f ω = 8: r = 2 < 3 (θ is internal), L_f² ω = the pendulum's L_f³ θ.
 TEST(StateSpace, OutputWithInternalDynamics) {
   const auto p = build(pendulum("omega"));
@@ -194,6 +215,13 @@ std::vector<Bad> bad_cases() {
       {"deep_nesting", spec(st, f, g, std::string(150, '(') + "a" + std::string(150, ')')), "plant", "output",
        "nesting deeper than 100"},
       {"not_differentiable", spec(st, {"b", "min(a, b)"}, g, "a"), "plant", "f", "has no symbolic derivative"},
+      {"not_differentiable_cond", spec(st, {"b", "a ? -a : b"}, g, "a"), "plant", "f",
+       "operator '?:' has no symbolic derivative"},
+      {"not_differentiable_compare", spec(st, f, {"0", "1 + (a < b)"}, "a"), "plant", "g",
+       "operator '<' has no symbolic derivative"},
+      {"not_differentiable_output", spec(st, f, g, "a || b"), "plant", "output",
+       "operator '||' has no symbolic derivative"},
+      {"unbalanced_cond", spec(st, {"b", "a ? b"}, g, "a"), "plant", "f", "'?' at position 2 has no matching ':'"},
       {"empty", spec(st, {"b", " "}, g, "a"), "plant", "f", "empty expression"},
       {"no_relative_degree", spec({"a", "b", "c"}, {"b", "0", "-c"}, {"0", "1", "0"}, "c"), "plant", "output",
        "relative degree is undefined"},

@@ -3,9 +3,11 @@
 // reach the generated source. The compiler runs only for the few distinct plants here; the cache
 // is shared by the test run (UCHOSMA_CACHE_DIR, tests/CMakeLists.txt), so each is compiled once.
 #include <gtest/gtest.h>
+#include <dlfcn.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -88,8 +90,42 @@ TEST(SyntaxTree, RefusesWhatItDoesNotCoverAndSaysWhere) {
   struct Case {
     std::string text, why;
   };
-  for (const Case& c : {Case{"x1 < 0", "unsupported token '<' at position 3"},
-                        Case{"x1 > 0 ? 1 : 2", "unsupported token '>' at position 3"},
+  for (const Case& c : {Case{"x1 = 2", "unsupported token '=' at position 3"},
+                        Case{"x1 < = 2", "unsupported token '=' at position 5"},
+                        Case{"x1 & x2", "unsupported token '&' at position 3"},
+                        Case{"x1 | x2", "unsupported token '|' at position 3"},
+                        Case{"!x1", "unsupported token '!' at position 0"},
+                        Case{"x1 ! = x2", "unsupported token '!' at position 3"},
+                        Case{"x1 ? x2", "'?' at position 3 has no matching ':'"},
+                        Case{"x1 ? (x2 : 1)", "expected ')' ':' at position 9"},
+                        Case{"(x1 ? x2) : 1", "'?' at position 4 has no matching ':'"},
+                        Case{"? x1", "unsupported token '?' at position 0"},
+                        Case{"x1 : x2", "unsupported token ':' at position 3"},
+                        Case{"x1 ? : x2", "unsupported token ':' at position 5"},
+                        Case{"x1 ? x2 :", "unexpected end at position 9"},
+                        Case{"x1 ? x2 : 1 : 2", "unsupported token ':' at position 12"},
+                        Case{"1 ? system(\"x\") : 0", "function 'system' at position 4 is not in the whitelist"},
+                        Case{"x1 > 0 ? x1); system(\"id\" : 0", "has no matching ':'"},
+                        // muparser folds && and || of constants truncating to int (0.5 && 1 = 0 there,
+                        // 1 for the same values in variables): left to muparser
+                        Case{"0.5 && 1", "both operands of '&&' at position 4 are constants"},
+                        Case{"x1 + (sin(0.5) || -0.25)", "both operands of '||' at position 15 are constants"},
+                        Case{"x1^0 && 0.5", "both operands of '&&' at position 5 are constants"},
+                        Case{std::string(101, '(') + "x1" + std::string(101, ')'), "nesting deeper than 100"},
+                        Case{[] {
+                               std::string s;  // 101 nested conditions: x1 ? (x1 ? (... : 0) : 0)
+                               for (int i = 0; i < 101; ++i) s += "x1 ? ";
+                               s += "1";
+                               for (int i = 0; i < 101; ++i) s += " : 0";
+                               return s;
+                             }(),
+                             "nesting deeper than 100"},
+                        Case{[] {
+                               std::string s;  // an else chain of 101: x1 > 0 ? 0 : x1 > 1 ? 1 : ...
+                               for (int i = 0; i < 101; ++i) s += "x1 > " + std::to_string(i) + " ? 0 : ";
+                               return s + "1";
+                             }(),
+                             "nesting deeper than 100"},
                         Case{"system(1)", "function 'system' at position 0 is not in the whitelist"},
                         Case{"x3", "unknown name 'x3' at position 0"},
                         Case{"x1); system(\"id\"", "unsupported token ')' at position 2"},
@@ -108,6 +144,127 @@ TEST(SyntaxTree, RefusesWhatItDoesNotCoverAndSaysWhere) {
   EXPECT_NE(expr::parse_syntax_tree(flat, names(2)).why.find("more than 20000 nodes"), std::string::npos);
 }
 
+/// The value of a syntax tree, by a walk written here from the grammar's stated semantics
+/// (syntax_tree.hpp), not by the library: a check of the tree's shape against muparser.
+double walk(const expr::Tree& tree, double t, const double* x) {
+  std::vector<double> v(tree.nodes.size());
+  for (std::size_t i = 0; i < tree.nodes.size(); ++i) {
+    const expr::Node& n = tree.nodes[i];
+    auto a = [&](std::size_t k) { return v[static_cast<std::size_t>(n.args[k])]; };
+    using expr::Op;
+    switch (n.op) {
+      case Op::number: v[i] = n.value; break;
+      case Op::variable: v[i] = n.var == 0 ? t : x[n.var - 1]; break;
+      case Op::neg: v[i] = -a(0); break;
+      case Op::add: v[i] = a(0) + a(1); break;
+      case Op::sub: v[i] = a(0) - a(1); break;
+      case Op::mul: v[i] = a(0) * a(1); break;
+      case Op::div: v[i] = a(0) / a(1); break;
+      case Op::pow: v[i] = std::pow(a(0), a(1)); break;
+      case Op::lt: v[i] = a(0) < a(1); break;
+      case Op::gt: v[i] = a(0) > a(1); break;
+      case Op::le: v[i] = a(0) <= a(1); break;
+      case Op::ge: v[i] = a(0) >= a(1); break;
+      case Op::eq: v[i] = a(0) == a(1); break;
+      case Op::ne: v[i] = a(0) != a(1); break;
+      case Op::land: v[i] = a(0) && a(1); break;
+      case Op::lor: v[i] = a(0) || a(1); break;
+      case Op::cond: v[i] = a(0) ? a(1) : a(2); break;
+      case Op::call:
+        if (n.fn == expr::Fn::min || n.fn == expr::Fn::max) {
+          v[i] = a(0);
+          for (std::size_t k = 1; k < n.args.size(); ++k)
+            v[i] = n.fn == expr::Fn::min ? std::min(v[i], a(k)) : std::max(v[i], a(k));
+        } else if (n.fn == expr::Fn::sum) {
+          v[i] = 0;
+          for (std::size_t k = 0; k < n.args.size(); ++k) v[i] += a(k);
+        } else if (n.fn == expr::Fn::sqrt) {
+          v[i] = std::sqrt(a(0));
+        } else if (n.fn == expr::Fn::log) {
+          v[i] = std::log(a(0));
+        } else {
+          ADD_FAILURE() << "walk: a function the test does not use";
+        }
+        break;
+    }
+  }
+  return v.back();
+}
+
+/// Comparisons, &&, ||, ?: with muparser's precedence and associativity, mixed with arithmetic
+/// and functions; values at points with equal coordinates, zeros of both signs, infinities and
+/// NaN, where muparser's answer is 1 or 0 (a NaN compares false except by !=, is true in && and ||
+/// and as a condition).
+const std::vector<std::string>& logic_expressions() {
+  static const std::vector<std::string> v = {
+      "x1 < x2", "x1 > x2", "x1 <= x2", "x1 >= x2", "x1 == x2", "x1 != x2", "x1 && x2", "x1 || x2",
+      "x1 && 0", "0 || x2", "x1 ? x2 : t", "x1 > 0 ? x2 : -x2", "t >= 1 ? 0 : 1",
+      "x1 < x2 < t", "t > x1 > x2", "x1 == x2 < t", "x1 != x2 == t", "x1 + 1 < x2 * 2", "-x1 < x2",
+      "-x1^2 < x2", "x1^2 <= 3 - x2", "x1 - x2 >= t/2",
+      "x1 || x2 && 0", "x1 && x2 || t", "x1 > 0 || x2 > 0 && t > 1", "(x1 || x2) && t", "x1 && x2 < t",
+      "x1 > 0 ? 1 : x2 > 0 ? 2 : 3", "x1 > 0 ? x2 > 0 ? 1 : 2 : 3", "(x1 > 0 ? x1 : x2) * 2 + 1",
+      "x1 + (x2 < 0) * 3", "-(x1 < x2)", "1 + x1 ? 2 : 3", "x1 ? 2 : 3 + x2", "2 * x1 ? 3 : 4",
+      "x1 < x2 ? t : x2 > t ? x1 : x2", "(x1 ? x2 : t) ? 5 : 6", "x1 > 0 && x2 > 0 ? x1 : x2 || t",
+      "x1 > 0 ? sqrt(-1) : 2", "x1 < 0 ? log(x1) : x1", "x2 != 0 ? x1/x2 : 0", "x1 > x2 ? 1/(x1 - x2) : -1",
+      "min(x1 > 0 ? x1 : 0, x2)", "sum(x1 < x2, x2 < x1, x1 == x2)", "max(x1, x2 ? t : x1, x1 && t)",
+      "x1 ^ (x2 > 0)", "(x1 > 0)^2 + (x2 <= x1)^3", "x1 == x1", "x1 != x1", "x1 && 0.5",
+      "t*0 == 0 ? x1 : x2"};
+  return v;
+}
+
+/// Points: t, x1, x2 with equal values, signed zeros, ±inf and NaN.
+std::vector<std::array<double, 3>> logic_points() {
+  const double inf = INFINITY, nan = NAN;
+  std::vector<std::array<double, 3>> p = {{0, 0, 0},     {1, 0.5, 0.5},  {1, 0.5, -0.5}, {0.5, -0.5, 0.5},
+                                          {2, 0.0, -0.0}, {1, -0.0, 1},  {0, 3, 2},      {3, 1, 2},
+                                          {1, inf, 1},   {1, -inf, inf}, {1, nan, 1},    {1, 1, nan},
+                                          {nan, 0, 0},   {1, nan, nan},  {0.25, -2, -2}, {1.5, 2, -3}};
+  std::mt19937_64 rng(20261222);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int k = 0; k < 16; ++k) p.push_back({std::abs(u(rng)), u(rng), u(rng)});
+  return p;
+}
+
+TEST(SyntaxTree, LogicHasMuparsersPrecedenceAndValues) {
+  for (const std::string& text : logic_expressions()) {
+    const expr::ParseOutcome r = expr::parse_syntax_tree(text, names(2));
+    ASSERT_TRUE(r.tree) << text << ": " << r.why;
+    const Expression e(text, 2);
+    for (const auto& p : logic_points()) {
+      const double x[2] = {p[1], p[2]};
+      const double want = e(p[0], x), got = walk(*r.tree, p[0], x);
+      EXPECT_EQ(std::isnan(got), std::isnan(want)) << text << " at " << p[0] << "," << p[1] << "," << p[2];
+      if (!std::isnan(want)) {
+        EXPECT_EQ(got, want) << text << " at " << p[0] << "," << p[1] << "," << p[2];
+      }
+    }
+  }
+  // constants: what muparser folds is left alone, the rest is the tree's
+  for (const std::string text : {"1 ? 2 : 3 ? 4 : 5", "0 ? 2 : 0 ? 4 : 5", "1 ? 0 ? 3 : 4 : 5", "3 > 2 > 1",
+                                 "2 == 2 < 3", "1 < 2 ? 3 : 4 > 5 ? 6 : 7", "(0 ? 1 : 2) ? 3 : 4", "-2^2 < -3",
+                                 "1 + 0 ? 2 : 3", "2^1 ? 3 : 4", "sin(1 ? 2 : 3)", "-1 ? 2 : 3"}) {
+    const expr::ParseOutcome r = expr::parse_syntax_tree(text, names(2));
+    ASSERT_TRUE(r.tree) << text << ": " << r.why;
+    const double x[2] = {0, 0};
+    if (text.rfind("sin", 0) == 0) {
+      EXPECT_EQ(r.tree->nodes.back().op, expr::Op::call);
+      EXPECT_EQ(r.tree->nodes[r.tree->nodes.size() - 2].op, expr::Op::cond);
+      continue;
+    }
+    EXPECT_EQ(walk(*r.tree, 0, x), Expression(text, 2)(0, x)) << text;
+  }
+  // a chain of 50 conditions, inside the nesting limit
+  std::string chain;
+  for (int i = 0; i < 50; ++i) chain += "x1 > " + std::to_string(i) + "/10 ? " + std::to_string(i) + " : ";
+  chain += "-1";
+  const expr::ParseOutcome r = expr::parse_syntax_tree(chain, names(2));
+  ASSERT_TRUE(r.tree) << r.why;
+  for (double x1 : {-1.0, 0.0, 0.05, 0.25, 2.5, 4.85, 9.0, std::nan("")}) {
+    const double x[2] = {x1, 0};
+    EXPECT_EQ(walk(*r.tree, 0, x), Expression(chain, 2)(0, x)) << x1;
+  }
+}
+
 TEST(SyntaxTree, TheGeneratedCodeNamesOnlyTheVariablesAndWhitelistedFunctions) {
   const auto r = expr::parse_syntax_tree("-x2 + 0.1*sin(t)^2", names(2));
   ASSERT_TRUE(r.tree);
@@ -117,6 +274,14 @@ TEST(SyntaxTree, TheGeneratedCodeNamesOnlyTheVariablesAndWhitelistedFunctions) {
             "  const T v3 = t;\n  const T v4 = O::sin(v3);\n  const T v5 = O::c(0x1p+1);\n"
             "  const T v6 = v4 * v4;\n  const T v7 = v2 * v6;\n  const T v8 = v1 + v7;\n"
             "  return v8;\n}\n");
+  const auto c = expr::parse_syntax_tree("x1 >= 0 && t != 1 ? x2 : -1", names(2));
+  ASSERT_TRUE(c.tree);
+  EXPECT_EQ(expr::generate_function(*c.tree, "d"),
+            "template <class T, class O>\nT d(const T& t, const T* x) {\n"
+            "  const T v0 = x[0];\n  const T v1 = O::c(0x0p+0);\n  const T v2 = O::le(v1, v0);\n"
+            "  const T v3 = t;\n  const T v4 = O::c(0x1p+0);\n  const T v5 = O::ne(v3, v4);\n"
+            "  const T v6 = O::land(v2, v5);\n  const T v7 = x[1];\n  const T v8 = O::c(0x1p+0);\n"
+            "  const T v9 = -v8;\n  const T v10 = O::cond(v6, v7, v9);\n  return v10;\n}\n");
 }
 
 // ---- compiled values against muparser
@@ -192,6 +357,69 @@ TEST_F(Compiled, ArithmeticIsMuparsersToTheBit) {
 TEST_F(Compiled, TranscendentalFunctionsAreWithinTwoUlps) {
   expect_matches_muparser("sin(x1)", "tanh(x2)", "exp(x1)", 0, 2);
   expect_matches_muparser("cos(x2)", "log(abs(x1))", "atan2(x1, x2)", 0, 2);
+}
+
+// Comparisons, &&, ||, ?: compiled: every expression of logic_expressions() in one module (one
+// compiler run), each as its double and its lane instance, against muparser at logic_points()
+// spread over the lanes (so that neighbouring lanes take different branches, and a branch not
+// taken yields NaN or inf in some lanes). All are IEEE operations and selects: equal to the bit.
+TEST_F(Compiled, LogicIsMuparsersToTheBitOnDoublesAndLanes) {
+  const std::vector<std::string>& texts = logic_expressions();
+  std::vector<Expression> exprs;
+  for (const auto& t : texts) exprs.emplace_back(t, 2);
+  const Expression one("1", 2), zero("0", 2);
+  std::string src = expr::chain_source(2, *one.syntax_tree(), *one.syntax_tree(), *zero.syntax_tree());
+  src += "namespace uchosma_generated {\n";
+  std::string scalar = "extern \"C\" double probe_scalar(int k, double t, const double* x) {\n"
+                       "  using O = uchosma::expr_ops::Ops<double>;\n  switch (k) {\n";
+  std::string lanes = "extern \"C\" void probe_lanes(int k, const double* t, const double* x, double* out) {\n"
+                      "  using V = uchosma::sim_detail::lanes::Vec;\n  using O = uchosma::expr_ops::Ops<V>;\n"
+                      "  constexpr int W = uchosma::sim_detail::lanes::W;\n"
+                      "  const V tv = V::load_unaligned(t);\n"
+                      "  const V xv[2] = {V::load_unaligned(x), V::load_unaligned(x + W)};\n"
+                      "  V r(0.0);\n  switch (k) {\n";
+  for (std::size_t k = 0; k < exprs.size(); ++k) {
+    ASSERT_NE(exprs[k].syntax_tree(), nullptr) << texts[k] << ": " << exprs[k].not_compiled_reason();
+    const std::string name = "e" + std::to_string(k);
+    src += expr::generate_function(*exprs[k].syntax_tree(), name);
+    scalar += "    case " + std::to_string(k) + ": return " + name + "<double, O>(t, x);\n";
+    lanes += "    case " + std::to_string(k) + ": r = " + name + "<V, O>(tv, xv); break;\n";
+  }
+  src += "}  // namespace uchosma_generated\nusing namespace uchosma_generated;\n";
+  src += scalar + "  }\n  return 0;\n}\n" + lanes + "  }\n  r.store_unaligned(out);\n}\n";
+  const expr::ModuleOutcome m = expr::load_module(src);
+  ASSERT_NE(m.handle, nullptr) << m.why;
+  using Scalar = double (*)(int, double, const double*);
+  using Lanes = void (*)(int, const double*, const double*, double*);
+  using Int = int (*)();
+  const auto fs = reinterpret_cast<Scalar>(::dlsym(m.handle, "probe_scalar"));
+  const auto fl = reinterpret_cast<Lanes>(::dlsym(m.handle, "probe_lanes"));
+  const auto width = reinterpret_cast<Int>(::dlsym(m.handle, "uchosma_chain_width"));
+  ASSERT_TRUE(fs && fl && width);
+  const int W = width();
+  const auto pts = logic_points();
+  std::vector<double> tl(static_cast<std::size_t>(W)), xl(2 * static_cast<std::size_t>(W)),
+      out(static_cast<std::size_t>(W));
+  for (std::size_t k = 0; k < exprs.size(); ++k)
+    for (std::size_t b = 0; b < pts.size(); b += static_cast<std::size_t>(W)) {
+      for (int i = 0; i < W; ++i) {
+        const auto& p = pts[(b + static_cast<std::size_t>(i)) % pts.size()];
+        tl[static_cast<std::size_t>(i)] = p[0];
+        xl[static_cast<std::size_t>(i)] = p[1];
+        xl[static_cast<std::size_t>(W + i)] = p[2];
+      }
+      fl(static_cast<int>(k), tl.data(), xl.data(), out.data());
+      for (int i = 0; i < W; ++i) {
+        const auto& p = pts[(b + static_cast<std::size_t>(i)) % pts.size()];
+        const double x[2] = {p[1], p[2]};
+        const double ref = exprs[k](p[0], x), s = fs(static_cast<int>(k), p[0], x);
+        const std::string at = texts[k] + " at " + std::to_string(p[0]) + "," + std::to_string(p[1]) + "," +
+                               std::to_string(p[2]);
+        EXPECT_EQ(ulps(s, ref), 0u) << at << ": " << s << " vs " << ref;
+        EXPECT_EQ(ulps(out[static_cast<std::size_t>(i)], ref), 0u) << at << " lane " << i << ": "
+                                                                  << out[static_cast<std::size_t>(i)] << " vs " << ref;
+      }
+    }
 }
 
 // ---- the cache

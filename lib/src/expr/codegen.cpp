@@ -222,6 +222,17 @@ std::string generate_function(const Tree& tree, const std::string& name) {
         }
         break;
       }
+      case Op::lt: rhs = "O::lt(" + a(0) + ", " + a(1) + ")"; break;
+      case Op::gt: rhs = "O::lt(" + a(1) + ", " + a(0) + ")"; break;
+      case Op::le: rhs = "O::le(" + a(0) + ", " + a(1) + ")"; break;
+      case Op::ge: rhs = "O::le(" + a(1) + ", " + a(0) + ")"; break;
+      case Op::eq: rhs = "O::eq(" + a(0) + ", " + a(1) + ")"; break;
+      case Op::ne: rhs = "O::ne(" + a(0) + ", " + a(1) + ")"; break;
+      case Op::land: rhs = "O::land(" + a(0) + ", " + a(1) + ")"; break;
+      case Op::lor: rhs = "O::lor(" + a(0) + ", " + a(1) + ")"; break;
+      // both branches are computed (on lanes, each lane picks its own): a NaN or inf in the
+      // branch not taken is not the value
+      case Op::cond: rhs = "O::cond(" + a(0) + ", " + a(1) + ", " + a(2) + ")"; break;
       case Op::call: {
         const std::size_t m = n.args.size();
         if (n.fn == Fn::min || n.fn == Fn::max) {  // muparser: r = a0; r = min(r, ai) for every i

@@ -46,6 +46,15 @@ struct Ops<double> {
   static double pow(double x, double y) { return std::pow(x, y); }
   static double min(double a, double b) { return b < a ? b : a; }
   static double max(double a, double b) { return a < b ? b : a; }
+  // muparser's evaluation (ParserBase::ParseCmdCode): a comparison is the C++ bool as 1 or 0,
+  // && and || take a nonzero double (NaN too) as true, and ?: takes the else branch iff c == 0.
+  static double lt(double a, double b) { return a < b ? 1.0 : 0.0; }
+  static double le(double a, double b) { return a <= b ? 1.0 : 0.0; }
+  static double eq(double a, double b) { return a == b ? 1.0 : 0.0; }
+  static double ne(double a, double b) { return a != b ? 1.0 : 0.0; }
+  static double land(double a, double b) { return a != 0.0 && b != 0.0 ? 1.0 : 0.0; }
+  static double lor(double a, double b) { return a != 0.0 || b != 0.0 ? 1.0 : 0.0; }
+  static double cond(double c, double a, double b) { return c == 0.0 ? b : a; }
 };
 
 }  // namespace uchosma::expr_ops
@@ -91,6 +100,19 @@ struct Ops<sim_detail::lanes::Vec> {
   static Vec pow(const Vec& a, const Vec& b) { return UCHOSMA_SLEEF2(pow); }
   static Vec min(const Vec& a, const Vec& b) { return xsimd::select(b < a, b, a); }
   static Vec max(const Vec& a, const Vec& b) { return xsimd::select(a < b, b, a); }
+  // The double versions lane by lane; the ordered compares (false for NaN) and the negation of
+  // == for != and for "nonzero", so that NaN is unequal and true as in C++.
+  static Vec lt(const Vec& a, const Vec& b) { return xsimd::select(a < b, Vec(1.0), Vec(0.0)); }
+  static Vec le(const Vec& a, const Vec& b) { return xsimd::select(a <= b, Vec(1.0), Vec(0.0)); }
+  static Vec eq(const Vec& a, const Vec& b) { return xsimd::select(a == b, Vec(1.0), Vec(0.0)); }
+  static Vec ne(const Vec& a, const Vec& b) { return xsimd::select(a == b, Vec(0.0), Vec(1.0)); }
+  static Vec land(const Vec& a, const Vec& b) {
+    return xsimd::select((a == Vec(0.0)) | (b == Vec(0.0)), Vec(0.0), Vec(1.0));
+  }
+  static Vec lor(const Vec& a, const Vec& b) {
+    return xsimd::select((a == Vec(0.0)) & (b == Vec(0.0)), Vec(0.0), Vec(1.0));
+  }
+  static Vec cond(const Vec& c, const Vec& a, const Vec& b) { return xsimd::select(c == Vec(0.0), b, a); }
 };
 
 #undef UCHOSMA_SLEEF1

@@ -35,7 +35,7 @@ class Parser {
   Parser(const std::string& text, const std::vector<std::string>& names) : s_(text), names_(names) {}
 
   Tree run() {
-    sum(0);
+    cond(0);
     skip();
     if (at_ < s_.size()) fail("unsupported token", at_);
     return std::move(tree_);
@@ -60,9 +60,28 @@ class Parser {
     }
     return false;
   }
+  bool eat(const char* op) {
+    skip();
+    const std::size_t k = std::strlen(op);
+    if (s_.compare(at_, k, op) == 0) {
+      at_ += k;
+      return true;
+    }
+    return false;
+  }
   int add(Node n) {
     if (static_cast<int>(tree_.nodes.size()) >= kMaxNodes)
       throw Unsupported{"more than " + std::to_string(kMaxNodes) + " nodes"};
+    // A node muparser's bytecode may fold to a constant: no variable, or a variable to a constant
+    // power (muparser turns x^0 into the value 1).
+    bool folds = n.op == Op::number;
+    if (n.op != Op::number && n.op != Op::variable) {
+      folds = true;
+      for (int a : n.args) folds = folds && constant_[static_cast<std::size_t>(a)];
+      if (n.op == Op::pow && tree_.nodes[static_cast<std::size_t>(n.args[0])].op == Op::variable)
+        folds = constant_[static_cast<std::size_t>(n.args[1])];
+    }
+    constant_.push_back(folds);
     tree_.nodes.push_back(std::move(n));
     return static_cast<int>(tree_.nodes.size()) - 1;
   }
@@ -76,7 +95,59 @@ class Parser {
     if (depth > kMaxDepth) throw Unsupported{"nesting deeper than " + std::to_string(kMaxDepth)};
   }
 
-  // `depth` counts the nestings that recurse: parentheses, function arguments, exponents.
+  // `depth` counts the nestings that recurse: parentheses, function arguments, exponents, the
+  // branches of ?:.
+  int cond(int depth) {
+    const int c = or_(depth);
+    skip();
+    const std::size_t q = at_;
+    if (!eat('?')) return c;
+    enter(depth + 1);
+    const int a = cond(depth + 1);
+    if (!eat(':')) throw Unsupported{"'?' at position " + std::to_string(q) + " has no matching ':'"};
+    const int b = cond(depth + 1);
+    Node n;
+    n.op = Op::cond;
+    n.args = {c, a, b};
+    return add(std::move(n));
+  }
+  int or_(int depth) {
+    int a = and_(depth);
+    for (;;) {
+      skip();
+      const std::size_t at = at_;
+      if (!eat("||")) return a;
+      a = logical(Op::lor, a, and_(depth), "||", at);
+    }
+  }
+  int and_(int depth) {
+    int a = compare(depth);
+    for (;;) {
+      skip();
+      const std::size_t at = at_;
+      if (!eat("&&")) return a;
+      a = logical(Op::land, a, compare(depth), "&&", at);
+    }
+  }
+  int logical(Op op, int a, int b, const char* name, std::size_t at) {
+    if (constant_[static_cast<std::size_t>(a)] && constant_[static_cast<std::size_t>(b)])
+      throw Unsupported{std::string("both operands of '") + name + "' at position " + std::to_string(at) +
+                        " are constants, which muparser folds with its own rule (truncating to int)"};
+    return binary(op, a, b);
+  }
+  int compare(int depth) {
+    int a = sum(depth);
+    for (;;) {
+      // two-character operators first: "<=" is not '<' then '='
+      if (eat("<=")) a = binary(Op::le, a, sum(depth));
+      else if (eat(">=")) a = binary(Op::ge, a, sum(depth));
+      else if (eat("==")) a = binary(Op::eq, a, sum(depth));
+      else if (eat("!=")) a = binary(Op::ne, a, sum(depth));
+      else if (eat('<')) a = binary(Op::lt, a, sum(depth));
+      else if (eat('>')) a = binary(Op::gt, a, sum(depth));
+      else return a;
+    }
+  }
   int sum(int depth) {
     int a = product(depth);
     for (;;) {
@@ -118,7 +189,7 @@ class Parser {
     if (c == '(') {
       ++at_;
       enter(depth + 1);
-      const int a = sum(depth + 1);
+      const int a = cond(depth + 1);
       if (!eat(')')) fail("expected ')'", at_);
       return a;
     }
@@ -167,8 +238,8 @@ class Parser {
       Node n;
       n.op = Op::call;
       n.fn = f->fn;
-      n.args.push_back(sum(depth + 1));
-      while (eat(',')) n.args.push_back(sum(depth + 1));
+      n.args.push_back(cond(depth + 1));
+      while (eat(',')) n.args.push_back(cond(depth + 1));
       if (!eat(')')) fail("expected ')'", at_);
       if (f->arity >= 0 && static_cast<int>(n.args.size()) != f->arity)
         throw Unsupported{"function '" + id + "' at position " + std::to_string(b) + " takes " +
@@ -194,6 +265,7 @@ class Parser {
   const std::vector<std::string>& names_;
   std::size_t at_ = 0;
   Tree tree_;
+  std::vector<bool> constant_;  ///< per node: muparser may fold it to a value (add)
 };
 
 }  // namespace

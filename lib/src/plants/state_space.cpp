@@ -42,8 +42,23 @@ GiNaC::numeric exact(double v) {
   return e >= 0 ? r * two.power(e) : r / two.power(-e);
 }
 
-/// A syntax tree over (t, states...) as a GiNaC expression. Functions without a symbolic form
-/// (min, max, rint) are bad input: the Lie derivatives need smooth expressions (and abs, sign).
+const char* operator_name(Op op) {
+  switch (op) {
+    case Op::lt: return "<";
+    case Op::gt: return ">";
+    case Op::le: return "<=";
+    case Op::ge: return ">=";
+    case Op::eq: return "==";
+    case Op::ne: return "!=";
+    case Op::land: return "&&";
+    case Op::lor: return "||";
+    case Op::cond: return "?:";
+    default: return "?";
+  }
+}
+
+/// A syntax tree over (t, states...) as a GiNaC expression. Functions and operators without a
+/// symbolic form (min, max, rint; comparisons, &&, ||, ?:) are bad input: the Lie derivatives need smooth expressions (and abs, sign).
 class ToGinac {
  public:
   ToGinac(const std::vector<GiNaC::realsymbol>& vars, std::string key, int index)
@@ -67,6 +82,20 @@ class ToGinac {
       case Op::mul: return arg(0) * arg(1);
       case Op::div: return arg(0) / arg(1);
       case Op::pow: return GiNaC::pow(arg(0), arg(1));
+      case Op::lt:
+      case Op::gt:
+      case Op::le:
+      case Op::ge:
+      case Op::eq:
+      case Op::ne:
+      case Op::land:
+      case Op::lor:
+      case Op::cond:
+        // piecewise: no derivative where the branch switches, so no Lie derivatives
+        throw StateSpaceError(key_, index_,
+                              std::string("the operator '") + operator_name(n.op) +
+                                  "' has no symbolic derivative; a state_space plant's expressions "
+                                  "use smooth functions (and abs, sign) so that the Lie derivatives exist");
       case Op::call: break;
     }
     const GiNaC::ex a = arg(0);
@@ -248,9 +277,19 @@ class FromGinac {
   Tree tree_;
 };
 
-/// Precedence of a printed node: 1 sum, 2 product, 3 negation, 4 power, 5 primary.
+/// Precedence of a printed node: 0 comparison, &&, ||, ?: (operands parenthesised), 1 sum,
+/// 2 product, 3 negation, 4 power, 5 primary.
 int level(const Node& n) {
   switch (n.op) {
+    case Op::lt:
+    case Op::gt:
+    case Op::le:
+    case Op::ge:
+    case Op::eq:
+    case Op::ne:
+    case Op::land:
+    case Op::lor:
+    case Op::cond: return 0;
     case Op::add:
     case Op::sub: return 1;
     case Op::mul:
@@ -293,6 +332,17 @@ std::string print(const Tree& tree, const std::vector<std::string>& names, int d
       case Op::mul: s[i] = wrap(n.args[0], 2) + "*" + wrap(n.args[1], 4); break;
       case Op::div: s[i] = wrap(n.args[0], 2) + "/" + wrap(n.args[1], 4); break;
       case Op::pow: s[i] = wrap(n.args[0], 5) + "^" + wrap(n.args[1], 5); break;
+      case Op::lt:
+      case Op::gt:
+      case Op::le:
+      case Op::ge:
+      case Op::eq:
+      case Op::ne:
+      case Op::land:
+      case Op::lor:  // (a state_space plant's d) every operand but a primary parenthesised
+        s[i] = wrap(n.args[0], 5) + " " + operator_name(n.op) + " " + wrap(n.args[1], 5);
+        break;
+      case Op::cond: s[i] = wrap(n.args[0], 5) + " ? " + wrap(n.args[1], 5) + " : " + wrap(n.args[2], 5); break;
       case Op::call: {
         std::string name;
         for (int f = 0; f < expr::kFunctionCount && name.empty(); ++f)
