@@ -714,9 +714,42 @@ TEST_F(VectorEngine, RunsChainPlantsFromExpressionsOnEulerAndImplicit) {
     }
     EXPECT_FALSE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << name;
   }
-  // What the syntax tree does not cover (here ?: and >) runs through muparser, on the scalar engine.
-  const Problem q = shipped_with_d("double_integrator", "t > 0.3 ? 1 : 2");
+  // What the syntax tree does not cover (here nesting deeper than expr::kMaxDepth) runs through
+  // muparser, on the scalar engine.
+  const Problem q = shipped_with_d("double_integrator", std::string(101, '(') + "t > 0.3 ? 1 : 2" + std::string(101, ')'));
   EXPECT_FALSE(runs_on_vector_engine(make_closed_loop(q), options(q, SimulationMethod::euler, 1e-3, 1.0)));
+}
+
+// Comparisons, &&, || and ?: in f and d are compiled (problems/README.md "Compiled
+// expressions"): the closed loop runs on the lanes, where each lane selects its own branch, and
+// agrees with the scalar engine (muparser) within the tolerances of ChainPlantsAgreeWithTheScalarEngine.
+TEST_F(VectorEngine, ChainPlantsWithConditionsRunOnTheLanesAndAgree) {
+  std::vector<std::pair<std::string, Problem>> cases;
+  cases.emplace_back("d piecewise in t and x", shipped_with_d("double_integrator", "t >= 1.5 ? -0.5 : (x1 > 0 && x2 > 0 ? 0.8 : -0.8)"));
+  {
+    std::ifstream in(std::string(UCHOSMA_PROBLEMS_DIR) + "/double_integrator.toml");
+    std::stringstream text;
+    text << in.rdbuf();
+    // f = -0.5 |x2| + 0.2 [x1 < -1], written with ?: and a comparison
+    const std::string edited = std::regex_replace(text.str(), std::regex("\nf = \"0\""),
+                                                  "\nf = \"(x2 < 0 ? 0.5*x2 : -0.5*x2) + 0.2*(x1 < -1)\"");
+    ASSERT_NE(edited, text.str());
+    cases.emplace_back("f with ?: and <", parse_problem(edited, "double_integrator_cond.toml"));
+  }
+  for (const auto& [name, p] : cases) {
+    const ClosedLoop loop = make_closed_loop(p);
+    const double h = 1e-4;
+    for (SimulationMethod m : kMethods) {
+      SimOptions o = options(p, m, h, testing::full_or_light(4.0, 2.0));
+      ASSERT_TRUE(runs_on_vector_engine(loop, o)) << name << " " << method_name(m);
+      for (const auto& ic : ics_of(p, testing::full_or_light(3, 1))) {
+        const std::string what = name + " " + method_name(m) + " ic " + ::testing::PrintToString(ic);
+        const auto [a, b] = both(loop, ic, o);
+        const bool euler = m == SimulationMethod::euler;
+        ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, h, euler ? 5e-6 : 1e-8, what, euler ? 1e-2 : 1e-3));
+      }
+    }
+  }
 }
 
 TEST_F(VectorEngine, ChainPlantsAgreeWithTheScalarEngine) {
