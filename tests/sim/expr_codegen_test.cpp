@@ -111,6 +111,7 @@ TEST(SyntaxTree, RefusesWhatItDoesNotCoverAndSaysWhere) {
                         Case{"0.5 && 1", "both operands of '&&' at position 4 are constants"},
                         Case{"x1 + (sin(0.5) || -0.25)", "both operands of '||' at position 15 are constants"},
                         Case{"x1^0 && 0.5", "both operands of '&&' at position 5 are constants"},
+                        Case{"x1^(1 - 1) || 0.5", "both operands of '||' at position 11 are constants"},
                         Case{std::string(101, '(') + "x1" + std::string(101, ')'), "nesting deeper than 100"},
                         Case{[] {
                                std::string s;  // 101 nested conditions: x1 ? (x1 ? (... : 0) : 0)
@@ -208,7 +209,7 @@ const std::vector<std::string>& logic_expressions() {
       "x1 > 0 ? sqrt(-1) : 2", "x1 < 0 ? log(x1) : x1", "x2 != 0 ? x1/x2 : 0", "x1 > x2 ? 1/(x1 - x2) : -1",
       "min(x1 > 0 ? x1 : 0, x2)", "sum(x1 < x2, x2 < x1, x1 == x2)", "max(x1, x2 ? t : x1, x1 && t)",
       "x1 ^ (x2 > 0)", "(x1 > 0)^2 + (x2 <= x1)^3", "x1 == x1", "x1 != x1", "x1 && 0.5",
-      "t*0 == 0 ? x1 : x2"};
+      "t*0 == 0 ? x1 : x2", "x1^2 > 1 && x2^2 > 1", "x1^2 && 2", "x1^1 || 0.5"};
   return v;
 }
 

@@ -72,14 +72,16 @@ class Parser {
   int add(Node n) {
     if (static_cast<int>(tree_.nodes.size()) >= kMaxNodes)
       throw Unsupported{"more than " + std::to_string(kMaxNodes) + " nodes"};
-    // A node muparser's bytecode may fold to a constant: no variable, or a variable to a constant
-    // power (muparser turns x^0 into the value 1).
+    // A node muparser's bytecode may fold to a constant: no variable, or a variable to a power
+    // that may be 0 (muparser turns x^0 into the value 1; x^2 stays a power of x).
     bool folds = n.op == Op::number;
     if (n.op != Op::number && n.op != Op::variable) {
       folds = true;
       for (int a : n.args) folds = folds && constant_[static_cast<std::size_t>(a)];
-      if (n.op == Op::pow && tree_.nodes[static_cast<std::size_t>(n.args[0])].op == Op::variable)
-        folds = constant_[static_cast<std::size_t>(n.args[1])];
+      if (n.op == Op::pow && tree_.nodes[static_cast<std::size_t>(n.args[0])].op == Op::variable) {
+        const Node& e = tree_.nodes[static_cast<std::size_t>(n.args[1])];
+        folds = e.op == Op::number ? e.value == 0.0 : constant_[static_cast<std::size_t>(n.args[1])];
+      }
     }
     constant_.push_back(folds);
     tree_.nodes.push_back(std::move(n));
