@@ -58,7 +58,7 @@ const BadCase kCases[] = {
     {"horizon_zero", "scenario.horizon", "must be > 0", 22},
     {"eps_negative", "scenario.eps", "must be > 0", 23},
     {"negative_delta", "disturbance.Delta", "must be >= 0", 9},
-    {"delta_unknown_string", "disturbance.Delta", "a number >= 0 or \"estimate\"", 9},
+    {"delta_unknown_string", "disturbance.Delta", "a number >= 0, \"estimate\"", 9},
     {"delta_margin_not_above_one", "disturbance.Delta_margin", "must be > 1", 10},
     {"delta_margin_without_estimate", "disturbance.Delta_margin", "only used with Delta = \"estimate\"", 10},
     {"delta_estimate_no_rate", "disturbance.Delta", "needs the rate of the lumped disturbance", 10},

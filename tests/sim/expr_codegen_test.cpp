@@ -457,7 +457,7 @@ TEST_F(Compiled, LogicIsMuparsersToTheBitOnDoublesAndLanes) {
   using Int = int (*)();
   const auto fs = reinterpret_cast<Scalar>(::dlsym(m.handle, "probe_scalar"));
   const auto fl = reinterpret_cast<Lanes>(::dlsym(m.handle, "probe_lanes"));
-  const auto width = reinterpret_cast<Int>(::dlsym(m.handle, "uchosma_chain_width"));
+  const auto width = reinterpret_cast<Int>(::dlsym(m.handle, "uchosma_module_width"));
   ASSERT_TRUE(fs && fl && width);
   const int W = width();
   const auto pts = logic_points();
