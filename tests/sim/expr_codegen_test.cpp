@@ -268,6 +268,7 @@ TEST(SyntaxTree, LogicHasMuparsersPrecedenceAndValues) {
   }
 }
 
+// (sin(t)^2 is std::pow in muparser: only a bare variable's x^2..x^4 are products.)
 TEST(SyntaxTree, TheGeneratedCodeNamesOnlyTheVariablesAndWhitelistedFunctions) {
   const auto r = expr::parse_syntax_tree("-x2 + 0.1*sin(t)^2", names(2));
   ASSERT_TRUE(r.tree);
@@ -275,7 +276,7 @@ TEST(SyntaxTree, TheGeneratedCodeNamesOnlyTheVariablesAndWhitelistedFunctions) {
             "template <class T, class O>\nT f(const T& t, const T* x) {\n"
             "  const T v0 = x[1];\n  const T v1 = -v0;\n  const T v2 = O::c(0x1.999999999999ap-4);\n"
             "  const T v3 = t;\n  const T v4 = O::sin(v3);\n  const T v5 = O::c(0x1p+1);\n"
-            "  const T v6 = v4 * v4;\n  const T v7 = v2 * v6;\n  const T v8 = v1 + v7;\n"
+            "  const T v6 = O::pow(v4, v5);\n  const T v7 = v2 * v6;\n  const T v8 = v1 + v7;\n"
             "  return v8;\n}\n");
   const auto c = expr::parse_syntax_tree("x1 >= 0 && t != 1 ? x2 : -1", names(2));
   ASSERT_TRUE(c.tree);
@@ -352,6 +353,13 @@ TEST_F(Compiled, ArithmeticIsMuparsersToTheBit) {
                           "min(x1, x2, 0.5) + max(x1, -x2) - abs(x1)*sign(x2) + rint(x1*3) + "
                           "sqrt(abs(x2)) + sum(x1, x2, t) + avg(x1, t)",
                           0, 0);
+}
+
+// A power of anything but a bare variable is std::pow in muparser (its products are for x^2..x^4
+// of a variable only): (x1 + 0.1)^3 as a product differs from muparser by an ulp in ~27 % of the
+// points. The double instance is muparser's to the bit; the lanes call SLEEF's pow (≤ 2 ulps).
+TEST_F(Compiled, PowersOfExpressionsAreMuparsersPow) {
+  expect_matches_muparser("(x1 + 0.1)^3", "(2*x2)^2", "1.0137^3 * x1", 0, 2);
 }
 
 // The transcendental functions: the double instance calls the same libm functions as muparser

@@ -212,9 +212,12 @@ std::string generate_function(const Tree& tree, const std::string& name) {
       case Op::mul: rhs = a(0) + " * " + a(1); break;
       case Op::div: rhs = a(0) + " / " + a(1); break;
       case Op::pow: {
-        // muparser evaluates x^2, x^3, x^4 as products (its bytecode's VARPOW2..4): the same here
+        // muparser evaluates x^2, x^3, x^4 of a bare variable as products (its bytecode's
+        // VARPOW2..4) and every other base with std::pow ((x+0.1)^3: a product differs by an ulp
+        // in ~27 % of x): the same here.
         const Node& e = tree.nodes[static_cast<std::size_t>(n.args[1])];
-        if (e.op == Op::number && (e.value == 2.0 || e.value == 3.0 || e.value == 4.0)) {
+        const bool variable_base = tree.nodes[static_cast<std::size_t>(n.args[0])].op == Op::variable;
+        if (variable_base && e.op == Op::number && (e.value == 2.0 || e.value == 3.0 || e.value == 4.0)) {
           rhs = a(0);
           for (int k = 1; k < static_cast<int>(e.value); ++k) rhs += " * " + a(0);
         } else {

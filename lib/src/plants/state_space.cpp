@@ -99,8 +99,8 @@ class ToGinac {
         // piecewise: no derivative where the branch switches, so no Lie derivatives
         throw StateSpaceError(key_, index_,
                               std::string("the operator '") + operator_name(n.op) +
-                                  "' has no symbolic derivative; a state_space plant's expressions "
-                                  "use smooth functions (and abs, sign) so that the Lie derivatives exist");
+                                  "' has no symbolic derivative; a state_space plant's Lie derivatives and the "
+                                  "lumped disturbance's rate need smooth functions (and abs, sign)");
       case Op::call: break;
     }
     const GiNaC::ex a = arg(0);
@@ -141,8 +141,8 @@ class ToGinac {
       if (expr::kFunctions[i].fn == n.fn) name = expr::kFunctions[i].name;
     throw StateSpaceError(key_, index_,
                           "function '" + name +
-                              "' has no symbolic derivative; a state_space plant's expressions "
-                              "use smooth functions (and abs, sign) so that the Lie derivatives exist");
+                              "' has no symbolic derivative; a state_space plant's Lie derivatives and the "
+                              "lumped disturbance's rate need smooth functions (and abs, sign)");
   }
 
   const std::vector<GiNaC::realsymbol>& vars_;
