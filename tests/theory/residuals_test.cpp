@@ -70,7 +70,14 @@ TEST(Residuals, SuperTwistingClosedFormsAndTheMuScaledBounds) {
   const auto bad = super_twisting_residuals(st, Delta);
   EXPECT_EQ(residual(bad, "sta_gain_1"), std::numeric_limits<double>::infinity());
   EXPECT_EQ(residual(bad, "sta_gain_2_mu"), std::numeric_limits<double>::infinity());
-  EXPECT_THROW(super_twisting_residuals(st, 0.0), std::invalid_argument);
+  EXPECT_THROW(super_twisting_residuals(st, -1.0), std::invalid_argument);
+  EXPECT_THROW(super_twisting_residuals(st, std::numeric_limits<double>::infinity()), std::invalid_argument);
+  // Δ = 0 (an undisturbed plant): every bound is 0, so positive gains hold with residual −1.
+  st.lambda1 = 6.0;
+  st.mu1 = 0.5;
+  const auto zero = super_twisting_residuals(st, 0.0);
+  for (const char* id : {"sta_gain_1", "sta_gain_2", "sta_gain_1_mu", "sta_gain_2_mu"})
+    EXPECT_EQ(residual(zero, id), -1.0) << id;
   EXPECT_THROW(residual(bad, "hurwitz"), std::out_of_range);
 }
 

@@ -47,6 +47,22 @@ TEST(ConditionsCheck, WarnsWhenTheMuScaledSuperTwistingConditionsFail) {
   EXPECT_EQ(j["warnings"].size(), c.warnings.size());
 }
 
+// An undisturbed plant declares Delta = 0 (problems/README.md): the super-twisting bounds 2√Δ and
+// 2Δ are 0, so the conditions hold for positive λ (they used to throw, an exit 2 of the program).
+TEST(ConditionsCheck, DeltaZeroIsValidForAnUndisturbedPlant) {
+  Problem p = with_sta({3.0, 3.0}, {1.0, 1.0});
+  p.disturbance.Delta = 0.0;
+  p.disturbance.d = "0";
+  const ConditionsCheck c = check_conditions(p);
+  EXPECT_TRUE(c.all_hold());
+  for (const auto& cond : c.loops.at(0).report->conditions)
+    if (cond.id == "sta_gain_1" || cond.id == "sta_gain_2") {
+      EXPECT_EQ(cond.bound, 0.0) << cond.id;
+      EXPECT_TRUE(cond.holds) << cond.id;
+    }
+  EXPECT_TRUE(mu_warnings(c).empty());
+}
+
 TEST(ConditionsCheck, NamesOnlyTheMuScaledConditionThatFails) {
   // μ1 = 0.9, λ = (3, 2.4): λ1 μ1 = 2.7 > 2 holds; λ2 μ1²/2 = 2.4 * 0.81 / 2 = 0.972 <= 1.
   const auto w = mu_warnings(check_conditions(with_sta({3.0, 2.4}, {0.9, 1.0})));

@@ -57,8 +57,10 @@ std::vector<Residual> theorem1_residuals(const UchosmaGains& g, const ResidualMa
 }
 
 std::vector<Residual> super_twisting_residuals(const SuperTwistingGains& g, double Delta, const ResidualMargins& m) {
-  if (!(Delta > 0.0) || !std::isfinite(Delta))
-    throw std::invalid_argument("super_twisting_residuals: Delta = " + std::to_string(Delta) + " must be finite and > 0");
+  // Δ = 0 (an undisturbed plant, problems/README.md) is valid: every bound is 0, so any
+  // positive gain satisfies it.
+  if (!(Delta >= 0.0) || !std::isfinite(Delta))
+    throw std::invalid_argument("super_twisting_residuals: Delta = " + std::to_string(Delta) + " must be finite and >= 0");
   const double inf = std::numeric_limits<double>::infinity();
   const bool mu_ok = g.mu1 > 0.0 && std::isfinite(g.mu1);
   return {

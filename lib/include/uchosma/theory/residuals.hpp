@@ -50,7 +50,7 @@ std::vector<Residual> fixed_time_residuals(const UchosmaGains& g, const Residual
 std::vector<Residual> nominal_residuals(const UchosmaGains& g, const ResidualMargins& m = {});
 
 /// sta_gain_1, sta_gain_2, sta_gain_1_mu, sta_gain_2_mu. Throws std::invalid_argument for a Δ
-/// that is not finite and > 0.
+/// that is not finite and ≥ 0 (Δ = 0: every bound is 0, any positive gain holds).
 std::vector<Residual> super_twisting_residuals(const SuperTwistingGains& g, double Delta, const ResidualMargins& m = {});
 
 /// The residual `id` of `rs`; throws std::out_of_range when there is none.
