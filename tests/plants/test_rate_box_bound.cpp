@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../delta_box_problem.hpp"
 #include "uchosma/expr/expression.hpp"
 #include "uchosma/expr/interval.hpp"
 #include "uchosma/plants/registry.hpp"
@@ -89,31 +90,7 @@ TEST(IntervalEnclosure, NoFiniteEnclosureSaysWhy) {
 
 Problem chain_problem(const std::string& f, const std::string& d, const std::string& box, double u_max,
                       const std::string& delta = "10.0") {
-  return parse_problem(R"toml(
-name = "box"
-[plant]
-kind = "chain"
-order = 2
-f = ")toml" + f + R"toml("
-g = "1"
-[disturbance]
-d = ")toml" + d + R"toml("
-Delta = )toml" + delta + R"toml(
-Delta_box = )toml" + box + R"toml(
-Delta_u_max = )toml" + std::to_string(u_max) + R"toml(
-[controller]
-kind = "uchosma"
-alpha = 0.5
-k = [5.0, 6.0]
-eta = [0.5, 0.5]
-lambda = [7.0, 21.0]
-mu = [1.0, 1.0]
-[scenario]
-ic_box = [[-1.0, 1.0], [-1.0, 1.0]]
-grid = [2, 2]
-horizon = 10.0
-)toml",
-                       "box.toml");
+  return testing::delta_box_problem(f, d, box, u_max, delta, 10.0);
 }
 
 RateBox box_of(const Problem& p) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../internal_dynamics_problem.hpp"
 #include "../sanitized_build.hpp"
 #include "sim/simd_cpu.hpp"
 #include "uchosma/problem/problem_file.hpp"
@@ -18,38 +19,7 @@
 namespace uchosma {
 namespace {
 
-/// y'' = u + d with an internal state z' = a z + y (relative degree 2 of 3 states).
-Problem internal_problem(const std::string& a) {
-  return parse_problem(R"toml(
-name = "internal"
-[plant]
-kind = "state_space"
-states = ["y", "w", "z"]
-f = ["w", "0", ")toml" + a + R"toml(*z + y"]
-g = ["0", "1", "0"]
-output = "y"
-[disturbance]
-d = "0.5*sin(2*t)"
-Delta = 2.0
-[controller]
-kind = "uchosma"
-alpha = 0.5
-k = [5.0, 6.0]
-eta = [0.5, 0.5]
-lambda = [6.0, 11.0]
-mu = [1.0, 1.0]
-delta0 = 0.5
-[scenario]
-ic_box = [[-0.5, 0.5], [-0.5, 0.5], [0.5, 1.0]]
-grid = [2, 2, 2]
-horizon = 10.0
-eps = 1e-3
-[simulation]
-method = "implicit"
-step = 1e-3
-)toml",
-                       "internal.toml");
-}
+Problem internal_problem(const std::string& a) { return testing::internal_dynamics_problem(a); }
 
 /// The sups of the recorded trajectory (every step), split as the tracker splits them.
 void sups_of_trajectory(const SimResult& r, double late_from, std::vector<double>* early, std::vector<double>* late) {

@@ -5,51 +5,17 @@
 
 #include <string>
 
+#include "../delta_box_problem.hpp"
+#include "scenario_only.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma_verify/verifier.hpp"
 
 namespace uchosma::verifier {
 namespace {
 
-VerifyOptions scenario_only() {
-  VerifyOptions o;
-  o.lemma1 = false;
-  o.uniformity = false;
-  o.adversarial_starts = 2;
-  o.adversarial_evaluations = 6;
-  return o;
-}
-
 // x1'' = −x1 + u + sin t: F = −x1 + sin t, dF/dt = −x2 + cos t, whose sup over |x2| ≤ b is b + 1.
 Problem problem(const std::string& box, double u_max, double Delta) {
-  return parse_problem(R"toml(
-name = "box"
-[plant]
-kind = "chain"
-order = 2
-f = "-x1"
-g = "1"
-[disturbance]
-d = "sin(t)"
-Delta = )toml" + std::to_string(Delta) + R"toml(
-Delta_box = )toml" + box + R"toml(
-Delta_u_max = )toml" + std::to_string(u_max) + R"toml(
-[controller]
-kind = "uchosma"
-alpha = 0.5
-k = [5.0, 6.0]
-eta = [0.5, 0.5]
-lambda = [7.0, 21.0]
-mu = [1.0, 1.0]
-[scenario]
-ic_box = [[-1.0, 1.0], [-1.0, 1.0]]
-grid = [2, 2]
-horizon = 4.0
-[simulation]
-method = "implicit"
-step = 1e-3
-)toml",
-                       "box.toml");
+  return uchosma::testing::delta_box_problem("-x1", "sin(t)", box, u_max, std::to_string(Delta), 4.0);
 }
 
 bool mentions(const std::vector<std::string>& lines, const std::string& what) {

@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include "../internal_dynamics_problem.hpp"
+#include "scenario_only.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma_verify/report_writer.hpp"
 #include "uchosma_verify/verifier.hpp"
@@ -20,46 +22,7 @@
 namespace uchosma::verifier {
 namespace {
 
-VerifyOptions scenario_only() {
-  VerifyOptions o;
-  o.lemma1 = false;
-  o.uniformity = false;
-  o.adversarial_starts = 2;
-  o.adversarial_evaluations = 6;
-  return o;
-}
-
-Problem internal_problem(const std::string& a) {
-  return parse_problem(R"toml(
-name = "internal"
-[plant]
-kind = "state_space"
-states = ["y", "w", "z"]
-f = ["w", "0", ")toml" + a + R"toml(*z + y"]
-g = ["0", "1", "0"]
-output = "y"
-[disturbance]
-d = "0.5*sin(2*t)"
-Delta = 2.0
-[controller]
-kind = "uchosma"
-alpha = 0.5
-k = [5.0, 6.0]
-eta = [0.5, 0.5]
-lambda = [6.0, 11.0]
-mu = [1.0, 1.0]
-delta0 = 0.5
-[scenario]
-ic_box = [[-0.5, 0.5], [-0.5, 0.5], [0.5, 1.0]]
-grid = [2, 2, 2]
-horizon = 10.0
-eps = 1e-3
-[simulation]
-method = "implicit"
-step = 1e-3
-)toml",
-                       "internal.toml");
-}
+Problem internal_problem(const std::string& a) { return uchosma::testing::internal_dynamics_problem(a); }
 
 bool mentions(const std::vector<std::string>& lines, const std::string& what) {
   for (const auto& l : lines)

@@ -7,20 +7,12 @@
 #include <string>
 
 #include "../sanitized_build.hpp"
+#include "scenario_only.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma_verify/verifier.hpp"
 
 namespace uchosma::verifier {
 namespace {
-
-VerifyOptions scenario_only() {
-  VerifyOptions o;
-  o.lemma1 = false;
-  o.uniformity = false;
-  o.adversarial_starts = 2;
-  o.adversarial_evaluations = 6;
-  return o;
-}
 
 // problems/robot_arm.toml: with the exact linearisation F = d = 2 + 4 sin(t/2) + 0.6 sin(10 t),
 // so dF/dt = 2 cos(t/2) + 6 cos(10 t), whose sup 2 + 6 = 8 (the file's Δ) is attained at t = 0
