@@ -64,6 +64,14 @@ TEST(DistributionWire, ResultComesBackBitForBit) {
   r.sup_sigma_after_settling = -inf;
   r.disturbance_error_after_settling = 5e-324;
   r.lumped_rate = LumpedRatePeak{8.0, -0.0, {nan, 1e300}};
+  StateBounds sb;
+  sb.late_from = 7.5;
+  sb.sup_early = {1.0, nan};
+  sb.sup_late = {-0.0, 2.5};
+  sb.reached_late = true;
+  sb.min = {-inf, -1.0};
+  sb.max = {inf, 5e-324};
+  r.state_bounds = sb;
   r.message = std::string("step budget\0spent", 17);
   Trajectory t;
   t.t = {0.0, 0.5, 1.0};
@@ -91,6 +99,13 @@ TEST(DistributionWire, ResultComesBackBitForBit) {
   EXPECT_TRUE(same_bits(b.lumped_rate->value, 8.0));
   EXPECT_TRUE(same_bits(b.lumped_rate->t, -0.0));
   EXPECT_TRUE(same_bits(b.lumped_rate->x, r.lumped_rate->x));
+  ASSERT_TRUE(b.state_bounds.has_value());
+  EXPECT_TRUE(same_bits(b.state_bounds->late_from, 7.5));
+  EXPECT_TRUE(same_bits(b.state_bounds->sup_early, sb.sup_early));
+  EXPECT_TRUE(same_bits(b.state_bounds->sup_late, sb.sup_late));
+  EXPECT_TRUE(b.state_bounds->reached_late);
+  EXPECT_TRUE(same_bits(b.state_bounds->min, sb.min));
+  EXPECT_TRUE(same_bits(b.state_bounds->max, sb.max));
   EXPECT_EQ(b.message, r.message);
   ASSERT_TRUE(b.trajectory.has_value());
   EXPECT_TRUE(same_bits(b.trajectory->t, t.t));
@@ -110,6 +125,7 @@ TEST(DistributionWire, ResultComesBackBitForBit) {
   EXPECT_EQ(*c.settling_time, 1.5);
   EXPECT_FALSE(c.entered_at.has_value());
   EXPECT_FALSE(c.lumped_rate.has_value());
+  EXPECT_FALSE(c.state_bounds.has_value());
   EXPECT_FALSE(c.trajectory.has_value());
 }
 

@@ -22,15 +22,20 @@ namespace {
 Problem internal_problem(const std::string& a) { return testing::internal_dynamics_problem(a); }
 
 /// The sups of the recorded trajectory (every step), split as the tracker splits them.
-void sups_of_trajectory(const SimResult& r, double late_from, std::vector<double>* early, std::vector<double>* late) {
+void sups_of_trajectory(const SimResult& r, double late_from, std::vector<double>* early, std::vector<double>* late,
+                        std::vector<double>* lo, std::vector<double>* hi) {
   const Trajectory& tr = *r.trajectory;
   const std::size_t n = tr.x.front().size();
   early->assign(n, 0.0);
   late->assign(n, 0.0);
+  lo->assign(n, INFINITY);
+  hi->assign(n, -INFINITY);
   for (std::size_t k = 0; k < tr.t.size(); ++k)
     for (std::size_t j = 0; j < n; ++j) {
       double& s = tr.t[k] < late_from ? (*early)[j] : (*late)[j];
       s = std::max(s, std::abs(tr.x[k][j]));
+      (*lo)[j] = std::min((*lo)[j], tr.x[k][j]);
+      (*hi)[j] = std::max((*hi)[j], tr.x[k][j]);
     }
 }
 
@@ -46,10 +51,12 @@ void expect_bounds_match_trajectory(const ClosedLoop& loop, const std::vector<do
   const StateBounds& b = *r.state_bounds;
   EXPECT_EQ(b.late_from, 0.75 * o.horizon);
   EXPECT_TRUE(b.reached_late);
-  std::vector<double> early, late;
-  sups_of_trajectory(r, b.late_from, &early, &late);
+  std::vector<double> early, late, lo, hi;
+  sups_of_trajectory(r, b.late_from, &early, &late, &lo, &hi);
   EXPECT_EQ(b.sup_early, early);
   EXPECT_EQ(b.sup_late, late);
+  EXPECT_EQ(b.min, lo);
+  EXPECT_EQ(b.max, hi);
   // The initial state is one of the points before late_from.
   for (std::size_t j = 0; j < early.size(); ++j) EXPECT_GE(b.sup_early[j], std::abs(r.trajectory->x[0][j]));
 }
@@ -98,6 +105,8 @@ TEST(StateBounds, ABatchEqualsItsLoneRuns) {
     ASSERT_TRUE(s.results[i].state_bounds && lone.state_bounds);
     EXPECT_EQ(s.results[i].state_bounds->sup_early, lone.state_bounds->sup_early);
     EXPECT_EQ(s.results[i].state_bounds->sup_late, lone.state_bounds->sup_late);
+    EXPECT_EQ(s.results[i].state_bounds->min, lone.state_bounds->min);
+    EXPECT_EQ(s.results[i].state_bounds->max, lone.state_bounds->max);
   }
 }
 

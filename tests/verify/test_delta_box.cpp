@@ -39,20 +39,24 @@ TEST(DeltaBox, TheBoundIsReportedAndTheRunsStayedInside) {
 }
 
 TEST(DeltaBox, RunsOutsideTheBoxOrAboveItsInputAreSaid) {
-  // The grid's corners start at |x1| = 1, outside [-0.5, 0.5].
+  // The grid's corners start at |x1| = 1 (and overshoot a little), outside [-0.5, 0.5].
   const VerificationResult out = verify_problem(problem("[[-0.5, 0.5], [-10.0, 10.0]]", 1e3, 20.0), scenario_only());
   ASSERT_TRUE(out.conditions.delta_box.has_value());
   EXPECT_EQ(out.conditions.delta_box->runs_inside, "no");
-  EXPECT_NE(out.conditions.delta_box->runs_note.find("sup |x1|"), std::string::npos);
+  EXPECT_NE(out.conditions.delta_box->runs_note.find("x1 ranged over [-1.02"), std::string::npos)
+      << out.conditions.delta_box->runs_note;
   EXPECT_TRUE(mentions(out.conditions.warnings, "the runs left Delta_box"));
   // An input bound below the runs' peak |u|.
   const VerificationResult u = verify_problem(problem("[[-10.0, 10.0], [-10.0, 10.0]]", 0.1, 20.0), scenario_only());
   EXPECT_EQ(u.conditions.delta_box->runs_inside, "no");
   EXPECT_NE(u.conditions.delta_box->runs_note.find("peak |u|"), std::string::npos);
-  // A box off centre: the runs start at x2 = ±1, so sup |x2| ≥ 1 cannot tell whether x2 stayed
-  // above −0.5.
+  // Boxes off centre, decided by the states' ranges: the runs start at x2 = ±1, so x2 leaves
+  // [−0.5, 10], and stays in [−3, 10] (they settle from the box [-1, 1]^2 without large swings).
   const VerificationResult c = verify_problem(problem("[[-10.0, 10.0], [-0.5, 10.0]]", 1e3, 20.0), scenario_only());
-  EXPECT_EQ(c.conditions.delta_box->runs_inside, "unknown");
+  EXPECT_EQ(c.conditions.delta_box->runs_inside, "no");
+  EXPECT_NE(c.conditions.delta_box->runs_note.find("x2 ranged over"), std::string::npos);
+  const VerificationResult in = verify_problem(problem("[[-10.0, 10.0], [-3.0, 10.0]]", 1e3, 20.0), scenario_only());
+  EXPECT_EQ(in.conditions.delta_box->runs_inside, "yes") << in.conditions.delta_box->runs_note;
 }
 
 TEST(DeltaBox, ADeclaredDeltaBelowTheRateInTheBoxIsWarned) {

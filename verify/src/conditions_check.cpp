@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -281,13 +282,15 @@ std::optional<DeltaBoxCheck> check_delta_box(const Problem& problem) {
 
 void check_runs_inside(DeltaBoxCheck* box, const std::vector<const SimResult*>& runs, double peak_u) {
   const std::size_t n = box->box.size();
-  std::vector<double> sup(n, 0.0);
+  std::vector<double> lo(n, std::numeric_limits<double>::infinity()), hi(n, -std::numeric_limits<double>::infinity());
   bool tracked = false;
   for (const SimResult* r : runs)
-    if (r->state_bounds && r->state_bounds->sup_early.size() == n) {
+    if (r->state_bounds && r->state_bounds->min.size() == n) {
       tracked = true;
-      for (std::size_t j = 0; j < n; ++j)
-        sup[j] = std::max({sup[j], r->state_bounds->sup_early[j], r->state_bounds->sup_late[j]});
+      for (std::size_t j = 0; j < n; ++j) {
+        lo[j] = std::min(lo[j], r->state_bounds->min[j]);
+        hi[j] = std::max(hi[j], r->state_bounds->max[j]);
+      }
     }
   if (!tracked) return;
   box->runs_inside = "yes";
@@ -298,16 +301,13 @@ void check_runs_inside(DeltaBoxCheck* box, const std::vector<const SimResult*>& 
     return;
   }
   for (std::size_t j = 0; j < n; ++j) {
-    const auto [lo, hi] = box->box[j];
+    const auto [blo, bhi] = box->box[j];
     const std::string name = j < box->states.size() ? box->states[j] : fmt::format("x{}", j + 1);
-    if (sup[j] > std::max(std::abs(lo), std::abs(hi))) {
+    if (lo[j] < blo || hi[j] > bhi) {
       box->runs_inside = "no";
-      box->runs_note = fmt::format("sup |{}| = {:.6g} over the runs, outside [{:.6g}, {:.6g}]", name, sup[j], lo, hi);
+      box->runs_note = fmt::format("{} ranged over [{:.6g}, {:.6g}] in the runs, outside [{:.6g}, {:.6g}]", name, lo[j],
+                                   hi[j], blo, bhi);
       return;
-    }
-    if (!(lo <= 0.0 && 0.0 <= hi && sup[j] <= std::min(std::abs(lo), std::abs(hi))) && box->runs_inside == "yes") {
-      box->runs_inside = "unknown";
-      box->runs_note = fmt::format("sup |{}| = {:.6g} over the runs cannot tell for [{:.6g}, {:.6g}]", name, sup[j], lo, hi);
     }
   }
 }

@@ -35,7 +35,7 @@ namespace {
 
 // A field added to SimResult or Trajectory must be sent too: these fail to compile until it is
 // (append_slot / read_slot below).
-static_assert(sizeof(void*) != 8 || sizeof(SimResult) == 432, "SimResult changed: update append_slot/read_slot");
+static_assert(sizeof(void*) != 8 || sizeof(SimResult) == 480, "SimResult changed: update append_slot/read_slot");
 static_assert(sizeof(void*) != 8 || sizeof(Trajectory) == 168, "Trajectory changed: update append_slot/read_slot");
 
 template <class T>
@@ -142,6 +142,8 @@ void append_slot(std::string& out, const SimResult& r, const std::exception_ptr&
     put_doubles(out, r.state_bounds->sup_early);
     put_doubles(out, r.state_bounds->sup_late);
     put<std::uint8_t>(out, r.state_bounds->reached_late ? 1 : 0);
+    put_doubles(out, r.state_bounds->min);
+    put_doubles(out, r.state_bounds->max);
   }
   put_string(out, r.message);
   put<std::uint8_t>(out, r.trajectory ? 1 : 0);
@@ -188,6 +190,8 @@ void read_slot(const char*& p, const char* end, SimResult* result, std::exceptio
     b.sup_early = in.doubles();
     b.sup_late = in.doubles();
     b.reached_late = in.get<std::uint8_t>() != 0;
+    b.min = in.doubles();
+    b.max = in.doubles();
     r.state_bounds = std::move(b);
   }
   r.message = in.string();

@@ -165,6 +165,8 @@ class BoundsTracker {
     b_.late_from = opt.state_bounds_late_from();
     b_.sup_early.assign(static_cast<std::size_t>(L.nx), 0.0);
     b_.sup_late.assign(static_cast<std::size_t>(L.nx), 0.0);
+    b_.min.assign(static_cast<std::size_t>(L.nx), std::numeric_limits<double>::infinity());
+    b_.max.assign(static_cast<std::size_t>(L.nx), -std::numeric_limits<double>::infinity());
   }
   bool active() const { return active_; }
   /// x_j = x[j * stride] (stride: the vector engine's row length).
@@ -172,7 +174,12 @@ class BoundsTracker {
     const bool late = t >= b_.late_from;
     b_.reached_late = b_.reached_late || late;
     std::vector<double>& sup = late ? b_.sup_late : b_.sup_early;
-    for (std::size_t j = 0; j < sup.size(); ++j) sup[j] = std::max(sup[j], std::abs(x[j * stride]));
+    for (std::size_t j = 0; j < sup.size(); ++j) {
+      const double v = x[j * stride];
+      sup[j] = std::max(sup[j], std::abs(v));
+      b_.min[j] = std::min(b_.min[j], v);
+      b_.max[j] = std::max(b_.max[j], v);
+    }
   }
   void finish(SimResult* r) const {
     if (active_) r->state_bounds = b_;

@@ -102,11 +102,10 @@ struct DeltaBoxCheck {
   std::optional<RateBoxBound> bound;  ///< empty when unavailable
   std::string unavailable;            ///< why
   bool is_Delta = false;              ///< Delta = "bound": the declared Δ is this bound
-  /// Set by the full verifier: "yes" (every run's sup |x_j| ≤ min(|lo_j|, |hi_j|) with lo_j ≤ 0 ≤ hi_j,
-  /// and peak |u| ≤ u_max), "no" (some sup |x_j| > max(|lo_j|, |hi_j|) or peak |u| > u_max), or
-  /// "unknown" (the sups cannot tell for an off-centre box); empty without the runs.
+  /// Set by the full verifier from the runs' min and max of every state and their peak |u|:
+  /// "yes" (every x_j within [lo_j, hi_j] and peak |u| ≤ u_max) or "no"; empty without the runs.
   std::string runs_inside;
-  std::string runs_note;  ///< which state or input, when "no" or "unknown"
+  std::string runs_note;  ///< which state (its range over the runs) or the input, when "no"
 };
 
 struct ConditionsCheck {
@@ -137,8 +136,8 @@ DeltaObservation observe_delta(const Problem& problem, int samples = 20001);
 /// The DeltaBoxCheck of a problem with `Delta_box` (empty without).
 std::optional<DeltaBoxCheck> check_delta_box(const Problem& problem);
 
-/// DeltaBoxCheck::runs_inside from the runs' state bounds (SimResult::state_bounds) and the
-/// scenario's peak |u|.
+/// DeltaBoxCheck::runs_inside from the runs' state ranges (SimResult::state_bounds min, max) and
+/// the scenario's peak |u|.
 void check_runs_inside(DeltaBoxCheck* box, const std::vector<const SimResult*>& runs, double peak_u);
 
 /// One line: the box, the bound, the value reached, and whether the runs stayed inside.

@@ -57,6 +57,7 @@ struct StateBounds {
   std::vector<double> sup_early;  ///< per state: sup over t < late_from of |x_j|
   std::vector<double> sup_late;   ///< per state: sup over t ≥ late_from (0 when not reached)
   bool reached_late = false;      ///< the run observed a point at t ≥ late_from
+  std::vector<double> min, max;   ///< per state: min and max of x_j over the whole run
   /// The first state j whose late sup exceeds (1 + kStateGrowth) × its early sup + kStateFloor,
   /// or −1: the run was still growing in that direction at the end of the horizon.
   int growing_state() const;
