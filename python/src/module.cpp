@@ -412,7 +412,23 @@ std::string tune_json(const Problem& problem, const py::dict& options, py::objec
 
 PYBIND11_MODULE(_uchosma, m) {
   m.doc() = "uchosma's C++ library (docs/python.md); use the package uchosma, not this module";
-  py::register_exception<ProblemError>(m, "ProblemError", PyExc_ValueError);
+  // ProblemError carries where and what as attributes (file, line, column, key, reason), so a
+  // caller can point at the offending key without parsing the message (docs/python.md).
+  static py::exception<ProblemError> problem_error(m, "ProblemError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const ProblemError& e) {
+      // call the type (py::exception::operator() would set the error, not make an instance)
+      py::object err = py::reinterpret_borrow<py::object>(problem_error.ptr())(e.what());
+      err.attr("file") = e.file().string();
+      err.attr("line") = e.line();
+      err.attr("column") = e.column();
+      err.attr("key") = e.key();
+      err.attr("reason") = e.reason();
+      PyErr_SetObject(problem_error.ptr(), err.ptr());
+    }
+  });
   py::register_exception<tuner::InfeasibleError>(m, "InfeasibleError", PyExc_RuntimeError);
 
   py::class_<Problem>(m, "Problem", "A problem (problems/README.md): plant, controllers, scenario, settings.")

@@ -16,6 +16,12 @@ def test_a_bad_key_in_a_file_names_file_line_and_key(tmp_path):
     assert isinstance(e.value, ValueError)
     assert str(e.value).startswith(f"{path}:{line}:")
     assert "scenario.horizon" in str(e.value)
+    # the same parts as attributes, for a caller that points at the key
+    assert e.value.file == str(path)
+    assert e.value.line == line
+    assert e.value.column > 0
+    assert e.value.key == "scenario.horizon"
+    assert e.value.reason and e.value.reason in str(e.value)
 
 
 def test_a_missing_file():
@@ -34,8 +40,9 @@ def test_a_bad_dict_names_the_key():
     problem = good_dict()
     assert uchosma.problem_from_dict(problem).name == "p"  # the dict is good as it is
     problem["controller"]["k"] = [2.0]
-    with pytest.raises(uchosma.ProblemError, match=r"^<dict>: controller\.k: "):
+    with pytest.raises(uchosma.ProblemError, match=r"^<dict>: controller\.k: ") as e:
         uchosma.problem_from_dict(problem)
+    assert (e.value.file, e.value.line, e.value.column, e.value.key) == ("<dict>", 0, 0, "controller.k")
     problem = good_dict()
     problem["scenario"]["horizon"] = object()
     with pytest.raises(uchosma.ProblemError, match=r"^<dict>: scenario\.horizon: expected a number"):

@@ -156,8 +156,10 @@ class RateTracker {
   LumpedRatePeak peak_;
 };
 
-/// sup |x_j| per state before and after SimOptions::state_bounds_late_from (SimResult::state_bounds),
-/// over the points a run observed as finite and bounded.
+/// sup |x_j| per state before and after SimOptions::state_bounds_late_from, and each state's min
+/// and max over the whole run (SimResult::state_bounds), over the points a run observed as finite
+/// and bounded. Both are kept: the windowed sups say whether a state still grows, the range
+/// whether the run stayed in a box off the origin (Delta_box).
 class BoundsTracker {
  public:
   BoundsTracker(const Layout& L, const SimOptions& opt) : active_(L.track_bounds) {
