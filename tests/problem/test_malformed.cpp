@@ -70,6 +70,7 @@ const BadCase kCases[] = {
     {"unknown_variant", "controller.variant", "did you mean 'printed_4_1'", 13},
     {"bad_phi2", "controller.phi2", "expected \"corrected\" or \"as_printed\"", 13},
     {"unknown_method", "simulation.method", "unknown method 'rk4'", 25},
+    {"unknown_plant_integrator", "simulation.plant_integrator", "unknown integrator 'rk45'; did you mean 'rk4'", 26},
     {"expression_unknown_variable", "plant.f", "x3", 6},
     {"expression_syntax_error", "disturbance.d", "Unexpected operator", 8},
     {"reference_wrong_count", "reference.r", "expected 3 expressions", 12},

@@ -70,7 +70,7 @@ TEST_F(DoubleIntegrator, EulerConvergesToTheMatrixExponentialAtFirstOrder) {
 }
 
 TEST_F(DoubleIntegrator, SampledWithExactHoldTendsToTheContinuousSolution) {
-  // Zero-order hold at Ts is first-order accurate in Ts as well, and the CVODE propagation
+  // Zero-order hold at Ts is first-order accurate in Ts as well, and the RK4 propagation
   // between samples is far more accurate than that.
   const double e1 = error(SimulationMethod::sampled, 1e-3, 1e-3);
   const double e2 = error(SimulationMethod::sampled, 5e-4, 5e-4);

@@ -50,10 +50,23 @@ const Fault kFaults[] = {
 
 struct EngineCase {
   const char* method;
-  bool force_ode;
+  bool force_ode;  // sampled: integrate even a closed-form chain with `integrator`
+  PlantIntegrator integrator;
+  void apply(SimOptions& o) const {
+    o.force_ode_solver = force_ode;
+    o.settings.plant_integrator = integrator;
+  }
+  std::string name() const {
+    return std::string(method) + (integrator == PlantIntegrator::cvode ? "_cvode" : force_ode ? "_rk4" : "");
+  }
 };
-const EngineCase kEngines[] = {
-    {"euler", false}, {"implicit", false}, {"sampled", false}, {"sampled", true}};
+// sampled without force_ode: closed form where the plant allows it, else RK4 (the default);
+// with it: RK4, and CVODE (the reference).
+const EngineCase kEngines[] = {{"euler", false, PlantIntegrator::rk4},
+                               {"implicit", false, PlantIntegrator::rk4},
+                               {"sampled", false, PlantIntegrator::rk4},
+                               {"sampled", true, PlantIntegrator::rk4},
+                               {"sampled", true, PlantIntegrator::cvode}};
 
 class Faults : public ::testing::TestWithParam<std::tuple<int, int>> {};
 
@@ -63,7 +76,7 @@ TEST_P(Faults, NonFiniteValuesEndTheRunAtTheFault) {
   const Problem p = parse_problem(chain_problem(fault, eng.method), "fault.toml");
   const ClosedLoop loop = make_closed_loop(p);
   SimOptions o = sim_options_from_problem(p);
-  o.force_ode_solver = eng.force_ode;
+  eng.apply(o);
   o.record_trajectory = true;
   SimResult r;
   ASSERT_NO_THROW(r = simulate(loop, {1.0, -1.0}, o)) << fault.name << " on " << eng.method;
@@ -83,8 +96,7 @@ TEST_P(Faults, NonFiniteValuesEndTheRunAtTheFault) {
 
 std::string fault_case_name(const ::testing::TestParamInfo<std::tuple<int, int>>& info) {
   const EngineCase& eng = kEngines[std::get<1>(info.param)];
-  return std::string(kFaults[std::get<0>(info.param)].name) + "_" + eng.method +
-         (eng.force_ode ? "_cvode" : "");
+  return std::string(kFaults[std::get<0>(info.param)].name) + "_" + eng.name();
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryEngine, Faults,
@@ -104,7 +116,7 @@ TEST_P(WorkLimit, BoundsEveryEngine) {
   const Problem p = healthy(eng.method);
   const ClosedLoop loop = make_closed_loop(p);
   SimOptions o = sim_options_from_problem(p);
-  o.force_ode_solver = eng.force_ode;
+  eng.apply(o);
   o.settings.max_steps = 100;  // horizon / step = 6000
   const SimResult r = simulate(loop, {1.0, -1.0}, o);
   EXPECT_EQ(r.status, SimStatus::work_limit) << eng.method << ": " << r.message;
@@ -122,9 +134,9 @@ TEST(Faults, HealthyLoopSettlesOnEveryEngine) {
   for (const EngineCase& eng : kEngines) {
     const Problem p = healthy(eng.method);
     SimOptions o = sim_options_from_problem(p);
-    o.force_ode_solver = eng.force_ode;
+    eng.apply(o);
     const SimResult r = simulate(make_closed_loop(p), {1.0, -1.0}, o);
-    EXPECT_EQ(r.status, SimStatus::settled) << eng.method << (eng.force_ode ? " cvode" : "") << ": "
+    EXPECT_EQ(r.status, SimStatus::settled) << eng.name() << ": "
                                             << r.message;
   }
 }
@@ -133,7 +145,7 @@ TEST(Faults, DivergenceLimitStopsALargeState) {
   for (const EngineCase& eng : kEngines) {
     const Problem p = healthy(eng.method);
     SimOptions o = sim_options_from_problem(p);
-    o.force_ode_solver = eng.force_ode;
+    eng.apply(o);
     o.divergence_limit = 0.5;  // the initial condition is already outside
     const SimResult r = simulate(make_closed_loop(p), {1.0, -1.0}, o);
     EXPECT_EQ(r.status, SimStatus::diverged) << eng.method << ": " << r.message;
@@ -146,6 +158,7 @@ TEST(SundialsFailure, UnreachableToleranceIsAStatusNamingCVode) {
   const Problem p = healthy("sampled");
   SimOptions o = sim_options_from_problem(p);
   o.force_ode_solver = true;
+  o.settings.plant_integrator = PlantIntegrator::cvode;
   o.ode_rtol = 1e-300;  // below machine precision: CVode returns CV_TOO_MUCH_ACC
   o.ode_atol = 1e-300;
   SimResult r;
@@ -163,6 +176,7 @@ TEST(SundialsFailure, RightHandSideNaNIsAStatusNamingCVode) {
       "rhs_nan.toml");
   SimOptions o = sim_options_from_problem(p);
   o.force_ode_solver = true;
+  o.settings.plant_integrator = PlantIntegrator::cvode;
   SimResult r;
   ASSERT_NO_THROW(r = simulate(make_closed_loop(p), {1.0, -1.0}, o));
   EXPECT_EQ(r.status, SimStatus::diverged) << r.message;
@@ -177,6 +191,7 @@ TEST(SundialsFailure, BatchKeepsEveryOtherJobIntact) {
       "batch.toml");
   SimOptions o = sim_options_from_problem(p);
   o.force_ode_solver = true;
+  o.settings.plant_integrator = PlantIntegrator::cvode;
   std::vector<BatchJob> jobs = {{{1.0, -1.0}, nullptr}, {{2.9, 100.0}, nullptr}, {{-1.0, 1.0}, nullptr}};
   BatchSummary s;
   ASSERT_NO_THROW(s = simulate_batch(make_closed_loop(p), jobs, o, 2));

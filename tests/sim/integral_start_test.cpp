@@ -35,9 +35,9 @@ SimResult run(std::shared_ptr<const Controller> c, SimulationMethod m, const std
 TEST(IntegralStart, OneWithoutDisturbanceIsTheNominalLoopOnEveryEngine) {
   // euler and implicit advance x_n and I by the same h·u0 while σ = 0 (then u_D = 0 and v' = 0),
   // so σ stays 0 to the bit and the run is Bhat–Bernstein's; the sampled engine integrates this
-  // test plant between samples with CVODE (rtol 1e-9, atol 1e-12) and I by one step per sample,
-  // so σ drifts by the solver's error accumulated over 6000 samples (observed ≤ 4e-6) and the
-  // runs agree to that tolerance.
+  // test plant between samples with its plant integrator (RK4 by default) and I by one step per
+  // sample, so σ drifts by the integrator's error accumulated over 6000 samples (with CVODE at
+  // rtol 1e-9 observed ≤ 4e-6) and the runs agree to that tolerance.
   for (SimulationMethod m : {SimulationMethod::euler, SimulationMethod::implicit, SimulationMethod::sampled}) {
     const bool exact = m != SimulationMethod::sampled;
     const double tol = exact ? 1e-12 : 1e-4;

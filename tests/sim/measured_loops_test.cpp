@@ -29,9 +29,9 @@ const ClosedLoop kB = make_loop(std::make_shared<ChainDouble>(1),
                                 {std::make_shared<LinearLaw>(std::vector<double>{0.5})});
 
 // euler and implicit step each chain alone, so the runs agree to rounding; `sampled` integrates
-// these test plants with CVODE, whose steps depend on the whole state (3 vs 2 or 1 components):
-// agreement to its tolerance (rtol 1e-9 over 15000 samples; observed ≤ 1e-7 relative) and the
-// settling time within one step.
+// these test plants with its plant integrator (RK4 by default; CVODE, whose steps depend on the
+// whole state, agrees to its tolerance, rtol 1e-9 over 15000 samples): agreement to 1e-6
+// relative and the settling time within one step covers both.
 void expect_same_metrics(const SimResult& got, const SimResult& alone, SimulationMethod m) {
   const double rel = m == SimulationMethod::sampled ? 1e-6 : 1e-12;
   const double dt = m == SimulationMethod::sampled ? 1e-3 : 0.0;

@@ -1,10 +1,13 @@
 // The engines on the shipped problems and the real controller/plant libraries: the paper's
 // plants converge under the paper's gains from the paper's initial conditions; sampled-data
-// propagation exact vs CVODE; quantisation; the engine's fast path is taken for UCHOSMA.
+// propagation exact vs RK4 vs CVODE, RK4's order; quantisation; the engine's fast path is taken
+// for UCHOSMA.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "../../lib/src/sim/engine.hpp"  // white-box: which path the layout chose
 #include "uchosma/problem/problem_file.hpp"
@@ -73,7 +76,7 @@ TEST(PaperPlants, HelicopterHasTwoLoopsEachWithItsController) {
   EXPECT_EQ(loop.plant->chain_dim(), 4);
 }
 
-TEST(PaperPlants, RobotArmUnderTheSampledEngineWithCvodeConverges) {
+TEST(PaperPlants, RobotArmUnderTheSampledEngineConverges) {
   Problem p = shipped("robot_arm");
   SimOptions o = sim_options_from_problem(p);
   o.settings.method = SimulationMethod::sampled;
@@ -102,6 +105,7 @@ TEST(Sampled, ExactChainPropagationAgreesWithCvode) {
   o.output_rate = 10.0;
   const SimResult exact = simulate(loop, {4.0, -2.0}, o);
   o.force_ode_solver = true;
+  o.settings.plant_integrator = PlantIntegrator::cvode;
   const SimResult ode = simulate(loop, {4.0, -2.0}, o);
   ASSERT_EQ(exact.trajectory->t.size(), ode.trajectory->t.size());
   double worst = 0.0;
@@ -110,6 +114,108 @@ TEST(Sampled, ExactChainPropagationAgreesWithCvode) {
       worst = std::max(worst, std::abs(exact.trajectory->x[j][i] - ode.trajectory->x[j][i]));
   EXPECT_LT(worst, 1e-6);
   EXPECT_NEAR(exact.integral_u2, ode.integral_u2, 1e-6 * exact.integral_u2);
+}
+
+TEST(Sampled, ExactChainPropagationAgreesWithRk4) {
+  // The same closed-form chain as above, forced through the default RK4 substeps.
+  const Problem p = shipped("double_integrator");
+  const ClosedLoop loop = make_closed_loop(p);
+  SimOptions o = sim_options_from_problem(p);
+  ASSERT_EQ(o.settings.plant_integrator, PlantIntegrator::rk4);  // the default
+  o.settings.method = SimulationMethod::sampled;
+  o.settings.sample_period = 1e-3;
+  o.settings.step = 1e-3;
+  o.horizon = 3.0;
+  o.record_trajectory = true;
+  o.output_rate = 10.0;
+  const SimResult exact = simulate(loop, {4.0, -2.0}, o);
+  o.force_ode_solver = true;
+  const SimResult rk4 = simulate(loop, {4.0, -2.0}, o);
+  ASSERT_EQ(exact.trajectory->t.size(), rk4.trajectory->t.size());
+  double worst = 0.0;
+  for (std::size_t j = 0; j < exact.trajectory->t.size(); ++j)
+    for (int i = 0; i < 2; ++i) worst = std::max(worst, std::abs(exact.trajectory->x[j][i] - rk4.trajectory->x[j][i]));
+  EXPECT_LT(worst, 1e-9);  // RK4's error on sin t over h = 1e-3: ~h⁴/120 per step
+  EXPECT_GT(worst, 0.0);   // a different method: not the closed form again
+}
+
+// The nonlinear shipped plants (no closed form between samples), over the first 1.5 s, while the
+// states are far from the origin (near it the sliding mode amplifies any 10⁻¹⁰ difference into
+// ~10⁻⁶ chattering offsets, which says nothing about the integrators): RK4 at the problem's step
+// against RK4 at a quarter of it (the same sampled loop: the samples do not move), and against
+// CVODE at rtol 10⁻¹², atol 10⁻¹⁴. Measured: RK4 against itself 10⁻¹³–4·10⁻¹¹, CVODE against RK4
+// 4·10⁻⁹–2·10⁻⁷ (mass_spring_friction): restarted at every sample, CVODE is the less accurate.
+class SampledRk4 : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SampledRk4, ConvergesAndAgreesWithCvodeOnAShippedPlant) {
+  const Problem p = shipped(GetParam());
+  const ClosedLoop loop = make_closed_loop(p);
+  SimOptions o = sim_options_from_problem(p);
+  o.settings.method = SimulationMethod::sampled;
+  o.horizon = 1.5;
+  o.dwell = 0.1;
+  o.record_trajectory = true;
+  o.output_rate = 20.0;
+  const std::vector<double> ic = p.scenario.initial_conditions().front();
+  o.settings.plant_integrator = PlantIntegrator::rk4;
+  const SimResult a = simulate(loop, ic, o);
+  SimOptions fine = o;
+  fine.settings.step = o.settings.step / 4;
+  const SimResult c = simulate(loop, ic, fine);
+  o.settings.plant_integrator = PlantIntegrator::cvode;
+  o.ode_rtol = 1e-12;
+  o.ode_atol = 1e-14;
+  const SimResult b = simulate(loop, ic, o);
+  ASSERT_EQ(a.status, b.status) << a.message << " / " << b.message;
+  ASSERT_EQ(a.status, c.status) << a.message << " / " << c.message;
+  ASSERT_EQ(a.trajectory->t.size(), b.trajectory->t.size());
+  ASSERT_EQ(a.trajectory->t.size(), c.trajectory->t.size());
+  double self = 0.0, cvode = 0.0, scale = 1.0;
+  for (std::size_t j = 0; j < a.trajectory->t.size(); ++j)
+    for (std::size_t i = 0; i < a.trajectory->x[j].size(); ++i) {
+      self = std::max(self, std::abs(a.trajectory->x[j][i] - c.trajectory->x[j][i]));
+      cvode = std::max(cvode, std::abs(c.trajectory->x[j][i] - b.trajectory->x[j][i]));
+      scale = std::max(scale, std::abs(c.trajectory->x[j][i]));
+    }
+  EXPECT_LT(self, 1e-9 * scale) << GetParam();
+  EXPECT_LT(cvode, 1e-6 * scale) << GetParam();
+  EXPECT_NEAR(a.peak_u, b.peak_u, 1e-6 * b.peak_u) << GetParam();
+  EXPECT_NEAR(a.integral_u2, b.integral_u2, 1e-6 * b.integral_u2) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, SampledRk4,
+                         ::testing::Values("car", "helicopter_pitch", "mass_spring_friction", "pendulum_motor"));
+
+TEST(Sampled, Rk4IsFourthOrderBetweenSamples) {
+  // A pendulum with a linear feedback sampled every 0.05 s: the held-input system is the same
+  // for every substep count, so the final state's error against CVODE at rtol 1e-13 falls by
+  // 2⁴ = 16 when the substep halves.
+  const std::string text = "name = \"pend\"\n[plant]\nkind = \"chain\"\norder = 2\n"
+                           "f = \"-9.81*sin(x1) - 0.2*x2\"\ng = \"1 + 0.5*cos(x1)\"\n"
+                           "[controller]\nkind = \"linear\"\nk = [4.0, 3.0]\n"
+                           "[scenario]\nics = [[1.2, 0.0]]\nhorizon = 1.0\n"
+                           "[simulation]\nmethod = \"sampled\"\nsample_period = 0.05\nstep = 0.05\n";
+  const Problem p = parse_problem(text, "pend.toml");
+  const ClosedLoop loop = make_closed_loop(p);
+  auto final_state = [&](double step, PlantIntegrator how) {
+    SimOptions o = sim_options_from_problem(p);
+    o.settings.step = step;
+    o.settings.plant_integrator = how;
+    o.ode_rtol = 1e-13;
+    o.ode_atol = 1e-15;
+    o.record_trajectory = true;
+    const SimResult r = simulate(loop, p.scenario.ics[0], o);
+    return std::vector<double>(r.trajectory->x.back().begin(), r.trajectory->x.back().begin() + 2);
+  };
+  const std::vector<double> ref = final_state(0.05, PlantIntegrator::cvode);
+  auto error = [&](double step) {
+    const std::vector<double> x = final_state(step, PlantIntegrator::rk4);
+    return std::max(std::abs(x[0] - ref[0]), std::abs(x[1] - ref[1]));
+  };
+  const double e1 = error(0.05), e2 = error(0.025), e3 = error(0.0125);
+  EXPECT_GT(e3, 1e-12);  // above CVODE's own error, so the ratios measure RK4
+  EXPECT_NEAR(e1 / e2, 16.0, 4.0);
+  EXPECT_NEAR(e2 / e3, 16.0, 4.0);
 }
 
 TEST(Sampled, QuantisedAnglesLimitTheAccuracyToTheEncoderResolution) {

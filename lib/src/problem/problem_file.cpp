@@ -731,7 +731,8 @@ class ProblemReader {
     const std::optional<TomlTable> tt = root_.subtable("simulation");
     if (tt) {
       const TomlTable& t = *tt;
-      t.check_keys({"method", "step", "sample_period", "encoder_counts", "u_limit", "max_steps"});
+      t.check_keys({"method", "step", "sample_period", "plant_integrator", "encoder_counts", "u_limit",
+                    "max_steps"});
       if (auto m = t.string("method")) {
         static const std::vector<std::string> methods{"euler", "implicit", "sampled"};
         if (*m == "euler") {
@@ -751,6 +752,12 @@ class ProblemReader {
       if (auto T = t.number("sample_period")) {
         if (*T <= 0) t.fail("sample_period", "must be > 0, got " + format_number(*T));
         s.sample_period = *T;
+      }
+      if (auto g = t.string("plant_integrator")) {
+        static const std::vector<std::string> integrators{"rk4", "cvode"};
+        if (*g == "rk4") s.plant_integrator = PlantIntegrator::rk4;
+        else if (*g == "cvode") s.plant_integrator = PlantIntegrator::cvode;
+        else t.fail("plant_integrator", "unknown integrator '" + *g + "'" + suggestion(*g, integrators, "integrators"));
       }
       const int nl = static_cast<int>(loops_.size());
       const int nu = p_.plant->input_dim();

@@ -5,10 +5,17 @@
 //   - chain plants whose x_n' depends on (t, u) only (constant f, g; d = d(t)) are propagated
 //     exactly: x_i(t+τ) = Σ_{m=0}^{n−i} x_{i+m} τ^m/m! + ∫_0^τ (τ−s)^{n−i}/(n−i)! x_n'(t+s) ds,
 //     the integral by 5-point Gauss–Legendre quadrature (exact for polynomial d up to degree 9);
-//   - every other plant with CVODE (Adams, fixed-point iteration), its memory created once per
-//     trajectory and reinitialised (CVodeReInit) at each sample, where the input jumps.
+//   - every other plant by classical Runge–Kutta (RK4) in equal substeps of at most `step`
+//     ([simulation] plant_integrator = "rk4", the default): the input is constant between samples
+//     and the substeps end on them, so the plant's right-hand side is smooth over every substep
+//     and the method keeps its order 4;
+//   - or, as the reference (plant_integrator = "cvode"), with CVODE (Adams, fixed-point
+//     iteration), its memory created once per trajectory and reinitialised (CVodeReInit) at each
+//     sample, where the input jumps: adaptive, but every restart begins with tiny steps, which
+//     made it ~15× the cost of RK4 at step = 10⁻⁴ (bench/README.md, "engines_table").
 // Metrics are taken on the grid of `step` inside each sample period when step divides Ts (else
 // at the samples only), with the true (unquantised) chain coordinates.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <exception>
@@ -72,6 +79,37 @@ class ExactChainPropagator {
   const Plant& plant_;
   int n_;
   std::vector<double> dx_, tmp_;
+};
+
+/// Classical RK4 over [t0, t1] with the input held, in m = ⌈(t1 − t0)/step⌉ equal substeps. A
+/// non-finite derivative makes the state non-finite, which the engine reports as diverged.
+class Rk4Propagator {
+ public:
+  Rk4Propagator(const Plant& plant, double step)
+      : plant_(plant), n_(plant.state_dim()), step_(step), k1_(n_), k2_(n_), k3_(n_), k4_(n_), y_(n_) {}
+
+  void advance(double t0, double t1, double* x, const double* u) {
+    const double span = t1 - t0;
+    const long long m = std::max(1LL, static_cast<long long>(std::ceil(span / step_ * (1.0 - 1e-12))));
+    const double h = span / static_cast<double>(m);
+    for (long long s = 0; s < m; ++s) {
+      const double t = t0 + static_cast<double>(s) * h;
+      plant_.rhs(t, x, u, k1_.data());
+      for (int i = 0; i < n_; ++i) y_[i] = x[i] + 0.5 * h * k1_[i];
+      plant_.rhs(t + 0.5 * h, y_.data(), u, k2_.data());
+      for (int i = 0; i < n_; ++i) y_[i] = x[i] + 0.5 * h * k2_[i];
+      plant_.rhs(t + 0.5 * h, y_.data(), u, k3_.data());
+      for (int i = 0; i < n_; ++i) y_[i] = x[i] + h * k3_[i];
+      plant_.rhs(t + h, y_.data(), u, k4_.data());
+      for (int i = 0; i < n_; ++i) x[i] += h / 6.0 * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
+    }
+  }
+
+ private:
+  const Plant& plant_;
+  int n_;
+  double step_;
+  std::vector<double> k1_, k2_, k3_, k4_, y_;
 };
 
 struct RhsData {
@@ -179,8 +217,11 @@ SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimO
 
   const bool exact = !opt.force_ode_solver && exactly_integrable(plant);
   std::unique_ptr<ExactChainPropagator> prop;
+  std::unique_ptr<Rk4Propagator> rk4;
   std::unique_ptr<CvodeIntegrator> ode;
   if (exact) prop = std::make_unique<ExactChainPropagator>(plant);
+  else if (opt.settings.plant_integrator == PlantIntegrator::rk4)
+    rk4 = std::make_unique<Rk4Propagator>(plant, opt.settings.step);
   else ode = std::make_unique<CvodeIntegrator>(plant, opt.ode_rtol, opt.ode_atol);
 
   const std::vector<double>& counts = opt.settings.encoder_counts;
@@ -252,6 +293,8 @@ SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimO
     const double t1 = grid.t(k + 1);
     if (prop) {
       prop->advance(t, t1, x.data(), u.data());
+    } else if (rk4) {
+      rk4->advance(t, t1, x.data(), u.data());
     } else if (!ode->advance(t1, x.data(), &why)) {
       r.status = SimStatus::diverged;
       r.message = "at t = " + std::to_string(t) + ": " + why;

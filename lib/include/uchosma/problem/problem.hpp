@@ -72,11 +72,16 @@ struct ScenarioSettings {
 };
 
 enum class SimulationMethod { euler, implicit, sampled };
+/// How `sampled` integrates a plant between samples when it cannot propagate it in closed form
+/// (docs/theory.md §11): classical Runge–Kutta with substeps of at most `step`, or SUNDIALS CVODE
+/// (adaptive, restarted at every sample: the reference, ~15× the cost).
+enum class PlantIntegrator { rk4, cvode };
 
 struct SimulationSettings {
   SimulationMethod method = SimulationMethod::implicit;
   double step = 1e-4;                 ///< fixed step h [s]
   double sample_period = 2.5e-4;      ///< controller period Ts for `sampled` [s]
+  PlantIntegrator plant_integrator = PlantIntegrator::rk4;  ///< `sampled` between samples
   std::vector<double> encoder_counts; ///< counts per revolution per loop (0 = no quantisation)
   std::vector<double> u_limit;        ///< actuator saturation per input (0 = none)
   long long max_steps = 200000000;    ///< work limit per trajectory

@@ -50,8 +50,8 @@ struct SimOptions {
   bool state_bounds = false;
   /// Where the late window of state_bounds starts: 3/4 of the horizon.
   double state_bounds_late_from() const { return 0.75 * horizon; }
-  /// `sampled`: integrate chain plants with CVODE even when they could be propagated exactly
-  /// (tests compare the two).
+  /// `sampled`: integrate chain plants with settings.plant_integrator (RK4 or CVODE) even when
+  /// they could be propagated exactly (tests compare them).
   bool force_ode_solver = false;
   /// `euler` on one UCHOSMA loop of a robot_arm or car plant: run the vector engine (SIMD
   /// across the trajectories of a block; vector cos/sin/∛/pow, within a few ulps of glibc's).
@@ -62,7 +62,7 @@ struct SimOptions {
   /// |u|, ∫u² and total variation over their inputs, input l belonging to loop l (a plant with as
   /// many inputs as loops, else std::invalid_argument). The dynamics are the whole loop's.
   std::vector<int> measured_loops;
-  double ode_rtol = 1e-9;        ///< CVODE tolerances for `sampled` on nonlinear plants
+  double ode_rtol = 1e-9;        ///< CVODE tolerances (`sampled`, plant_integrator = cvode)
   double ode_atol = 1e-12;
 
   bool IsValid(std::string* why) const;
