@@ -9,6 +9,7 @@
 
 #include "uchosma/expr/interval.hpp"
 #include "uchosma/plants/lumped_rate.hpp"
+#include "plants/tree_build.hpp"
 
 namespace uchosma {
 
@@ -19,48 +20,11 @@ using expr::Node;
 using expr::Op;
 using expr::Tree;
 
-// Copies `in`'s nodes to the end of `out` (operands re-indexed); returns the new root's index.
-int append(Tree& out, const Tree& in) {
-  const int base = static_cast<int>(out.nodes.size());
-  for (Node n : in.nodes) {
-    for (int& a : n.args) a += base;
-    out.nodes.push_back(std::move(n));
-  }
-  return static_cast<int>(out.nodes.size()) - 1;
-}
-
-// "x<i>" (appended, not "x" + std::to_string: GCC 12's -Wrestrict false positive under -O2).
-std::string state_name(int i) {
-  std::string s = "x";
-  s += std::to_string(i);
-  return s;
-}
-
-int binary(Tree& out, Op op, int a, int b) {
-  Node n;
-  n.op = op;
-  n.args = {a, b};
-  out.nodes.push_back(std::move(n));
-  return static_cast<int>(out.nodes.size()) - 1;
-}
-
-int variable(Tree& out, int index) {
-  Node n;
-  n.op = Op::variable;
-  n.var = index;
-  out.nodes.push_back(std::move(n));
-  return static_cast<int>(out.nodes.size()) - 1;
-}
-
-// The tree of e, over t and x1..xn only (variable indices 0..n: n + 1 is u in the rate's tree).
-const Tree& tree_of(const Expression& e, const std::string& what, int n) {
-  const Tree* t = e.syntax_tree();
-  if (!t) throw std::invalid_argument(what + " = '" + e.text() + "' has no syntax tree (" + e.not_compiled_reason() + ")");
-  for (const Node& node : t->nodes)
-    if (node.op == Op::variable && (node.var < 0 || node.var > n))
-      throw std::invalid_argument(what + " = '" + e.text() + "' uses a variable other than t, x1.." + state_name(n));
-  return *t;
-}
+using tree_build::append;
+using tree_build::binary;
+using tree_build::state_name;
+using tree_build::tree_of;
+using tree_build::variable;
 
 void variables_used(const Tree& t, std::set<int>* used) {
   for (const Node& n : t.nodes)
