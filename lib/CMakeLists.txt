@@ -35,7 +35,7 @@ function(uchosma_part name)
 endfunction()
 
 uchosma_part(control DIRS math theory controllers DEPS Eigen3::Eigen)
-uchosma_part(plants  DIRS expr plants            DEPS uchosma_control PRIVATE_DEPS muparser::muparser PkgConfig::GINAC)
+uchosma_part(plants  DIRS expr plants            DEPS uchosma_control PRIVATE_DEPS muparser::muparser PkgConfig::GINAC fmt::fmt)
 uchosma_part(problem DIRS problem                DEPS uchosma_control uchosma_plants
              PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 uchosma_part(sim     DIRS sim                    DEPS uchosma_control uchosma_plants uchosma_problem Threads::Threads

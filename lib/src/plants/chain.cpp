@@ -8,6 +8,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "plants/box_rates.hpp"
 #include "uchosma/expr/codegen.hpp"
 
 namespace uchosma {
@@ -116,6 +117,14 @@ std::optional<double> ChainPlant::chain_rate_bound(int /*loop*/, double u_max, d
   const double A = f + g * (u_max + d) + r;
   if (!std::isfinite(A)) return std::nullopt;
   return A;
+}
+
+std::optional<BoxRates> ChainPlant::box_rates(int /*loop*/, const std::vector<expr::Interval>& x, double t_hi,
+                                              double u_max, std::string* why) const {
+  std::vector<FlowRow> rows(static_cast<std::size_t>(n_));
+  for (int j = 0; j + 1 < n_; ++j) rows[static_cast<std::size_t>(j)].next_state = j + 2;  // x_j' = x_{j+1}
+  rows.back() = FlowRow{&f_, 0, &g_};
+  return affine_box_rates(rows, d_, f_, g_, reference_.empty() ? nullptr : &reference_.back(), x, t_hi, u_max, why);
 }
 
 std::string ChainPlant::describe() const {

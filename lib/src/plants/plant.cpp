@@ -57,6 +57,14 @@ std::optional<double> Plant::chain_rate_bound(int /*loop*/, double /*u_max*/, do
   return std::nullopt;
 }
 
+std::optional<BoxRates> Plant::box_rates(int /*loop*/, const std::vector<expr::Interval>& /*x*/, double /*t_hi*/,
+                                         double /*u_max*/, std::string* why) const {
+  if (why)
+    *why = "plant '" + std::string(kind()) +
+           "' has no interval form of its equations (built-in equations, not expressions)";
+  return std::nullopt;
+}
+
 double sampled_sup_abs(const std::function<double(double)>& f, double horizon) {
   constexpr int kSamples = 20001;
   double sup = 0.0;

@@ -21,6 +21,7 @@
 #include <set>
 #include <sstream>
 
+#include "plants/box_rates.hpp"
 #include "uchosma/expr/codegen.hpp"
 #include "uchosma/expr/syntax_tree.hpp"
 #include "uchosma/plants/chain_model.hpp"
@@ -602,6 +603,15 @@ void StateSpacePlant::chain_rate(double t, const double* x, const double* dx, do
     for (int j = 0; j < n_; ++j) grad[j] = form_.dphi_dx[K][static_cast<std::size_t>(j)](t, x);
     de[k] = StateSpaceEquations::chain_rate(n_, form_.dphi_dt[K](t, x), grad, dx, ref(k + 1, t));
   }
+}
+
+std::optional<BoxRates> StateSpacePlant::box_rates(int /*loop*/, const std::vector<expr::Interval>& x, double t_hi,
+                                                   double u_max, std::string* why) const {
+  std::vector<FlowRow> rows;
+  for (int j = 0; j < n_; ++j)
+    rows.push_back(FlowRow{&form_.f[static_cast<std::size_t>(j)], 0, &form_.g[static_cast<std::size_t>(j)]});
+  return affine_box_rates(rows, form_.d, form_.phi[static_cast<std::size_t>(r_)], form_.b,
+                          reference_.empty() ? nullptr : &reference_.back(), x, t_hi, u_max, why);
 }
 
 LanePlant StateSpacePlant::lane_plant() const {

@@ -52,6 +52,10 @@ class ChainPlant final : public Plant {
   /// When f, g, d depend on t alone: sup |f| + sup |g| (u_max + sup |d|) + sup |r^(n)| over
   /// [0, horizon] (sampled); nullopt when any of them depends on the state.
   std::optional<double> chain_rate_bound(int loop, double u_max, double horizon) const override;
+  /// x' = (x2, ..., xn, f + g (u + d)) and e_n' = f + g (u + d) − r^(n) over the box, enclosed
+  /// from the expressions' syntax trees (plants/reachable_bound.hpp).
+  std::optional<BoxRates> box_rates(int loop, const std::vector<expr::Interval>& x, double t_hi, double u_max,
+                                    std::string* why) const override;
 
   bool has_reference() const { return !reference_.empty(); }
   /// True when f, g and d are functions of t alone, so x_n' = f + g (u + d) does not depend on

@@ -15,6 +15,7 @@
 #include <string_view>
 #include <vector>
 
+#include "uchosma/expr/interval.hpp"
 #include "uchosma/plants/car_model.hpp"
 #include "uchosma/plants/chain_model.hpp"
 #include "uchosma/plants/helicopter_model.hpp"
@@ -46,6 +47,13 @@ struct LanePlant {
   int chain_order = 0;  ///< the one loop's order (chain, state_space)
   std::vector<const Expression*> time_terms;
   const Expression* disturbance = nullptr;
+};
+
+/// Enclosures over a box of physical states, every t in [0, t_hi] and every |u_j| ≤ u_max, the
+/// disturbance included (Plant::box_rates; docs/theory.md §12, "Reachable boxes").
+struct BoxRates {
+  std::vector<expr::Interval> dx;  ///< x_j' for each physical state
+  expr::Interval last_rate;        ///< the loop's e_n' (reference r^(n) included)
 };
 
 struct LoopInfo {
@@ -139,6 +147,14 @@ class Plant {
   /// Time-only terms are sampled (sampled_sup_abs). nullopt where the plant states none (the
   /// default; state-dependent f, g or d, coupled loops).
   virtual std::optional<double> chain_rate_bound(int loop, double u_max, double horizon) const;
+
+  /// Interval enclosures of x' and of loop `loop`'s e_n' over the box x (one interval per state),
+  /// t in [0, t_hi] and |u_j| ≤ u_max, for the minimum-time bound of plants whose rate depends on
+  /// the state (plants/reachable_bound.hpp). nullopt with `why` where the plant has no interval
+  /// form of its equations (the default: the built-in car and helicopter) or an expression has no
+  /// finite enclosure on the box.
+  virtual std::optional<BoxRates> box_rates(int loop, const std::vector<expr::Interval>& x, double t_hi,
+                                            double u_max, std::string* why) const;
 
   /// The plant's lane model for the vector engine (kind none by default).
   virtual LanePlant lane_plant() const { return {}; }
