@@ -113,12 +113,27 @@ std::string TuneSummary::MinimumTimeReport() const {
   if (!minimum_time) return "";
   const tuner::MinimumTimeGap& gap = *minimum_time;
   if (!gap.computed) return "minimum-time bound not computed: " + gap.why;
+  bool reachable = false;
+  for (const std::string& r : gap.rate_sources) reachable = reachable || r == "reachable box";
+  std::string rates;
+  if (!reachable) {
+    rates = fmt::format("rate bound{} {}: actuator authority plus sup |d|", gap.rate_bounds.size() > 1 ? "s" : "",
+                        nlohmann::json(gap.rate_bounds).dump());
+  } else {  // per start: |e_n'| over the box the runs from there cannot leave on [0, T]
+    auto at = [](const std::vector<uchosma::ReachableMinimumTime>& v) {
+      for (const auto& r : v)
+        if (!r.box.empty()) return fmt::format("A = {:.6g} on [0, {:.4g} s]", r.A, r.T);
+      return std::string("-");
+    };
+    rates = fmt::format("rate bounds over each start's reachable box, interval arithmetic: {} from the worst case's "
+                        "start, {} from the hardest",
+                        at(gap.reachable_at_worst_ic), at(gap.reachable_at_hardest_ic));
+  }
   std::string text = fmt::format(
       "worst case {} from {}; any controller with |u| <= {:.6g} needs >= {:.4g} s from there, and >= {:.4g} s "
-      "from the scenario's hardest start {} (rate bound{} {}: actuator authority plus sup |d|)",
+      "from the scenario's hardest start {} ({})",
       format_settling_time(details.best_full.worst_settling), nlohmann::json(worst_ic).dump(), gap.u_max,
-      gap.at_worst_ic, gap.over_scenario, nlohmann::json(gap.hardest_ic).dump(), gap.rate_bounds.size() > 1 ? "s" : "",
-      nlohmann::json(gap.rate_bounds).dump());
+      gap.at_worst_ic, gap.over_scenario, nlohmann::json(gap.hardest_ic).dump(), rates);
   // Say how the bound was obtained where it is not the closed form of orders 1 and 2.
   std::string how;
   for (const std::string& m : gap.methods)

@@ -21,11 +21,7 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
   }
   const Plant& plant = *problem.plant;
   const auto loops = plant.loops();
-  if (plant.physical_initial_conditions()) {
-    gap.why = "the initial conditions are physical states; the bound is stated for chain coordinates";
-    return gap;
-  }
-  if (ics.empty() || ics.front().size() != static_cast<std::size_t>(plant.chain_dim())) {
+  if (ics.empty() || ics.front().size() != static_cast<std::size_t>(plant.ic_dim())) {
     gap.why = "the initial conditions carry augmented (super-twisting) coordinates; the bound is stated for chains";
     return gap;
   }
@@ -35,44 +31,110 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
     for (std::size_t l = 0; l < loops.size(); ++l) measured.push_back(static_cast<int>(l));
   std::vector<int> offsets(loops.size(), 0);
   for (std::size_t l = 1; l < loops.size(); ++l) offsets[l] = offsets[l - 1] + loops[l - 1].order;
+  // Per loop: the plant's state-independent rate bound, or else a reachable box per start.
+  std::vector<bool> reachable;
   for (int l : measured) {
     const std::optional<double> A = plant.chain_rate_bound(l, u_max, problem.scenario.horizon);
-    if (!A || !(*A > 0.0)) {
-      gap.why = fmt::format("plant '{}' states no bound on loop {}'s rate (state-dependent terms or coupled loops)",
-                            plant.kind(), loops[static_cast<std::size_t>(l)].name);
-      return gap;
-    }
-    gap.rate_bounds.push_back(*A);
+    reachable.push_back(!A || !(*A > 0.0));
+    gap.rate_bounds.push_back(A && *A > 0.0 ? *A : 0.0);
+    gap.rate_sources.push_back(reachable.back() ? "reachable box" : "state-independent");
   }
+  const bool physical = plant.physical_initial_conditions();
+  // The physical state and the chain coordinates of an initial condition at t = 0.
+  auto states_of = [&](const std::vector<double>& ic, std::vector<double>* x, std::vector<double>* e) {
+    x->assign(static_cast<std::size_t>(plant.state_dim()), 0.0);
+    e->assign(static_cast<std::size_t>(plant.chain_dim()), 0.0);
+    if (physical) {
+      *x = ic;
+      plant.chain_from_state(0.0, x->data(), e->data());
+    } else {
+      *e = ic;
+      plant.state_from_chain(0.0, e->data(), x->data());
+    }
+  };
   // methods: the method of the bound for each loop (order 3 can, in principle, fall back per
   // initial condition to the order-2 bound; fallbacks counts those over `ics`).
   gap.methods.assign(measured.size(), "");
-  auto bound = [&](const std::vector<double>& ic, bool tally) {
+  std::string failure;  // the first start and loop without a bound
+  auto bound = [&](const std::vector<double>& ic, bool tally, std::vector<ReachableMinimumTime>* boxes) {
+    std::vector<double> x, all;
+    try {
+      states_of(ic, &x, &all);
+    } catch (const std::exception& ex) {
+      if (failure.empty()) failure = fmt::format("no physical state for the start {}: {}", nlohmann::json(ic).dump(), ex.what());
+      return 0.0;
+    }
+    boxes->assign(measured.size(), ReachableMinimumTime{});
     double t = 0.0;
     for (std::size_t m = 0; m < measured.size(); ++m) {
       const int l = measured[m];
-      const auto begin = ic.begin() + offsets[static_cast<std::size_t>(l)];
-      const std::vector<double> e(begin, begin + loops[static_cast<std::size_t>(l)].order);
-      const MinimumTimeBound b = min_time_to_box(e, gap.rate_bounds[m], problem.scenario.eps);
+      MinimumTimeBound b;
+      if (reachable[m]) {
+        ReachableMinimumTime r = reachable_minimum_time(plant, l, x, u_max, problem.scenario.eps, problem.scenario.horizon);
+        if (!r.computed) {
+          if (failure.empty())
+            failure = fmt::format("plant '{}' states no bound on loop {}'s rate from the start {}: {}", plant.kind(),
+                                  loops[static_cast<std::size_t>(l)].name, nlohmann::json(ic).dump(), r.why);
+          return 0.0;
+        }
+        b.time = r.time;
+        b.method = r.method;
+        (*boxes)[m] = std::move(r);
+      } else {
+        const auto begin = all.begin() + offsets[static_cast<std::size_t>(l)];
+        const std::vector<double> e(begin, begin + loops[static_cast<std::size_t>(l)].order);
+        b = min_time_to_box(e, gap.rate_bounds[m], problem.scenario.eps);
+      }
       if (b.method != MinimumTimeMethod::fallback_order2) gap.methods[m] = describe(b.method);
       else if (tally) ++gap.fallbacks;
       t = std::max(t, b.time);
     }
     return t;
   };
-  if (worst_ic.size() == ics.front().size()) gap.at_worst_ic = bound(worst_ic, false);
+  if (worst_ic.size() == ics.front().size()) gap.at_worst_ic = bound(worst_ic, false, &gap.reachable_at_worst_ic);
   for (const auto& ic : ics) {
-    const double t = bound(ic, true);
+    std::vector<ReachableMinimumTime> boxes;
+    const double t = bound(ic, true, &boxes);
     if (gap.hardest_ic.empty() || t > gap.over_scenario) {
       gap.over_scenario = t;
       gap.hardest_ic = ic;
+      gap.reachable_at_hardest_ic = std::move(boxes);
     }
   }
+  if (!failure.empty()) {
+    MinimumTimeGap none;
+    none.u_max = u_max;
+    none.worst_ic = worst_ic;
+    none.why = failure;
+    return none;
+  }
+  // A reachable loop's rate bound is its box's at the hardest start.
+  for (std::size_t m = 0; m < measured.size(); ++m)
+    if (reachable[m] && m < gap.reachable_at_hardest_ic.size()) gap.rate_bounds[m] = gap.reachable_at_hardest_ic[m].A;
   for (auto& m : gap.methods)
     if (m.empty()) m = describe(MinimumTimeMethod::fallback_order2);
   gap.computed = true;
   return gap;
 }
+
+namespace {
+
+nlohmann::json to_json(const std::vector<ReachableMinimumTime>& boxes, const std::vector<std::string>& sources) {
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t m = 0; m < boxes.size(); ++m) {
+    if (m >= sources.size() || sources[m] != "reachable box") {
+      out.push_back(nullptr);
+      continue;
+    }
+    const ReachableMinimumTime& r = boxes[m];
+    nlohmann::json box = nlohmann::json::array();
+    for (const auto& i : r.box) box.push_back({i.lo, i.hi});
+    out.push_back({{"bound", r.time}, {"T", r.T}, {"A", r.A}, {"clamped", r.clamped}, {"box", box}});
+  }
+  return out;
+}
+
+}  // namespace
 
 nlohmann::json to_json(const MinimumTimeGap& g) {
   if (!g.computed) return {{"computed", false}, {"why", g.why}};
@@ -81,7 +143,12 @@ nlohmann::json to_json(const MinimumTimeGap& g) {
           {"rate_bounds", g.rate_bounds},
           {"methods", g.methods},
           {"fallbacks", g.fallbacks},
-          {"disturbance", "sup |d| over the horizon added to the actuator authority (sampled)"},
+          {"rate_sources", g.rate_sources},
+          {"disturbance", "state-independent: sup |d| over the horizon added to the actuator authority (sampled); "
+                          "reachable box: d enclosed with the rest of e_n' over the box (interval arithmetic)"},
+          {"over_scenario_is", "the largest bound over the scenario's grid starts (initial_conditions)"},
+          {"reachable_at_worst_ic", to_json(g.reachable_at_worst_ic, g.rate_sources)},
+          {"reachable_at_hardest_ic", to_json(g.reachable_at_hardest_ic, g.rate_sources)},
           {"worst_ic", g.worst_ic},
           {"at_worst_ic", g.at_worst_ic},
           {"hardest_ic", g.hardest_ic},

@@ -4,15 +4,19 @@
 // largest such time over the scenario's initial conditions. Per loop, the plant's
 // Plant::chain_rate_bound A_l (actuator authority plus sup |d|: the disturbance can at most add its
 // own size) and theory/minimum_time.hpp's bound for its chain; the loop that needs longest decides.
-// Computed for loops of any order whose plant states a rate bound (chain plants with f, g, d in t
-// alone, the robot arm): exact time-optimal bounds for orders 1 to 3, the last three coordinates'
-// bound for higher orders (`methods`); otherwise `why` says what is missing.
+// Loops whose plant states a state-independent rate bound (chain plants with f, g, d in t alone,
+// the robot arm) use it for every start; the others (chain plants with f(x), state_space plants)
+// get a rate bound per start from a certified reachable box (plants/reachable_bound.hpp,
+// docs/theory.md §12, "Reachable boxes"). Exact time-optimal bounds for orders 1 to 3, the last
+// three coordinates' bound for higher orders (`methods`); otherwise `why` says what is missing
+// (the car and the helicopter: no interval form of their equations).
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "uchosma/plants/reachable_bound.hpp"
 #include "uchosma/problem/problem.hpp"
 
 namespace uchosma::tuner {
@@ -21,14 +25,17 @@ struct MinimumTimeGap {
   bool computed = false;
   std::string why;                 ///< when not computed
   double u_max = 0.0;
-  std::vector<double> rate_bounds; ///< A_l per measured loop
+  std::vector<double> rate_bounds; ///< A_l per measured loop (a reachable loop: its box's A at hardest_ic)
+  std::vector<std::string> rate_sources; ///< per measured loop: "state-independent" or "reachable box"
   std::vector<std::string> methods; ///< per measured loop, how its bound was obtained (describe())
   int fallbacks = 0;               ///< (initial condition, loop) pairs where order 3 was not certified
                                    ///< and the weaker order-2 bound was used
   std::vector<double> worst_ic;    ///< the tuned gains' worst initial condition
   double at_worst_ic = 0.0;        ///< no controller settles faster from worst_ic
   std::vector<double> hardest_ic;  ///< the scenario's initial condition that needs longest
-  double over_scenario = 0.0;      ///< the bound from hardest_ic
+  double over_scenario = 0.0;      ///< the bound from hardest_ic: the largest over the grid starts
+  /// Per measured loop, the reachable box (T, A, box) behind the bound (reachable loops only).
+  std::vector<ReachableMinimumTime> reachable_at_worst_ic, reachable_at_hardest_ic;
 };
 
 /// The bound for `ics` (the scenario's full set) and the tuned worst initial condition.
