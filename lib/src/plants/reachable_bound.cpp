@@ -21,6 +21,7 @@ constexpr double kGrowth = 1.25;      // each enlargement reaches 1.25 x0 ± T·
 constexpr int kHalvings = 40;         // T down to 2^-40 of the first guess
 constexpr int kDoublings = 10;        // T up (towards the horizon) while the bound reaches T
 constexpr int kBisections = 12;
+constexpr int kContractions = 20;    // B -> x0 ± T·D(B) after certification, at most
 constexpr double kRunaway = 1e12;     // a box this many times the start's size is not closing
 
 double magnitude(const Interval& i) { return std::max(std::abs(i.lo), std::abs(i.hi)); }
@@ -46,6 +47,31 @@ struct Candidate {
   std::vector<Interval> box;
   MinimumTimeMethod method = MinimumTimeMethod::closed_form;
 };
+
+// A certified box B shrinks to B' = x0 ± T·D(B): D(B') ⊂ D(B) (enclosures are monotone under
+// inclusion), so x0 ± T·D(B') ⊂ B' and B' is certified too; checked again all the same, and
+// repeated while it still shrinks by more than 10⁻³ (at most kContractions times).
+std::vector<Interval> contract(const Plant& plant, int loop, const std::vector<double>& x0, double T, double u_max,
+                               std::vector<Interval> box) {
+  for (int k = 0; k < kContractions; ++k) {
+    std::vector<Interval> next(box.size());
+    std::optional<BoxRates> rates = plant.box_rates(loop, box, T, u_max, nullptr);
+    if (!rates) return box;
+    for (std::size_t j = 0; j < box.size(); ++j) next[j] = around(x0[j], T * magnitude(rates->dx[j]) * (1.0 + 1e-12));
+    rates = plant.box_rates(loop, next, T, u_max, nullptr);
+    if (!rates) return box;
+    double shrink = 0.0;
+    for (std::size_t j = 0; j < box.size(); ++j) {
+      const Interval need = around(x0[j], T * magnitude(rates->dx[j]) * (1.0 + 1e-12));
+      if (need.lo < next[j].lo || need.hi > next[j].hi) return box;
+      const double width = box[j].hi - box[j].lo;
+      if (width > 0.0) shrink = std::max(shrink, 1.0 - (next[j].hi - next[j].lo) / width);
+    }
+    box = std::move(next);
+    if (shrink < 1e-3) break;
+  }
+  return box;
+}
 
 }  // namespace
 
@@ -81,7 +107,7 @@ std::optional<std::vector<Interval>> certify_reachable_box(const Plant& plant, i
       next[j] = {std::min(box[j].lo, grown.lo), std::max(box[j].hi, grown.hi)};
     }
     // Every trajectory stays in x0 ± tD ⊂ box before it could first leave the box: it never does.
-    if (inside) return box;
+    if (inside) return contract(plant, loop, x0, T, u_max, std::move(box));
     box = std::move(next);
     double start = 1.0, size = 0.0;
     for (std::size_t j = 0; j < x0.size(); ++j) {

@@ -19,8 +19,9 @@ class Plant;
 
 /// A box that every trajectory from x0 (a physical state) with |u_j| ≤ u_max stays in on
 /// [0, T], found by enlarging [x0, x0] to x0 ± 1.25·T·D (at most 60 times) until x0 ± T·D lies
-/// inside; nullopt with `why` when it does not close (T too long for the plant's growth) or the
-/// plant has no enclosure of its flow (Plant::box_rates).
+/// inside, then shrunk to x0 ± T·D(B) while that still certifies (at most 20 times); nullopt with
+/// `why` when it does not close (T too long for the plant's growth) or the plant has no
+/// enclosure of its flow (Plant::box_rates).
 std::optional<std::vector<expr::Interval>> certify_reachable_box(const Plant& plant, int loop,
                                                                  const std::vector<double>& x0, double T,
                                                                  double u_max, std::string* why);
