@@ -98,7 +98,9 @@ void check_box_contains_run(const std::string& name, std::size_t ic_index) {
     }
   EXPECT_GT(checked, 10) << name;
   // And the bound is no more than the run's own settling time.
-  if (r.status == SimStatus::settled) EXPECT_LE(b.time, *r.settling_time);
+  if (r.status == SimStatus::settled) {
+    EXPECT_LE(b.time, *r.settling_time);
+  }
 }
 
 TEST(MinimumTimeBound, TheReachableBoxContainsTheMassSpringFrictionRuns) {
