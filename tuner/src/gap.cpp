@@ -40,7 +40,9 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
     gap.rate_sources.push_back(reachable.back() ? "reachable box" : "state-independent");
   }
   const bool physical = plant.physical_initial_conditions();
-  // The physical state and the chain coordinates of an initial condition at t = 0.
+  const bool any_reachable = std::find(reachable.begin(), reachable.end(), true) != reachable.end();
+  // The chain coordinates of an initial condition at t = 0, and its physical state where a
+  // reachable box needs it.
   auto states_of = [&](const std::vector<double>& ic, std::vector<double>* x, std::vector<double>* e) {
     x->assign(static_cast<std::size_t>(plant.state_dim()), 0.0);
     e->assign(static_cast<std::size_t>(plant.chain_dim()), 0.0);
@@ -49,7 +51,7 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
       plant.chain_from_state(0.0, x->data(), e->data());
     } else {
       *e = ic;
-      plant.state_from_chain(0.0, e->data(), x->data());
+      if (any_reachable) plant.state_from_chain(0.0, e->data(), x->data());
     }
   };
   // methods: the method of the bound for each loop (order 3 can, in principle, fall back per
