@@ -91,12 +91,16 @@ TEST(PaperPlants, RobotArmUnderTheSampledEngineConverges) {
   EXPECT_NEAR(*r.settling_time, *e.settling_time, 0.02 * *e.settling_time);
 }
 
-TEST(Sampled, ExactChainPropagationAgreesWithCvode) {
-  // double_integrator.toml: chain, f = 0, g = 1, d = sin t — propagated in closed form between
-  // samples (Gauss–Legendre for ∫ d); CVODE is an independent method for the same ZOH system.
+// double_integrator.toml: chain, f = 0, g = 1, d = sin t — propagated in closed form between
+// samples (Gauss–Legendre for ∫ d); RK4 (the default integrator) and CVODE, forced on the same ZOH
+// system, are independent methods for it.
+class SampledExactChain : public ::testing::TestWithParam<PlantIntegrator> {};
+
+TEST_P(SampledExactChain, ClosedFormAgreesWithTheIntegrator) {
   const Problem p = shipped("double_integrator");
   const ClosedLoop loop = make_closed_loop(p);
   SimOptions o = sim_options_from_problem(p);
+  EXPECT_EQ(o.settings.plant_integrator, PlantIntegrator::rk4);  // the default
   o.settings.method = SimulationMethod::sampled;
   o.settings.sample_period = 1e-3;
   o.settings.step = 1e-3;
@@ -105,39 +109,20 @@ TEST(Sampled, ExactChainPropagationAgreesWithCvode) {
   o.output_rate = 10.0;
   const SimResult exact = simulate(loop, {4.0, -2.0}, o);
   o.force_ode_solver = true;
-  o.settings.plant_integrator = PlantIntegrator::cvode;
+  o.settings.plant_integrator = GetParam();
   const SimResult ode = simulate(loop, {4.0, -2.0}, o);
   ASSERT_EQ(exact.trajectory->t.size(), ode.trajectory->t.size());
   double worst = 0.0;
   for (std::size_t j = 0; j < exact.trajectory->t.size(); ++j)
-    for (int i = 0; i < 2; ++i)
-      worst = std::max(worst, std::abs(exact.trajectory->x[j][i] - ode.trajectory->x[j][i]));
-  EXPECT_LT(worst, 1e-6);
+    for (int i = 0; i < 2; ++i) worst = std::max(worst, std::abs(exact.trajectory->x[j][i] - ode.trajectory->x[j][i]));
+  // RK4's error on sin t over h = 1e-3 is ~h⁴/120 per step; CVODE's is its tolerance, rtol 1e-9.
+  EXPECT_LT(worst, GetParam() == PlantIntegrator::rk4 ? 1e-9 : 1e-6);
+  EXPECT_GT(worst, 0.0);  // a different method: not the closed form again
   EXPECT_NEAR(exact.integral_u2, ode.integral_u2, 1e-6 * exact.integral_u2);
 }
 
-TEST(Sampled, ExactChainPropagationAgreesWithRk4) {
-  // The same closed-form chain as above, forced through the default RK4 substeps.
-  const Problem p = shipped("double_integrator");
-  const ClosedLoop loop = make_closed_loop(p);
-  SimOptions o = sim_options_from_problem(p);
-  ASSERT_EQ(o.settings.plant_integrator, PlantIntegrator::rk4);  // the default
-  o.settings.method = SimulationMethod::sampled;
-  o.settings.sample_period = 1e-3;
-  o.settings.step = 1e-3;
-  o.horizon = 3.0;
-  o.record_trajectory = true;
-  o.output_rate = 10.0;
-  const SimResult exact = simulate(loop, {4.0, -2.0}, o);
-  o.force_ode_solver = true;
-  const SimResult rk4 = simulate(loop, {4.0, -2.0}, o);
-  ASSERT_EQ(exact.trajectory->t.size(), rk4.trajectory->t.size());
-  double worst = 0.0;
-  for (std::size_t j = 0; j < exact.trajectory->t.size(); ++j)
-    for (int i = 0; i < 2; ++i) worst = std::max(worst, std::abs(exact.trajectory->x[j][i] - rk4.trajectory->x[j][i]));
-  EXPECT_LT(worst, 1e-9);  // RK4's error on sin t over h = 1e-3: ~h⁴/120 per step
-  EXPECT_GT(worst, 0.0);   // a different method: not the closed form again
-}
+INSTANTIATE_TEST_SUITE_P(Integrators, SampledExactChain,
+                         ::testing::Values(PlantIntegrator::rk4, PlantIntegrator::cvode));
 
 // The nonlinear shipped plants (no closed form between samples), over the first 1.5 s, while the
 // states are far from the origin (near it the sliding mode amplifies any 10⁻¹⁰ difference into
