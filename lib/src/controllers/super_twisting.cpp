@@ -46,6 +46,7 @@ SuperTwistingController::SuperTwistingController(SuperTwistingGains gains, bool 
   if (standard && (gains.mu1 != 1.0 || gains.mu2 != 0.0))
     throw std::invalid_argument("SuperTwistingController: the standard algorithm needs mu1 = 1, mu2 = 0");
   split_.gains = gains;
+  law_ = gains.law();
   split_.sigma_state = 0;
   split_.integral_index = -1;
   split_.v_index = 0;

@@ -32,7 +32,9 @@ struct SuperTwistingSplit {
 /// instantiated for SIMD lanes in lib/src/sim/vector/) and its gains as plain data. `none`: the
 /// law has no lane model yet and runs on the scalar engines.
 struct LaneLaw {
-  enum class Kind { none, uchosma, nominal, linear, twisting, ctsmc, hostc, nested_hosm, quasi_continuous };
+  enum class Kind {
+    none, uchosma, nominal, linear, twisting, ctsmc, hostc, nested_hosm, quasi_continuous, super_twisting
+  };
   Kind kind = Kind::none;
   UchosmaLaw uchosma;   ///< kind uchosma (UchosmaLoopModel)
   NominalLaw nominal;   ///< kind nominal (NominalLoopModel: Bhat–Bernstein)
@@ -43,6 +45,7 @@ struct LaneLaw {
   HostcLaw hostc;
   NestedHosmLaw nested_hosm;
   QuasiContinuousLaw quasi_continuous;
+  StaLaw super_twisting;  ///< kind super_twisting (SuperTwistingLoopModel: uniform_sta and sta)
 };
 
 class Controller {

@@ -14,6 +14,11 @@ class LaneModelController : public Controller {
                 double* u0) const override {
     Model::evaluate(law_, e, z, vchain, dz, sigma, u0);
   }
+  /// The model's implicit step (a no-op for laws without a super-twisting part, as the default).
+  void implicit_step(double h, const double* z, double u0, double sigma, double F, double* vchain,
+                     double* z_next) const override {
+    Model::implicit_step(law_, h, z, u0, sigma, F, vchain, z_next);
+  }
   LaneLaw lane_law() const override {
     LaneLaw l;
     l.kind = K;

@@ -11,12 +11,15 @@
 //                "Sliding order and sliding accuracy in sliding mode control", IJC 58(6), 1993,
 //                in the φ-normalisation of Moreno & Osorio, IEEE TAC 57(4), 2012).
 //
-// The laws themselves are the templates of super_twisting_law.hpp (written once for any scalar).
+// The laws themselves are SuperTwistingLoopModel (controllers/uchosma_loop.hpp) on the templates of
+// super_twisting_law.hpp and implicit_super_twisting.hpp, written once for any scalar: the scalar
+// engines and the vector engine's lanes run the same model.
 // Internal state z = (v); −v estimates F once e1 = 0. The initial condition of these loops is
 // (z1, z2) of paper eq. (5), z2 = v + F: augmented_dim() = 1 (see Controller::augmented_dim).
 #include <string>
 
 #include "uchosma/controllers/controller.hpp"
+#include "uchosma/controllers/lane_model_controller.hpp"
 #include "uchosma/controllers/registry.hpp"
 #include "uchosma/controllers/super_twisting_law.hpp"
 
@@ -28,7 +31,9 @@ SuperTwistingGains uniform_sta_gains_from_spec(const ControllerSpec& spec, int n
 /// Keys: lambda [k1, k2] (> 0) only; μ1 = 1, μ2 = 0 forced. Only n = 1.
 SuperTwistingGains sta_gains_from_spec(const ControllerSpec& spec, int n);
 
-class SuperTwistingController final : public Controller {
+class SuperTwistingController final
+    : public LaneModelController<SuperTwistingLoopModel, LaneLaw::Kind::super_twisting,
+                                 &LaneLaw::super_twisting> {
  public:
   /// `standard` selects the kind name "sta" (gains must then have μ1 = 1, μ2 = 0) instead of
   /// "uniform_sta". Throws std::invalid_argument for invalid gains.
@@ -38,10 +43,13 @@ class SuperTwistingController final : public Controller {
   int order() const override { return 1; }
   int internal_dim() const override { return 1; }
   double control(const double* e, const double* z) const override {
-    return super_twisting_output(split_.gains, e[0], z[0]);
+    double vchain, dz, sigma, u0;
+    evaluate(e, z, &vchain, &dz, &sigma, &u0);
+    return vchain;
   }
-  void internal_rate(const double* e, const double* /*z*/, double* dz) const override {
-    dz[0] = super_twisting_integrator_rate(split_.gains, e[0]);
+  void internal_rate(const double* e, const double* z, double* dz) const override {
+    double vchain, sigma, u0;
+    evaluate(e, z, &vchain, dz, &sigma, &u0);
   }
   const SuperTwistingSplit* super_twisting() const override { return &split_; }
   std::optional<double> disturbance_estimate(const double* z) const override { return -z[0]; }

@@ -57,6 +57,41 @@ struct UchosmaLoopModel {
   }
 };
 
+/// The super-twisting laws on a first-order loop alone (controllers/super_twisting.hpp: kinds
+/// uniform_sta and sta, paper eqs. 2–3), UCHOSMA's u_D with σ = e_1 and neither u0 nor I:
+///   v_chain = −λ1 φ1(e_1) + v,   v' = −λ2 φ2(e_1),
+/// the implicit step the same sta_implicit_step as UCHOSMA's (docs/theory.md §11) with u0 = 0,
+/// and the estimate −v. Internal state z = (v). The loop's initial condition has the extra
+/// coordinate z2 = v + F (paper eq. 5, Controller::augmented_dim), which also counts for
+/// settling: `aug` = 1 with v at z[v_index].
+struct SuperTwistingLoopModel {
+  using Params = StaLaw;
+  static constexpr int nz = 1;           ///< (v)
+  static constexpr bool has_sta = true;  ///< σ = e_1, the implicit step and the estimate −v
+  static constexpr int aug = 1, v_index = 0;
+
+  template <class T>
+  static void evaluate(const StaLaw& g, const T* e, const T* z, T* vchain, T* dz, T* sigma, T* u0) {
+    T p1, p2;
+    sta_phis(g, e[0], &p1, &p2);
+    *vchain = T(-g.lambda1) * p1 + z[0];
+    dz[0] = T(-g.lambda2) * p2;
+    *sigma = e[0];
+    *u0 = T(0.0);
+  }
+
+  template <class T>
+  static void implicit_step(const StaLaw& g, double h, const T* z, const T& u0, const T& sigma,
+                            const T& F, T* vchain, T* z_next) {
+    sta_implicit_step(g, h, sigma, z[0], F, u0, vchain, &z_next[0]);
+  }
+
+  template <class T>
+  static T disturbance_estimate(const T* z) {
+    return -z[0];
+  }
+};
+
 /// What the loop models of laws without a super-twisting part share: σ is NaN and u0 is 0 (as
 /// Controller::evaluate gives them), no σ or estimate is measured, and `implicit` is explicit
 /// Euler: the implicit step leaves the chain input and z + h z' as they are.
