@@ -141,7 +141,7 @@ TEST(LaneModels, DeclaredByThePlantsAndLawsThatHaveThem) {
   for (const Case& c : {Case{"robot_arm", LanePlant::Kind::robot_arm, LaneLaw::Kind::uchosma},
                         Case{"car", LanePlant::Kind::car, LaneLaw::Kind::uchosma},
                         Case{"helicopter", LanePlant::Kind::helicopter, LaneLaw::Kind::uchosma},
-                        Case{"uniform_sta", LanePlant::Kind::none, LaneLaw::Kind::none}}) {
+                        Case{"uniform_sta", LanePlant::Kind::chain, LaneLaw::Kind::super_twisting}}) {
     const Problem p = shipped(c.problem);
     const ClosedLoop loop = make_closed_loop(p);
     EXPECT_EQ(loop.plant->lane_plant().kind, c.plant) << c.problem;

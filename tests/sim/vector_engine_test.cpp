@@ -161,10 +161,6 @@ TEST_F(VectorEngine, RunsTheShippedArmCarAndHelicopterOnEulerAndImplicitButNotSa
     SimOptions o = options(p, SimulationMethod::sampled, 1e-3, 1.0);
     EXPECT_FALSE(runs_on_vector_engine(loop, o)) << name;
   }
-  // A law without a lane model (uniform_sta, a first-order loop with an augmented coordinate)
-  // stays on the scalar engine.
-  const Problem sta = shipped("uniform_sta");
-  EXPECT_FALSE(runs_on_vector_engine(make_closed_loop(sta), options(sta, SimulationMethod::euler, 1e-3, 1.0)));
 }
 
 TEST_F(VectorEngine, AgreesWithTheScalarEngineWithinTheStatedTolerances) {
@@ -876,12 +872,14 @@ TEST_F(VectorEngine, RunsStateSpacePlantsOnEulerAndImplicit) {
     }
     EXPECT_FALSE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << name;
   }
-  // Relative degree 1 (a first-order loop) and five states stay on the scalar engine.
+  // Relative degree 1 (a first-order loop, StateSpaceModel<1>) runs on the lanes; five states
+  // stay on the scalar engine.
   const Problem r1 = state_space_problem("r1", "states = [\"p\", \"v\"]\nf = [\"-p\", \"-v + p\"]\n"
                                                "g = [\"1\", \"0\"]\noutput = \"p\"",
                                          "0", "kind = \"linear\"\nk = [2.0]", "[[-1.0, 1.0], [-1.0, 1.0]]");
   ASSERT_EQ(r1.plant->loops()[0].order, 1);
-  EXPECT_FALSE(runs_on_vector_engine(make_closed_loop(r1), options(r1, SimulationMethod::euler, 1e-3, 1.0)));
+  for (SimulationMethod m : kMethods)
+    EXPECT_TRUE(runs_on_vector_engine(make_closed_loop(r1), options(r1, m, 1e-3, 1.0))) << method_name(m);
   const Problem n5 = state_space_problem("n5", "states = [\"p\", \"v\", \"a\", \"b\", \"c\"]\n"
                                                "f = [\"v\", \"-p\", \"-a\", \"-b\", \"-c\"]\n"
                                                "g = [\"0\", \"1\", \"1\", \"1\", \"1\"]\noutput = \"p\"",
@@ -1042,5 +1040,155 @@ TEST_F(VectorEngine, StateSpaceSingularInputMapOnLanesAsOnTheScalarEngine) {
     }
   }
 }
+// ---- First-order loops under the super-twisting laws (SuperTwistingLoopModel, controllers/
+// uchosma_loop.hpp: kinds uniform_sta and sta, paper eqs. 2–3) on ChainModel<1>, with the
+// augmented settling coordinate z2 = v + F (paper eq. 5). problems/uniform_sta.toml and the same
+// loop under the standard algorithm (μ1 = 1, μ2 = 0; λ2 μ1²/2 = 1.5 > Δ = 1). The plant has no
+// transcendental function of the state and d(t) is one compiled sin per lane, so the file's
+// tolerances apply.
+Problem sta_problem() {
+  std::ifstream in(std::string(UCHOSMA_PROBLEMS_DIR) + "/uniform_sta.toml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string edited = std::regex_replace(text.str(), std::regex("\nkind = \"uniform_sta\""), "\nkind = \"sta\"");
+  edited = std::regex_replace(edited, std::regex("\nmu = \\[[^\\]]*\\]"), "");
+  return parse_problem(edited, "sta.toml");
+}
+
+std::vector<std::pair<std::string, Problem>> first_order_problems() {
+  std::vector<std::pair<std::string, Problem>> out;
+  out.emplace_back("uniform_sta", shipped("uniform_sta"));
+  out.emplace_back("sta", sta_problem());
+  return out;
+}
+
+TEST_F(VectorEngine, RunsTheFirstOrderSuperTwistingLawsOnEulerAndImplicit) {
+  for (const auto& [name, p] : first_order_problems()) {
+    const ClosedLoop loop = make_closed_loop(p);
+    ASSERT_EQ(loop.controllers[0]->kind(), name);
+    ASSERT_EQ(loop.controllers[0]->augmented_dim(), 1) << name;
+    EXPECT_EQ(loop.plant->lane_plant().kind, LanePlant::Kind::chain) << name;
+    EXPECT_EQ(loop.controllers[0]->lane_law().kind, LaneLaw::Kind::super_twisting) << name;
+    for (SimulationMethod m : kMethods) {
+      SimOptions o = options(p, m, 1e-3, 1.0);
+      ASSERT_TRUE(runs_on_vector_engine(loop, o)) << name << " " << method_name(m);
+      EXPECT_FALSE(runs_on_vector_engine(loop, scalar(o))) << name;
+      o.measured_loops = {0};
+      EXPECT_TRUE(runs_on_vector_engine(loop, o)) << name << " measuring loop 0";
+    }
+    EXPECT_FALSE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << name;
+  }
+}
+
+TEST_F(VectorEngine, FirstOrderSuperTwistingAgreesWithTheScalarEngine) {
+  for (const auto& [name, p] : first_order_problems()) {
+    const ClosedLoop loop = make_closed_loop(p);
+    const double h = 1e-4;
+    for (SimulationMethod m : kMethods) {
+      SimOptions o = options(p, m, h, testing::full_or_light(10.0, 2.0));
+      o.record_trajectory = true;
+      o.output_rate = 50.0;
+      int settled = 0;
+      for (const auto& ic : ics_of(p, testing::full_or_light(4, 1))) {
+        const std::string what = name + " " + method_name(m) + " ic " + ::testing::PrintToString(ic);
+        const auto [a, b] = both(loop, ic, o);
+        // The chain plants' tolerances (ChainPlantsAgreeWithTheScalarEngine above, and why).
+        const bool euler = m == SimulationMethod::euler;
+        ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, h, euler ? 5e-6 : 1e-8, what, euler ? 1e-2 : 1e-3));
+        // Settling counts z2 = v + F as well as e1: the same grid step on both engines.
+        EXPECT_EQ(a.settling_time, b.settling_time) << what;
+        settled += a.status == SimStatus::settled;
+        EXPECT_LE(std::abs(a.sup_sigma_after_settling - b.sup_sigma_after_settling),
+                  0.2 * std::max(a.sup_sigma_after_settling, b.sup_sigma_after_settling) + 1e-15)
+            << what << " sup_sigma " << a.sup_sigma_after_settling << " vs " << b.sup_sigma_after_settling;
+        EXPECT_LE(std::abs(a.disturbance_error_after_settling - b.disturbance_error_after_settling),
+                  0.2 * std::max(a.disturbance_error_after_settling, b.disturbance_error_after_settling) + 1e-12)
+            << what << " estimate error " << a.disturbance_error_after_settling << " vs "
+            << b.disturbance_error_after_settling;
+        ASSERT_TRUE(a.trajectory && b.trajectory) << what;
+        const Trajectory &ta = *a.trajectory, &tb = *b.trajectory;
+        ASSERT_EQ(ta.t.size(), tb.t.size()) << what;
+        for (std::size_t k = 0; k < ta.t.size(); ++k) {
+          EXPECT_LE(std::abs(ta.x[k][0] - tb.x[k][0]), 1e-5 * std::max(1.0, std::abs(tb.x[k][0])))
+              << what << " x1 at t = " << ta.t[k];
+          EXPECT_LE(std::abs(ta.disturbance_estimate[k][0] - tb.disturbance_estimate[k][0]),
+                    1e-5 * std::max(1.0, std::abs(tb.disturbance_estimate[k][0])))
+              << what << " -v at t = " << ta.t[k];
+        }
+      }
+      EXPECT_GT(settled, 0) << name << " " << method_name(m) << ": the case needs runs that settle";
+    }
+  }
+}
+
+// The implicit step's set-valued region (controllers/implicit_super_twisting.hpp): once σ_k = e1
+// is 0 and |w| ≤ h² λ2 μ1²/2, σ_{k+1} = 0 exactly and v_{k+1} = −F_k, so the applied input is
+// −d(t_k) − σ_k/h, and the Euler step of x1' = u + d lands x1 on 0 up to the rounding of that one
+// step (|σ| ~ 1e-21 here, docs/theory.md §11). From there |σ_k/h| is below half an ulp of d, so
+// the input is −d exactly and x1 stays where it landed: on the lanes as on doubles, once on the set
+// (0.1 s after settling: the approach inside ε takes finite time) every recorded e1 is one and the
+// same value of at most 1e-18 — no chattering, which a selection other than the exact 0 (a
+// nonzero σ_{k+1}, φ2 = ±μ1²/2) would cause at the scale h² λ2 ~ 1e-8 — and the estimate
+// −v_k = F_{k−1} + σ_{k−1}/h trails F_k = d(t_k) by at most h sup |d'| = h (d = 1 + 0.5 sin 2t).
+TEST_F(VectorEngine, FirstOrderSuperTwistingStaysExactlyOnTheSlidingSetOnLanes) {
+  for (const auto& [name, p] : first_order_problems()) {
+    const ClosedLoop loop = make_closed_loop(p);
+    const double h = 1e-4;
+    SimOptions o = options(p, SimulationMethod::implicit, h, testing::full_or_light(6.0, 3.0));
+    o.record_trajectory = true;
+    o.output_rate = 100.0;
+    for (const std::vector<double>& ic : {std::vector<double>{0.0, 5.0}, std::vector<double>{-3.0, 2.0}}) {
+      const std::string what = name + " ic " + ::testing::PrintToString(ic);
+      const auto [a, b] = both(loop, ic, o);
+      for (const SimResult* r : {&a, &b}) {
+        const std::string which = what + (r == &a ? " lanes" : " scalar");
+        ASSERT_EQ(r->status, SimStatus::settled) << which;
+        const Trajectory& tr = *r->trajectory;
+        int on_set = 0;
+        double landed = 0.0;
+        for (std::size_t k = 0; k < tr.t.size(); ++k) {
+          if (tr.t[k] < *r->settling_time + 0.1) continue;  // the last approach inside ε
+          if (on_set == 0) landed = tr.e[k][0];
+          EXPECT_EQ(tr.e[k][0], landed) << which << " e1 at t = " << tr.t[k];
+          EXPECT_EQ(tr.sigma[k][0], landed) << which << " sigma at t = " << tr.t[k];
+          EXPECT_LE(std::abs(tr.disturbance_estimate[k][0] - tr.disturbance[k][0]), 1.0001 * h + 1e-12)
+              << which << " -v vs F at t = " << tr.t[k];
+          EXPECT_NEAR(tr.disturbance[k][0], 1.0 + 0.5 * std::sin(2.0 * tr.t[k]), 1e-12) << which;
+          ++on_set;
+        }
+        EXPECT_LE(std::abs(landed), 1e-18) << which;
+        EXPECT_GT(on_set, 50) << which << ": the run must spend time on the sliding set";
+      }
+    }
+  }
+}
+
+TEST_F(VectorEngine, FirstOrderSuperTwistingBatchesGiveEveryJobItsLoneRunOnAnyThreadCount) {
+  for (const auto& [name, p] : first_order_problems()) {
+    const ClosedLoop loop = make_closed_loop(p);
+    for (SimulationMethod m : kMethods) {
+      SimOptions o = options(p, m, 1e-3, testing::full_or_light(3.0, 1.0));
+      o.divergence_limit = 25.0;  // the starts of the wider box below beyond it end at once
+      o.eps = 1e-2;  // z2 = v + F ≈ h |d'| ~ h = 1e-3 on the sliding set: ε = 1e-3 would not settle
+      std::vector<BatchJob> jobs;
+      for (const auto& ic : ics_of(p, 140)) jobs.push_back({{3 * ic[0], 3 * ic[1]}, nullptr});
+      for (int threads : {1, 2}) {
+        const BatchSummary s = simulate_batch(loop, jobs, o, threads);
+        int ended_early = 0, settled = 0;
+        for (std::size_t i = 0; i < jobs.size(); ++i) {
+          const SimResult lone = simulate(loop, jobs[i].e0, o);
+          EXPECT_EQ(s.results[i].engine, SimEngine::vector_lanes) << i;
+          EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
+          ended_early += lone.status == SimStatus::diverged;
+          settled += lone.status == SimStatus::settled;
+          expect_same_run(s.results[i], lone, name + " " + method_name(m) + " " + std::to_string(i));
+        }
+        EXPECT_GT(ended_early, 0) << name << ": the case needs lanes that end early";
+        EXPECT_GT(settled, 0) << name << ": the case needs lanes that settle";
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace uchosma

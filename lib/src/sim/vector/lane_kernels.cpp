@@ -59,6 +59,14 @@ void store_metrics(const Rows& R, int m, int c, const MetricLanes<Vec>& s) {
 // with 38; GCC 12, bench/README.md "Compile time of the lane kernels"), so one translation unit
 // still serves.
 
+// A law's extra settling coordinates per loop (engine.cpp settling_coordinates): z_v + F for the
+// first-order super-twisting laws (Law::aug = 1, paper eq. 5), none for the others.
+template <class Law>
+constexpr int law_aug() {
+  if constexpr (requires { Law::aug; }) return Law::aug;
+  else return 0;
+}
+
 // One chunk of W lanes at column c: FixedStepLane::step's point, on the models' templates.
 template <class P, class Law>
 UCHOSMA_LANE_FLATTEN Mask chunk(const typename P::Params& pp, const typename Law::Params* lp, const StepInput& in,
@@ -74,7 +82,9 @@ UCHOSMA_LANE_FLATTEN Mask chunk(const typename P::Params& pp, const typename Law
     if constexpr (requires { P::local(pp, in.t, x); }) return P::local(pp, in.t, x);
     else return P::local(pp, x);
   }();
-  Vec e[ne];
+  // One spare row for a first-order chain: nested_hosm_psi's loop over e[1..r−1] runs no time for
+  // r = 1, which GCC's -Warray-bounds cannot see through the runtime r.
+  Vec e[ne > 1 ? ne : 2];
   P::chain(pp, in.tt, local, x, e);
   Vec vchain[nl], dz[nza], sigma[nl], u0[nl];
   for (int l = 0; l < nl; ++l)
@@ -112,12 +122,17 @@ UCHOSMA_LANE_FLATTEN Mask chunk(const typename P::Params& pp, const typename Law
   Vec dx[nx];
   P::rhs(pp, in.tt, local, x, u, d, dx);
   if (in.need_F && !implicit) lumped(dx);
-  // sliding_errors and settling_coordinates (engine.cpp): over the measured loops.
-  Vec sigma_abs(0.0), dist_err(0.0), err[ne];
+  // sliding_errors and settling_coordinates (engine.cpp): over the measured loops; a law's extra
+  // coordinates (law_aug) follow the chain's, one loop after the other.
+  constexpr int la = law_aug<Law>(), n_err = ne + nl * la;
+  Vec sigma_abs(0.0), dist_err(0.0), err[n_err];
   for (int i = 0; i < ne; ++i) err[i] = e[i];
+  if constexpr (la > 0)
+    for (int l = 0; l < nl; ++l) err[ne + l] = z[l * lz + Law::v_index] + F[l];
   for (int l = 0; l < nl; ++l) {
     if (!in.measure_all && !in.loop_measured[l]) {
       for (int i = 0; i < P::loop_order[l]; ++i) err[P::loop_offset[l] + i] = Vec(0.0);
+      if constexpr (la > 0) err[ne + l] = Vec(0.0);
       continue;
     }
     if (!Law::has_sta) continue;  // sliding_errors: loops with a super-twisting part only
@@ -128,7 +143,7 @@ UCHOSMA_LANE_FLATTEN Mask chunk(const typename P::Params& pp, const typename Law
   MetricLanes<Vec> m = load_metrics(R, M.m, c);
   Vec u_prev[nu];
   for (int j = 0; j < nu; ++j) u_prev[j] = load(R[M.uprev + j] + c);
-  observe_metrics(m, ok, in.t, in.h, in.eps, err, ne, u, u_prev, nu,
+  observe_metrics(m, ok, in.t, in.h, in.eps, err, n_err, u, u_prev, nu,
                   in.measure_all ? nullptr : in.loop_measured, in.have_prev, sigma_abs, dist_err);
   store_metrics(R, M.m, c, m);
   for (int j = 0; j < nu; ++j) store(R[M.uprev + j] + c, u_prev[j]);
@@ -180,9 +195,9 @@ void advance(const RowMap& M, double* soa, int cap, int n, double h, bool implic
 
 }  // namespace
 
-// Plants of one loop of order N from expressions, with the laws that exist for order N (N = 2..4:
-// a first-order loop stays on the scalar engine): UCHOSMA, Bhat–Bernstein's, linear and
-// nested_hosm for every N; hostc for N = 2, 3; twisting, ctsmc and quasi_continuous for N = 2.
+// Plants of one loop of order N from expressions, with the laws that exist for order N (N = 1..4):
+// UCHOSMA, Bhat–Bernstein's, linear and nested_hosm for every N; the super-twisting laws
+// (uniform_sta, sta) for N = 1; hostc for N = 2, 3; twisting, ctsmc and quasi_continuous for N = 2.
 // P is ChainModel<N> (f, g, d compiled: expr/codegen.hpp) or StateSpaceModel<N> (relative
 // degree N, the normal form compiled).
 template <class P, int N>
@@ -191,6 +206,8 @@ StepKernel order_kernel(int law_kind) {
   if (law_kind == kNestedHosm) return &step<P, NestedHosmLoopModel>;
   if (law_kind == kUchosma) return &step<P, UchosmaLoopModel>;
   if (law_kind == kNominal) return &step<P, NominalLoopModel>;
+  if constexpr (N == 1)
+    if (law_kind == kSuperTwisting) return &step<P, SuperTwistingLoopModel>;
   if constexpr (N == 2 || N == 3)
     if (law_kind == kHostc) return &step<P, HostcLoopModel>;
   if constexpr (N == 2) {
@@ -202,10 +219,12 @@ StepKernel order_kernel(int law_kind) {
 }
 
 StepKernel step_kernel(int plant_kind, int law_kind) {
-  static_assert(kMaxLaneChainOrder == 4);
+  static_assert(kMinLaneChainOrder == 1 && kMaxLaneChainOrder == 4);
+  if (plant_kind == kChain1) return order_kernel<ChainModel<1>, 1>(law_kind);
   if (plant_kind == kChain1 + 1) return order_kernel<ChainModel<2>, 2>(law_kind);
   if (plant_kind == kChain1 + 2) return order_kernel<ChainModel<3>, 3>(law_kind);
   if (plant_kind == kChain1 + 3) return order_kernel<ChainModel<4>, 4>(law_kind);
+  if (plant_kind == kStateSpace1) return order_kernel<StateSpaceModel<1>, 1>(law_kind);
   if (plant_kind == kStateSpace1 + 1) return order_kernel<StateSpaceModel<2>, 2>(law_kind);
   if (plant_kind == kStateSpace1 + 2) return order_kernel<StateSpaceModel<3>, 3>(law_kind);
   if (plant_kind == kStateSpace1 + 3) return order_kernel<StateSpaceModel<4>, 4>(law_kind);

@@ -76,7 +76,7 @@ using AdvanceKernel = void (*)(const RowMap&, double* soa, int cap, int n, doubl
 enum PlantKindId : int { kRobotArm = 1, kCar = 2, kHelicopter = 3, kChain1 = 11, kStateSpace1 = 21 };
 enum LawKindId : int {
   kUchosma = 1, kNominal = 2, kLinear = 3, kTwisting = 4, kCtsmc = 5, kHostc = 6, kNestedHosm = 7,
-  kQuasiContinuous = 8
+  kQuasiContinuous = 8, kSuperTwisting = 9
 };
 
 /// The kernel for a plant and a law, or nullptr when the build has no SIMD path or the pair has

@@ -45,6 +45,7 @@ static_assert(static_cast<int>(LaneLaw::Kind::ctsmc) == lanes::kCtsmc);
 static_assert(static_cast<int>(LaneLaw::Kind::hostc) == lanes::kHostc);
 static_assert(static_cast<int>(LaneLaw::Kind::nested_hosm) == lanes::kNestedHosm);
 static_assert(static_cast<int>(LaneLaw::Kind::quasi_continuous) == lanes::kQuasiContinuous);
+static_assert(static_cast<int>(LaneLaw::Kind::super_twisting) == lanes::kSuperTwisting);
 
 /// Trajectories per block of the vector engine: eight AVX-512 vectors. The time-only terms (r,
 /// r', r'', d: muparser, ~28 % of the arm's time at 32 lanes) are evaluated once per step for
@@ -70,12 +71,14 @@ PlantDims plant_dims(const LanePlant& p) {
     case LanePlant::Kind::car: return dims_of<CarModel>(p.car);
     case LanePlant::Kind::helicopter: return dims_of<HelicopterModel>(p.helicopter);
     case LanePlant::Kind::chain:
-      static_assert(kMaxLaneChainOrder == 4);
+      static_assert(kMinLaneChainOrder == 1 && kMaxLaneChainOrder == 4);
+      if (p.chain_order == 1) return dims_of<ChainModel<1>>(p.chain);
       if (p.chain_order == 2) return dims_of<ChainModel<2>>(p.chain);
       if (p.chain_order == 3) return dims_of<ChainModel<3>>(p.chain);
       if (p.chain_order == 4) return dims_of<ChainModel<4>>(p.chain);
       break;
     case LanePlant::Kind::state_space:  // nx: the padded state (StateSpaceModel)
+      if (p.chain_order == 1) return dims_of<StateSpaceModel<1>>(p.state_space);
       if (p.chain_order == 2) return dims_of<StateSpaceModel<2>>(p.state_space);
       if (p.chain_order == 3) return dims_of<StateSpaceModel<3>>(p.state_space);
       if (p.chain_order == 4) return dims_of<StateSpaceModel<4>>(p.state_space);
@@ -91,6 +94,7 @@ struct LoopLaws {
   LaneLaw::Kind kind = LaneLaw::Kind::none;
   int nz = 0;  ///< per loop
   bool has_sta = false;  ///< a super-twisting part: else `implicit` is explicit Euler
+  int aug = 0, v_index = 0;  ///< per loop: extra initial-condition coordinates, z index of v
   std::vector<UchosmaLaw> uchosma;
   std::vector<NominalLaw> nominal;
   std::vector<LinearLaw> linear;
@@ -99,6 +103,7 @@ struct LoopLaws {
   std::vector<HostcLaw> hostc;
   std::vector<NestedHosmLaw> nested_hosm;
   std::vector<QuasiContinuousLaw> quasi_continuous;
+  std::vector<StaLaw> super_twisting;
   const void* params() const {
     if (kind == LaneLaw::Kind::uchosma) return uchosma.data();
     if (kind == LaneLaw::Kind::nominal) return nominal.data();
@@ -108,6 +113,7 @@ struct LoopLaws {
     if (kind == LaneLaw::Kind::hostc) return hostc.data();
     if (kind == LaneLaw::Kind::nested_hosm) return nested_hosm.data();
     if (kind == LaneLaw::Kind::quasi_continuous) return quasi_continuous.data();
+    if (kind == LaneLaw::Kind::super_twisting) return super_twisting.data();
     return nullptr;
   }
 };
@@ -126,10 +132,16 @@ LoopLaws loop_laws(const Layout& L) {
     if (law.kind == LaneLaw::Kind::hostc) out.hostc.push_back(law.hostc);
     if (law.kind == LaneLaw::Kind::nested_hosm) out.nested_hosm.push_back(law.nested_hosm);
     if (law.kind == LaneLaw::Kind::quasi_continuous) out.quasi_continuous.push_back(law.quasi_continuous);
+    if (law.kind == LaneLaw::Kind::super_twisting) out.super_twisting.push_back(law.super_twisting);
   }
   auto model = [&out](auto m) {
-    out.nz = decltype(m)::nz;
-    out.has_sta = decltype(m)::has_sta;
+    using M = decltype(m);
+    out.nz = M::nz;
+    out.has_sta = M::has_sta;
+    if constexpr (requires { M::aug; }) {
+      out.aug = M::aug;
+      out.v_index = M::v_index;
+    }
   };
   if (out.kind == LaneLaw::Kind::uchosma) model(UchosmaLoopModel{});
   if (out.kind == LaneLaw::Kind::nominal) model(NominalLoopModel{});
@@ -139,6 +151,7 @@ LoopLaws loop_laws(const Layout& L) {
   if (out.kind == LaneLaw::Kind::hostc) model(HostcLoopModel{});
   if (out.kind == LaneLaw::Kind::nested_hosm) model(NestedHosmLoopModel{});
   if (out.kind == LaneLaw::Kind::quasi_continuous) model(QuasiContinuousLoopModel{});
+  if (out.kind == LaneLaw::Kind::super_twisting) model(SuperTwistingLoopModel{});
   return out;
 }
 
@@ -195,7 +208,7 @@ std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const
   if (!(m == SimulationMethod::euler || m == SimulationMethod::implicit) || !opt.vector_lanes ||
       !cpu_runs_simd_kernels())
     return nullptr;
-  if (L.n_aug != 0 || L.nloops > lanes::kMaxLoops || L.nu > lanes::kMaxInputs) return nullptr;
+  if (L.nloops > lanes::kMaxLoops || L.nu > lanes::kMaxInputs) return nullptr;
   auto v = std::make_shared<VectorModels>();
   v->plant = L.plant->lane_plant();
   v->laws = loop_laws(L);
@@ -211,7 +224,13 @@ std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const
   const PlantDims& d = v->dims;
   // A state_space model's state is padded: its first L.nx rows are the plant's.
   const bool nx_fits = state_space ? d.nx >= L.nx && v->plant.state_space.n == L.nx : d.nx == L.nx;
-  const bool agree = nx_fits && d.ne == L.ne && d.nu == L.nu && d.nloops == L.nloops &&
+  // The augmented coordinates (z_v + F, paper eq. 5): the kernel puts loop l's at e's end + l.
+  bool aug_fits = v->laws.aug * L.nloops == L.n_aug;
+  for (int l = 0; l < L.nloops && aug_fits; ++l) {
+    const LoopSlot& s = L.loops[static_cast<std::size_t>(l)];
+    aug_fits = s.aug == v->laws.aug && (s.aug == 0 || s.v_z == l * v->laws.nz + v->laws.v_index);
+  }
+  const bool agree = nx_fits && aug_fits && d.ne == L.ne && d.nu == L.nu && d.nloops == L.nloops &&
                      v->laws.nz * L.nloops == L.nz && (L.measure_all || L.nu == L.nloops) &&
                      static_cast<int>(v->plant.time_terms.size()) <= 8 &&
                      (v->plant.time_terms.empty() || static_cast<int>(v->plant.time_terms.size()) == d.n_time) &&

@@ -5,13 +5,14 @@
 // scalar engine runs on doubles. Today, on every loop of the robot arm, the car or the helicopter
 // (one law for all loops): UCHOSMA, Bhat–Bernstein's law, and the comparison laws linear,
 // twisting, ctsmc, hostc, nested_hosm and quasi_continuous (controllers/comparison_laws.hpp) where
-// the loop's order is one they support (docs/theory.md §11), on chain plants of order 2..4
+// the loop's order is one they support (docs/theory.md §11), on chain plants of order 1..4
 // whose f, g, d compile (ChainModel, expr/codegen.hpp) and on state_space plants of relative
-// degree 2..4 with at most 4 states whose normal form compiles (StateSpaceModel, the state padded
-// to 4 rows), with the same laws where the order fits. Everything else — the super-twisting laws
-// on first-order loops (augmented coordinates), `sampled`, chain plants of higher order,
-// state_space plants of r = 1 or N > 4, expressions outside the compiled grammar — runs on the
-// scalar engine (fixed_step.cpp).
+// degree 1..4 with at most 4 states whose normal form compiles (StateSpaceModel, the state padded
+// to 4 rows), with the same laws where the order fits, and on first-order loops of those also the
+// super-twisting laws uniform_sta and sta (SuperTwistingLoopModel, with their augmented
+// coordinate z2 = v + F, paper eq. 5). Everything else — `sampled`, chain plants of higher order,
+// state_space plants of N > 4, expressions outside the compiled grammar — runs on the scalar
+// engine (fixed_step.cpp).
 //
 // It is the engine for those loops whether the block has one lane (simulate) or many
 // (simulate_batch), so a job's result does not depend on the blocking or the thread count, and
