@@ -809,7 +809,8 @@ TEST_F(VectorEngine, ChainBatchesGiveEveryJobItsLoneRunOnAnyThreadCount) {
 // with the state padded to 4 rows. The same equations and compiled arithmetic as the chain
 // plants, so the chain plants' tolerances apply. Plants: problems/pendulum_motor.toml (N = r = 3),
 // pendulum_chain restated as physics (N = r = 2), two with internal dynamics (N = 3 and 4,
-// r = 2) and a fourth-order cascade under the linear law (N = r = 4).
+// r = 2), a fourth-order cascade under the linear law (N = r = 4) and a plant of relative degree 1
+// under uniform_sta (N = 2, r = 1).
 Problem state_space_problem(const std::string& name, const std::string& plant, const std::string& d,
                             const std::string& controller, const std::string& ic_box) {
   std::string grid = "[2";  // two points along each row of the box
@@ -858,6 +859,14 @@ std::vector<std::pair<std::string, Problem>> state_space_problems() {
                                        "g = [\"0\", \"0\", \"0\", \"1 + 0.2*cos(q2)\"]\noutput = \"q1\"",
                                        "0", "kind = \"linear\"\nk = [16.0, 32.0, 24.0, 8.0]",
                                        "[[-0.5, 0.5], [-0.5, 0.5], [-0.5, 0.5], [-0.5, 0.5]]"));
+  // Relative degree 1 with one internal direction under uniform_sta (StateSpaceModel<1>): the
+  // initial condition is the physical state and z2 = v + F (paper eq. 5).
+  out.emplace_back("internal2_uniform_sta",
+                   state_space_problem("internal2_uniform_sta",
+                                       "states = [\"p\", \"w\"]\nf = [\"-p + 0.5*sin(w)\", \"-w + 0.3*p\"]\n"
+                                       "g = [\"1\", \"0\"]\noutput = \"p\"",
+                                       "1 + 0.5*sin(2*t)", "kind = \"uniform_sta\"\nlambda = [6.0, 8.0]\nmu = [1.0, 1.0]",
+                                       "[[-1.0, 1.0], [-0.5, 0.5], [-2.0, 2.0]]"));
   return out;
 }
 
