@@ -7,7 +7,8 @@
 // Defaults: robot_arm 32×32 (theorem variant, euler, h = 1e-4, 20 s), car 16×16×4, T = 2.
 // --chain: a chain or state_space plant from expressions on a grid of N points along each row of
 // its ic_box (problems/mass_spring_friction.toml and bench/pendulum_chain.toml have hand-written
-// baselines below; a state_space plant such as problems/pendulum_motor.toml has none).
+// baselines below; a state_space plant such as problems/pendulum_motor.toml and a law other than
+// UCHOSMA, such as problems/uniform_sta.toml's, have none).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -173,7 +174,7 @@ void run(const char* name, const std::vector<int>& n, int threads, double horizo
                                ? std::string(name)
                                : std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml";
   Problem p = load_problem(file);
-  p.controllers[0].variant = "theorem";
+  if (p.controllers[0].kind == "uchosma") p.controllers[0].variant = "theorem";  // others have none
   SimOptions o = sim_options_from_problem(p);
   o.settings.method = method;
   o.settings.step = 1e-4;
@@ -207,6 +208,7 @@ void run(const char* name, const std::vector<int>& n, int threads, double horizo
   // hand-written implicit loop (which adds the super-twisting solve).
   if (!baseline || loop.plant->kind() == "state_space") return;
   const auto* uc = dynamic_cast<const UchosmaController*>(loop.controllers[0].get());
+  if (!uc) return;  // the hand-written baselines are UCHOSMA's
   const Law law(uc->gains());
   const auto* car = dynamic_cast<const CarPlant*>(loop.plant.get());
   const bool chain = loop.plant->kind() == "chain";
