@@ -804,6 +804,53 @@ TEST_F(VectorEngine, ChainBatchesGiveEveryJobItsLoneRunOnAnyThreadCount) {
   }
 }
 
+// ---- Chains of order 5 and 6 (ChainModel<5>, ChainModel<6>): x_n' = u + 0.2 sin t under the laws
+// of every order with the registry's example gains (UCHOSMA: k + χ the coefficients of (s + 3)^n),
+// from starts in [−0.5, 0.5]^n. The same equations as the shorter chains, so their tolerances.
+Problem long_chain(int n, const std::string& law) {
+  const ControllerSpec spec = find_controller_kind(law)->example(n);
+  std::ostringstream text;
+  text.precision(17);
+  text << "name = \"chain" << n << "_" << law << "\"\n[plant]\nkind = \"chain\"\norder = " << n
+       << "\nf = \"0\"\ng = \"1\"\n[disturbance]\nd = \"0.2*sin(t)\"\nDelta = 0.2\n[controller]\nkind = \""
+       << spec.kind << "\"\n";
+  for (const auto& [key, values] : spec.params) {
+    text << key << " = [";
+    for (std::size_t i = 0; i < values.size(); ++i) text << (i ? ", " : "") << values[i];
+    text << "]\n";
+  }
+  text << "[scenario]\nic_box = [";
+  for (int i = 0; i < n; ++i) text << (i ? ", " : "") << "[-0.5, 0.5]";
+  text << "]\ngrid = [";
+  for (int i = 0; i < n; ++i) text << (i ? ", " : "") << "2";
+  text << "]\nhorizon = 10.0\neps = 1e-3\n[simulation]\nmethod = \"implicit\"\nstep = 1e-4\n";
+  return parse_problem(text.str(), "chain" + std::to_string(n) + ".toml");
+}
+
+TEST_F(VectorEngine, ChainsOfOrderFiveAndSixRunOnLanesAndAgree) {
+  for (int n : {5, 6}) {
+    for (const std::string law : {"uchosma", "bhat_bernstein", "linear"}) {
+      const Problem p = long_chain(n, law);
+      const ClosedLoop loop = make_closed_loop(p);
+      const double h = 1e-4;
+      for (SimulationMethod m : kMethods) {
+        SimOptions o = options(p, m, h, testing::full_or_light(10.0, 1.0));
+        ASSERT_TRUE(runs_on_vector_engine(loop, o)) << law << " order " << n << " " << method_name(m);
+        for (const auto& ic : ics_of(p, testing::full_or_light(2, 0))) {
+          const std::string what = law + " order " + std::to_string(n) + " " + method_name(m) + " ic " +
+                                   ::testing::PrintToString(ic);
+          const auto [a, b] = both(loop, ic, o);
+          const bool euler = m == SimulationMethod::euler;
+          ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, h, euler ? 5e-6 : 1e-8, what, euler ? 1e-2 : 1e-3));
+        }
+      }
+    }
+  }
+  // Order 7 has no lane model: the scalar engine runs it.
+  const Problem p7 = long_chain(7, "linear");
+  EXPECT_FALSE(runs_on_vector_engine(make_closed_loop(p7), options(p7, SimulationMethod::euler, 1e-3, 1.0)));
+}
+
 // ---- state_space plants (plants/state_space_model.hpp): the normal form found by GiNaC and
 // compiled into one function (expr/codegen.hpp, the chain's pipeline), on StateSpaceModel<r>
 // with the state padded to 4 rows. The same equations and compiled arithmetic as the chain

@@ -30,7 +30,7 @@ struct ChainLaneParams {
 };
 
 /// The orders the vector engine has chain kernels for.
-constexpr int kMinLaneChainOrder = 1, kMaxLaneChainOrder = 4;
+constexpr int kMinLaneChainOrder = 1, kMaxLaneChainOrder = 6;
 
 /// The equations for any order n (the scalar ChainPlant: n up to 64).
 struct ChainEquations {
@@ -59,7 +59,7 @@ struct ChainEquations {
   }
 };
 
-/// The lane model of a chain of order N (the vector engine instantiates it for N = 1..4).
+/// The lane model of a chain of order N (the vector engine instantiates it for N = 1..6).
 /// Storing x to memory for the compiled lanes function is the one cost the other plants do not
 /// have (an indirect call per W lanes).
 template <int N>

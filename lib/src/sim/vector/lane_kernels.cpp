@@ -195,15 +195,17 @@ void advance(const RowMap& M, double* soa, int cap, int n, double h, bool implic
 
 }  // namespace
 
-// Plants of one loop of order N from expressions, with the laws that exist for order N (N = 1..4):
-// UCHOSMA, Bhat–Bernstein's, linear and nested_hosm for every N; the super-twisting laws
-// (uniform_sta, sta) for N = 1; hostc for N = 2, 3; twisting, ctsmc and quasi_continuous for N = 2.
+// Plants of one loop of order N from expressions, with the laws that exist for order N (N = 1..6
+// for chains, 1..4 for state_space plants, whose r ≤ N ≤ 4): UCHOSMA, Bhat–Bernstein's and linear
+// for every N; nested_hosm for N ≤ 4 (kNestedHosmLawOrder); the super-twisting laws (uniform_sta,
+// sta) for N = 1; hostc for N = 2, 3; twisting, ctsmc and quasi_continuous for N = 2.
 // P is ChainModel<N> (f, g, d compiled: expr/codegen.hpp) or StateSpaceModel<N> (relative
 // degree N, the normal form compiled).
 template <class P, int N>
 StepKernel order_kernel(int law_kind) {
   if (law_kind == kLinear) return &step<P, LinearLoopModel>;
-  if (law_kind == kNestedHosm) return &step<P, NestedHosmLoopModel>;
+  if constexpr (N <= kNestedHosmLawOrder)
+    if (law_kind == kNestedHosm) return &step<P, NestedHosmLoopModel>;
   if (law_kind == kUchosma) return &step<P, UchosmaLoopModel>;
   if (law_kind == kNominal) return &step<P, NominalLoopModel>;
   if constexpr (N == 1)
@@ -219,11 +221,13 @@ StepKernel order_kernel(int law_kind) {
 }
 
 StepKernel step_kernel(int plant_kind, int law_kind) {
-  static_assert(kMinLaneChainOrder == 1 && kMaxLaneChainOrder == 4);
+  static_assert(kMinLaneChainOrder == 1 && kMaxLaneChainOrder == 6 && kMaxLaneStateSpaceStates == 4);
   if (plant_kind == kChain1) return order_kernel<ChainModel<1>, 1>(law_kind);
   if (plant_kind == kChain1 + 1) return order_kernel<ChainModel<2>, 2>(law_kind);
   if (plant_kind == kChain1 + 2) return order_kernel<ChainModel<3>, 3>(law_kind);
   if (plant_kind == kChain1 + 3) return order_kernel<ChainModel<4>, 4>(law_kind);
+  if (plant_kind == kChain1 + 4) return order_kernel<ChainModel<5>, 5>(law_kind);
+  if (plant_kind == kChain1 + 5) return order_kernel<ChainModel<6>, 6>(law_kind);
   if (plant_kind == kStateSpace1) return order_kernel<StateSpaceModel<1>, 1>(law_kind);
   if (plant_kind == kStateSpace1 + 1) return order_kernel<StateSpaceModel<2>, 2>(law_kind);
   if (plant_kind == kStateSpace1 + 2) return order_kernel<StateSpaceModel<3>, 3>(law_kind);

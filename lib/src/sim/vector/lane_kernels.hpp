@@ -72,7 +72,8 @@ using AdvanceKernel = void (*)(const RowMap&, double* soa, int cap, int n, doubl
 /// Plant and law kinds as ints (the values of LanePlant::Kind and LaneLaw::Kind, checked by the
 /// driver), so this header needs neither the plant nor the controller classes.
 /// A chain of order n (ChainModel<n>, n = kMinLaneChainOrder..kMaxLaneChainOrder) is kChain1 + n − 1,
-/// a state_space plant of relative degree r (StateSpaceModel<r>, the same range) kStateSpace1 + r − 1.
+/// a state_space plant of relative degree r (StateSpaceModel<r>, r = 1..kMaxLaneStateSpaceStates)
+/// kStateSpace1 + r − 1.
 enum PlantKindId : int { kRobotArm = 1, kCar = 2, kHelicopter = 3, kChain1 = 11, kStateSpace1 = 21 };
 enum LawKindId : int {
   kUchosma = 1, kNominal = 2, kLinear = 3, kTwisting = 4, kCtsmc = 5, kHostc = 6, kNestedHosm = 7,

@@ -71,11 +71,13 @@ PlantDims plant_dims(const LanePlant& p) {
     case LanePlant::Kind::car: return dims_of<CarModel>(p.car);
     case LanePlant::Kind::helicopter: return dims_of<HelicopterModel>(p.helicopter);
     case LanePlant::Kind::chain:
-      static_assert(kMinLaneChainOrder == 1 && kMaxLaneChainOrder == 4);
+      static_assert(kMinLaneChainOrder == 1 && kMaxLaneChainOrder == 6 && kMaxLaneStateSpaceStates == 4);
       if (p.chain_order == 1) return dims_of<ChainModel<1>>(p.chain);
       if (p.chain_order == 2) return dims_of<ChainModel<2>>(p.chain);
       if (p.chain_order == 3) return dims_of<ChainModel<3>>(p.chain);
       if (p.chain_order == 4) return dims_of<ChainModel<4>>(p.chain);
+      if (p.chain_order == 5) return dims_of<ChainModel<5>>(p.chain);
+      if (p.chain_order == 6) return dims_of<ChainModel<6>>(p.chain);
       break;
     case LanePlant::Kind::state_space:  // nx: the padded state (StateSpaceModel)
       if (p.chain_order == 1) return dims_of<StateSpaceModel<1>>(p.state_space);

@@ -5,7 +5,7 @@
 // scalar engine runs on doubles. Today, on every loop of the robot arm, the car or the helicopter
 // (one law for all loops): UCHOSMA, Bhat–Bernstein's law, and the comparison laws linear,
 // twisting, ctsmc, hostc, nested_hosm and quasi_continuous (controllers/comparison_laws.hpp) where
-// the loop's order is one they support (docs/theory.md §11), on chain plants of order 1..4
+// the loop's order is one they support (docs/theory.md §11), on chain plants of order 1..6
 // whose f, g, d compile (ChainModel, expr/codegen.hpp) and on state_space plants of relative
 // degree 1..4 with at most 4 states whose normal form compiles (StateSpaceModel, the state padded
 // to 4 rows), with the same laws where the order fits, and on first-order loops of those also the
