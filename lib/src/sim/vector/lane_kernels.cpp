@@ -55,9 +55,9 @@ void store_metrics(const Rows& R, int m, int c, const MetricLanes<Vec>& s) {
 }
 
 // UCHOSMA_LANE_FLATTEN (sim/vector/lane_flatten.hpp): every call into the models is inlined
-// into the chunk. In Release the file compiles in ~18 s of CPU with its 54 (plant, law) pairs (12.8 s
-// with 38; GCC 12, bench/README.md "Compile time of the lane kernels"), so one translation unit
-// still serves.
+// into the chunk. In Release the file compiles in ~26 s of CPU with its 70 (plant, law) pairs (24 s
+// with 64, 18 s with 54; GCC 12, bench/README.md "Compile time of the lane kernels"), so one
+// translation unit still serves.
 
 // A law's extra settling coordinates per loop (engine.cpp settling_coordinates): z_v + F for the
 // first-order super-twisting laws (Law::aug = 1, paper eq. 5), none for the others.
