@@ -721,6 +721,7 @@ TEST_F(VectorEngine, RunsChainPlantsFromExpressionsOnEulerAndImplicit) {
 // agrees with the scalar engine (muparser) within the tolerances of ChainPlantsAgreeWithTheScalarEngine.
 TEST_F(VectorEngine, ChainPlantsWithConditionsRunOnTheLanesAndAgree) {
   std::vector<std::pair<std::string, Problem>> cases;
+  cases.reserve(2);  // no growth from an empty vector: GCC 12 warns falsely (-Warray-bounds) there
   cases.emplace_back("d piecewise in t and x", shipped_with_d("double_integrator", "t >= 1.5 ? -0.5 : (x1 > 0 && x2 > 0 ? 0.8 : -0.8)"));
   {
     std::ifstream in(std::string(UCHOSMA_PROBLEMS_DIR) + "/double_integrator.toml");

@@ -12,7 +12,7 @@
 //   - or, as the reference (plant_integrator = "cvode"), with CVODE (Adams, fixed-point
 //     iteration), its memory created once per trajectory and reinitialised (CVodeReInit) at each
 //     sample, where the input jumps: adaptive, but every restart begins with tiny steps, which
-//     made it ~15× the cost of RK4 at step = 10⁻⁴ (bench/README.md, "engines_table").
+//     made it 5–14× the cost of RK4 at step = 10⁻⁴ (bench/README.md, "engines_table").
 // Metrics are taken on the grid of `step` inside each sample period when step divides Ts (else
 // at the samples only), with the true (unquantised) chain coordinates.
 #include <algorithm>

@@ -74,7 +74,7 @@ struct ScenarioSettings {
 enum class SimulationMethod { euler, implicit, sampled };
 /// How `sampled` integrates a plant between samples when it cannot propagate it in closed form
 /// (docs/theory.md §11): classical Runge–Kutta with substeps of at most `step`, or SUNDIALS CVODE
-/// (adaptive, restarted at every sample: the reference, ~15× the cost).
+/// (adaptive, restarted at every sample: an independent check, 5–14× the cost).
 enum class PlantIntegrator { rk4, cvode };
 
 struct SimulationSettings {
