@@ -1142,7 +1142,8 @@ TEST_F(VectorEngine, FirstOrderSuperTwistingAgreesWithTheScalarEngine) {
     const ClosedLoop loop = make_closed_loop(p);
     const double h = 1e-4;
     for (SimulationMethod m : kMethods) {
-      SimOptions o = options(p, m, h, testing::full_or_light(10.0, 2.0));
+      // Light: 5 s, so that sta from (0, 5) settles (at 3.60 s) under the sanitizers too.
+      SimOptions o = options(p, m, h, testing::full_or_light(10.0, 5.0));
       o.record_trajectory = true;
       o.output_rate = 50.0;
       int settled = 0;
@@ -1191,7 +1192,8 @@ TEST_F(VectorEngine, FirstOrderSuperTwistingStaysExactlyOnTheSlidingSetOnLanes) 
   for (const auto& [name, p] : first_order_problems()) {
     const ClosedLoop loop = make_closed_loop(p);
     const double h = 1e-4;
-    SimOptions o = options(p, SimulationMethod::implicit, h, testing::full_or_light(6.0, 3.0));
+    // sta from (0, 5) settles at 3.60 s, then needs 0.1 s + 50 samples on the set: 5 s at least.
+    SimOptions o = options(p, SimulationMethod::implicit, h, testing::full_or_light(6.0, 5.0));
     o.record_trajectory = true;
     o.output_rate = 100.0;
     for (const std::vector<double>& ic : {std::vector<double>{0.0, 5.0}, std::vector<double>{-3.0, 2.0}}) {
@@ -1224,11 +1226,12 @@ TEST_F(VectorEngine, FirstOrderSuperTwistingBatchesGiveEveryJobItsLoneRunOnAnyTh
   for (const auto& [name, p] : first_order_problems()) {
     const ClosedLoop loop = make_closed_loop(p);
     for (SimulationMethod m : kMethods) {
-      SimOptions o = options(p, m, 1e-3, testing::full_or_light(3.0, 1.0));
+      // Light: fewer starts, not a shorter horizon (in 1 s no sta run settles).
+      SimOptions o = options(p, m, 1e-3, 3.0);
       o.divergence_limit = 25.0;  // the starts of the wider box below beyond it end at once
       o.eps = 1e-2;  // z2 = v + F ≈ h |d'| ~ h = 1e-3 on the sliding set: ε = 1e-3 would not settle
       std::vector<BatchJob> jobs;
-      for (const auto& ic : ics_of(p, 140)) jobs.push_back({{3 * ic[0], 3 * ic[1]}, nullptr});
+      for (const auto& ic : ics_of(p, testing::full_or_light(140, 30))) jobs.push_back({{3 * ic[0], 3 * ic[1]}, nullptr});
       for (int threads : {1, 2}) {
         const BatchSummary s = simulate_batch(loop, jobs, o, threads);
         int ended_early = 0, settled = 0;
