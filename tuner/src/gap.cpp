@@ -95,6 +95,7 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
   };
   if (worst_ic.size() == ics.front().size()) gap.at_worst_ic = bound(worst_ic, false, &gap.reachable_at_worst_ic);
   for (const auto& ic : ics) {
+    if (!failure.empty()) break;  // the gap is not computed: the other starts' boxes would be discarded
     std::vector<ReachableMinimumTime> boxes;
     const double t = bound(ic, true, &boxes);
     if (gap.hardest_ic.empty() || t > gap.over_scenario) {

@@ -9,7 +9,7 @@
 //     ([simulation] plant_integrator = "rk4", the default): the input is constant between samples
 //     and the substeps end on them, so the plant's right-hand side is smooth over every substep
 //     and the method keeps its order 4;
-//   - or, as the reference (plant_integrator = "cvode"), with CVODE (Adams, fixed-point
+//   - or, as an independent check (plant_integrator = "cvode"), with CVODE (Adams, fixed-point
 //     iteration), its memory created once per trajectory and reinitialised (CVodeReInit) at each
 //     sample, where the input jumps: adaptive, but every restart begins with tiny steps, which
 //     made it 5–14× the cost of RK4 at step = 10⁻⁴ (bench/README.md, "engines_table").
