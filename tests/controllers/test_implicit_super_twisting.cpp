@@ -2,6 +2,7 @@
 // the set-valued band, monotonicity, and oddness for the corrected φ2.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -119,6 +120,39 @@ TEST(ImplicitSuperTwisting, NearTheBandTheRootIsAccurateRelativeToTheExcess) {
         EXPECT_NEAR(p, e, 1e-13 * e) << "rel " << rel;
       }
     }
+  }
+}
+
+// A Newton step below half an ulp of r rounds to r itself. Deciding convergence on the bracketed
+// step instead took the bracket's midpoint there and bisected from 0: up to ~30 iterations, on
+// about 9 % of the calls of a super-twisting run with the robot arm's gains. Every call must
+// now converge quickly, to a root that solves the equation, over the states such a run visits
+// (the closed loop σ' = −λ1 φ1(σ) + v + F, v' = −λ2 φ2(σ) stepped implicitly, F a sinusoid
+// larger than Theorem 1 allows, so it never settles on σ = 0).
+TEST(ImplicitSuperTwisting, ConvergesInFewIterationsAlongARun) {
+  const SuperTwistingGains g{.lambda1 = 4.4, .lambda2 = 3.0, .mu1 = 1.0, .mu2 = 1.0};
+  const double h = 1e-4, a = h * g.lambda1, b = h * h * g.lambda2;
+  for (double sigma0 : {1e-3, 1.0, 1e4}) {
+    double sigma = sigma0, v = 0.0;
+    int worst = 0;
+    long nonzero = 0;
+    for (long k = 0; k < 50000; ++k) {
+      const double F = 8.0 * std::sin(3.0 * k * h);
+      const double w = sigma + h * (v + F);
+      const auto s = solve_implicit_super_twisting(g, a, b, w);
+      if (s.z != 0.0) {
+        ++nonzero;
+        worst = std::max(worst, s.iterations);
+        ASSERT_NEAR(lhs(g, a, b, s.z), w, 1e-13 * std::abs(w)) << "k=" << k << " w=" << w;
+      }
+      double vchain = 0.0, v_next = 0.0;
+      sta_implicit_step(g.law(), h, sigma, v, F, 0.0, &vchain, &v_next);
+      EXPECT_EQ(v_next, s.z == 0.0 ? -sigma / h - F : v - h * g.lambda2 * s.phi2);
+      sigma = s.z;
+      v = v_next;
+    }
+    EXPECT_GT(nonzero, 40000) << "the run should stay off sigma = 0";
+    EXPECT_LE(worst, 4) << "from sigma0 = " << sigma0;
   }
 }
 

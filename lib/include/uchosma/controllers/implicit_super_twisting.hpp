@@ -23,6 +23,8 @@ template <class T>
 struct ImplicitStaStep {
   T z;     ///< the new σ
   T phi2;  ///< φ2 at z, with the set-valued selection at z = 0
+  T phi1;  ///< φ1 at z
+  int iterations = 0;  ///< Newton/bisection iterations run (on lanes: for the slowest lane)
 };
 
 /// Solves z + a φ1(z) + b φ2(z) = w for a ≥ 0, b > 0 (see above), lane by lane. w must be finite.
@@ -35,7 +37,7 @@ ImplicitStaStep<T> solve_implicit_sta(const StaLaw& g, double a, double b, const
   // |w| ≤ jump: z = 0, and φ2(0) ∈ [−μ1²/2, μ1²/2] is the selection with b φ2 = w.
   const Mask zero = target <= T(jump);
   const T phi2_zero = b > 0.0 ? w / T(b) : T(0.0);
-  if (Ops::all(zero)) return {T(0.0), phi2_zero};
+  if (Ops::all(zero)) return {T(0.0), phi2_zero, T(0.0)};
   const T s = Ops::select(w > T(0.0), T(1.0), T(-1.0));
   // For z = s r², the corrected φ2's linear term is 2μ1μ2 z (sign s); the as-printed one uses |z|.
   const T lin_sign = g.corrected ? s : T(1.0);
@@ -77,28 +79,46 @@ ImplicitStaStep<T> solve_implicit_sta(const StaLaw& g, double a, double b, const
   // root (about half the iterations of a start at the bracket's midpoint); a step that leaves the
   // bracket (lo, hi) is a bisection. The tolerances are relative to r, which is √|σ| and so may
   // be far below 1.
+  //   Converged is decided on the Newton step itself, before the bracket's safeguard: a step below
+  // half an ulp of r rounds to r, which is then a bracket end, and taking the midpoint instead
+  // threw the converged root away and bisected from 0 (up to ~30 iterations, on ~9 % of the
+  // calls of a robot-arm run, and on lanes the slowest lane sets the chunk's count).
+  //   For c2 > 0 every coefficient of p is ≥ 0, so r p''(r) ≤ 3 p'(r) and p'' is increasing:
+  // Newton's next error is ≤ (3/2) δ²/r for a step δ near the root. A step with 1.5 δ² ≤ ε r²
+  // therefore leaves the Newton point within one rounding of the root, and it is accepted without
+  // a further iteration to confirm it.
   const T tol(4.0 * std::numeric_limits<double>::epsilon());
+  const T eps(std::numeric_limits<double>::epsilon());
+  const Mask convex = c2 > T(0.0);
   T r = hi;
   Mask done = zero;
+  int iterations = 0;
   for (int it = 0; it < 200; ++it) {
     const T f = q(r) - excess;
     done = done || (f == T(0.0));  // an exact root: keep it (a bisection step would leave it)
     const Mask active = !done;
     if (!Ops::any(active)) break;
+    ++iterations;
     const Mask above = f > T(0.0);
     hi = Ops::select(active && above, r, hi);
     lo = Ops::select(active && !above, r, lo);
     const T d = dq(r);
-    T next = Ops::select(d > T(0.0), r - f / d, T(0.5) * (lo + hi));
-    next = Ops::select(next > lo && next < hi, next, T(0.5) * (lo + hi));
-    const Mask converged = Ops::abs(next - r) <= tol * r || hi - lo <= tol * hi;
+    const Mask has_newton = d > T(0.0);
+    const T newton = r - f / d;
+    const T delta = Ops::abs(newton - r);
+    const Mask newton_converged =
+        has_newton && (delta <= tol * r || (convex && T(1.5) * delta * delta <= eps * r * r));
+    T next = Ops::select(has_newton && newton > lo && newton < hi, newton, T(0.5) * (lo + hi));
+    next = Ops::select(newton_converged, newton, next);
+    const Mask converged = newton_converged || Ops::abs(next - r) <= tol * r || hi - lo <= tol * hi;
     r = Ops::select(active, next, r);
     done = done || (active && converged);
   }
   const T z = s * r * r;
   T p1, p2;
   sta_phis(g, z, &p1, &p2);
-  return {Ops::select(zero, T(0.0), z), Ops::select(zero, phi2_zero, p2)};
+  return {Ops::select(zero, T(0.0), z), Ops::select(zero, phi2_zero, p2), Ops::select(zero, T(0.0), p1),
+          iterations};
 }
 
 /// The implicit step of one super-twisting part (docs/theory.md §11): with w = σ_k + h (v_k + F_k)
@@ -111,21 +131,20 @@ void sta_implicit_step(const StaLaw& g, double h, const T& sigma, const T& v, co
   const T w = sigma + T(h) * (v + F);
   const ImplicitStaStep<T> sol = solve_implicit_sta(g, h * g.lambda1, h * h * g.lambda2, w);
   *v_next = ScalarOps<T>::select(sol.z == T(0.0), -sigma / T(h) - F, v - T(h * g.lambda2) * sol.phi2);
-  T p1, p2;
-  sta_phis(g, sol.z, &p1, &p2);
-  *vchain = u0 - T(g.lambda1) * p1 + *v_next;
+  *vchain = u0 - T(g.lambda1) * sol.phi1 + *v_next;
 }
 
 struct ImplicitSuperTwistingStep {
   double z = 0.0;     ///< the new σ
   double phi2 = 0.0;  ///< φ2 at z, with the set-valued selection at z = 0
+  int iterations = 0;  ///< Newton/bisection iterations run
 };
 
 /// Solves z + a φ1(z) + b φ2(z) = w for a ≥ 0, b > 0 (see above). w must be finite.
 inline ImplicitSuperTwistingStep solve_implicit_super_twisting(const SuperTwistingGains& g, double a,
                                                                double b, double w) {
   const ImplicitStaStep<double> s = solve_implicit_sta(g.law(), a, b, w);
-  return {s.z, s.phi2};
+  return {s.z, s.phi2, s.iterations};
 }
 
 }  // namespace uchosma
