@@ -62,6 +62,7 @@ struct Options {
   bool quiet = false;
   std::vector<std::string> loops;
   double tune_step = 0.0;
+  bool full_runs = false;
   std::string verify = "full";
   std::string start;  ///< gains file to start from instead of the problem's [controller]
 };
@@ -114,6 +115,7 @@ int run(const Options& opt) {
   to.threads = opt.threads;
   to.loops = opt.loops;
   to.tune_step = opt.tune_step;
+  to.stop_runs_once_settled = !opt.full_runs;
   TuneProgressLine line(progress);
   to.callbacks.push_back(&line);
   std::string why;
@@ -264,6 +266,10 @@ int program_main(int argc, char** argv) {
   app.add_option("--tune-step", opt.tune_step,
                  "simulation step while tuning [s] (default: max(h, min(5 h, horizon/40000)), h the problem's step)")
       ->check(CLI::PositiveNumber);
+  app.add_flag("--full-runs", opt.full_runs,
+               "simulate every run of the search to the horizon (default: a run ends once it has stayed in "
+               "the eps-ball for the dwell and twice its settling time; the acceptance scans and the verification always run the full "
+               "horizon). For plants whose runs may leave the ball again after the dwell");
   app.add_option("--verify", opt.verify,
                  "final verification: 'full' (uchosma-verify's full verification, report in DIR/report) or "
                  "'conditions' (Theorem 1 conditions only, DIR/report/conditions.json)")

@@ -362,6 +362,7 @@ std::string tune_json(const Problem& problem, const py::dict& options, py::objec
   kw.take("max_rounds", &to.max_rounds);
   kw.take("exchange_tolerance", &to.exchange_tolerance);
   kw.take("add_per_round", &to.add_per_round);
+  kw.take("stop_runs_once_settled", &to.stop_runs_once_settled);
   kw.take("checkpoint_every", &to.checkpoint_every);
   std::optional<std::string> resume;
   kw.take("resume", &resume);

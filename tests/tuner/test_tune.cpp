@@ -95,6 +95,24 @@ TEST(Tune, CheckpointOfAnotherSetUpIsRejected) {
   }
 }
 
+// The search's runs end once settled (TuneOptions::stop_runs_once_settled): on the tiny problem no
+// run leaves the ball after the dwell, so every evaluation's value, and so the whole search, is the
+// one of full-horizon runs: the same gains, value and evaluations, with runs cut short.
+TEST(Tune, RunsEndedOnceSettledGiveTheFullRunsResult) {
+  const Problem p = tiny_problem();
+  TuneOptions o = small_options();
+  o.stop_runs_once_settled = false;
+  const TuneResult full = tune(p, o);
+  o.stop_runs_once_settled = true;
+  const TuneResult cut = tune(p, o);
+  EXPECT_EQ(full.runs_ended_once_settled, 0);
+  EXPECT_GT(cut.runs_ended_once_settled, 0);
+  EXPECT_EQ(cut.theta, full.theta);
+  EXPECT_EQ(cut.best_full.value, full.best_full.value);
+  EXPECT_EQ(cut.evaluations, full.evaluations);
+  EXPECT_EQ(cut.simulations, full.simulations);
+}
+
 TEST(Tune, SameResultForOneAndTwoThreads) {
   const Problem p = tiny_problem();
   TuneOptions o = small_options();

@@ -135,7 +135,8 @@ Evaluation SettlingObjective::evaluate(const std::vector<double>& u, bool want_r
   std::vector<BatchJob> jobs;
   for (const auto& e0 : active_) jobs.push_back(BatchJob{e0, nullptr});
   SimOptions opt = opt_;
-  if (want_residuals) {
+  if (want_residuals) {  // residuals over the whole horizon
+    opt.stop_once_settled = false;
     opt.record_trajectory = true;
     opt.output_rate = 100.0 / opt.horizon;  // ~100 samples per trajectory
   }
@@ -149,6 +150,7 @@ Evaluation SettlingObjective::evaluate(const std::vector<double>& u, bool want_r
     const SimResult& r = b.results[j];
     worst = std::max(worst, job_cost(r, T));
     if (r.status != SimStatus::settled) ++unsettled;
+    else if (r.t_end < T) ++ev.ended_once_settled;
     const double scale = scale_of(active_[j], opt.eps);
     ev.cases.push_back(finite(std::isfinite(r.itae) ? r.itae / scale : kCap));
     if (want_residuals) {

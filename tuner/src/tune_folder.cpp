@@ -50,6 +50,7 @@ nlohmann::json to_json(const Problem& problem, const TuneOptions& options, const
                                {"last_stage_converged", r.search_stop.last_stage_converged},
                                {"stalled_evaluations", r.search_stop.stalled_evaluations}};
   summary["simulations"] = ts.simulations;
+  summary["runs_ended_once_settled"] = r.runs_ended_once_settled;  // search runs cut at settling + dwell
   summary["elapsed_seconds"] = ts.elapsed_seconds;
   summary["tune_step"] = r.tune_step;    // the objective's simulations and start_full
   summary["check_step"] = r.check_step;  // the acceptance scan and tuned_full: the problem's step

@@ -48,6 +48,7 @@ nlohmann::json eval_to_json(const LogEntry& e) {
   j["cases"] = e.eval.cases;
   if (!e.eval.residuals.empty()) j["residuals"] = e.eval.residuals;
   j["simulations"] = e.eval.simulations;
+  j["ended_once_settled"] = e.eval.ended_once_settled;
   j["peak_u"] = e.eval.peak_u;
   j["settled_fraction"] = e.eval.settled_fraction;
   j["best"] = e.best;
@@ -63,6 +64,7 @@ LogEntry eval_from_json(const nlohmann::json& j) {
   e.eval.cases = j.at("cases").get<std::vector<double>>();
   if (j.contains("residuals")) e.eval.residuals = j.at("residuals").get<std::vector<double>>();
   e.eval.simulations = j.at("simulations").get<long long>();
+  e.eval.ended_once_settled = j.value("ended_once_settled", 0LL);  // absent before it existed
   e.eval.peak_u = j.at("peak_u").get<double>();
   e.eval.settled_fraction = j.at("settled_fraction").get<double>();
   e.best = j.at("best").get<double>();
@@ -239,10 +241,13 @@ double subset_value(const ScanResult& s, const std::vector<std::vector<double>>&
 }
 
 /// The objective's simulation options: the tuning step, the problem step's dwell.
-SimOptions tuning_sim(const Problem& problem, double tune_step) {
+SimOptions tuning_sim(const Problem& problem, double tune_step, const TuneOptions& options) {
   SimOptions sim = sim_options_from_problem(problem);
   sim.dwell = sim.effective_dwell();  // the problem step's dwell, also at the coarser tuning step
   sim.settings.step = tune_step;
+  const auto stages = options.stages();
+  const bool uses_itae = std::find(stages.begin(), stages.end(), "ipopt") != stages.end();
+  sim.stop_once_settled = options.stop_runs_once_settled && !uses_itae && !problem.tuning.max_total_variation;
   sim.disturbance_metrics = false;  // the objective needs none of them (first-order STA loops
                                     // switch them on themselves)
   return sim;
@@ -252,6 +257,7 @@ SimOptions tuning_sim(const Problem& problem, double tune_step) {
 SimOptions check_sim_of(const SimOptions& sim, const Problem& problem) {
   SimOptions check = sim;
   check.settings.step = problem.simulation.step;
+  check.stop_once_settled = false;  // the acceptance scans see the whole horizon
   return check;
 }
 
@@ -285,7 +291,7 @@ class Pipeline {
         options_(options),
         space_(SearchSpace::from_problem(problem, options.loops)),
         stages_(options.stages()),
-        sim_(tuning_sim(problem, options.tune_step > 0 ? options.tune_step : automatic_tune_step(problem))),
+        sim_(tuning_sim(problem, options.tune_step > 0 ? options.tune_step : automatic_tune_step(problem), options)),
         check_sim_(check_sim_of(sim_, problem)),
         two_steps_(check_sim_.settings.step != sim_.settings.step),
         full_(full_initial_conditions(problem)),
@@ -714,7 +720,10 @@ TuneResult Pipeline::run() {
   explain_stop(interrupted, round_limit);
   result_.replayed = ev_.replayed();
   result_.simulations = scan_sims_;
-  for (const auto& e : ev_.log()) result_.simulations += e.eval.simulations;
+  for (const auto& e : ev_.log()) {
+    result_.simulations += e.eval.simulations;
+    result_.runs_ended_once_settled += e.eval.ended_once_settled;
+  }
   result_.log = ev_.log();
   result_.feasible = have_best_ && best_feasible_;
   if (have_best_) {

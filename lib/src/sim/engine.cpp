@@ -237,8 +237,7 @@ void finish_metrics(const MetricSums& m, SimResult* r, bool reached_end, double 
   r->sup_sigma_after_settling = 0.0;
   r->disturbance_error_after_settling = 0.0;
   if (!reached_end) return;
-  // Inside for at least the dwell (a relative slack for the rounding of grid times k·h).
-  const bool confirmed = r->t_end - m.candidate_ts >= dwell - 1e-12 * std::max(1.0, r->t_end);
+  const bool confirmed = dwell_confirmed(m.candidate_ts, r->t_end, dwell);
   if (m.last_inside && !confirmed) {
     r->status = SimStatus::not_settled;
     r->entered_at = m.candidate_ts;

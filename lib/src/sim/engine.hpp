@@ -106,6 +106,21 @@ struct MetricSums {
 /// Fills the metric fields of r from the sums (MetricsAccumulator::finish), r->t_end already set:
 /// settled only when inside the ball since candidate_ts with t_end − candidate_ts ≥ dwell.
 void finish_metrics(const MetricSums& m, SimResult* r, bool reached_end, double dwell);
+/// A run inside the ε-ball since candidate_ts has dwelt there long enough at time t (the test of
+/// finish_metrics, with a relative slack for the rounding of grid times k·h); what
+/// SimOptions::stop_once_settled stops on.
+inline bool dwell_confirmed(double candidate_ts, double t, double dwell) {
+  return t - candidate_ts >= dwell - 1e-12 * std::max(1.0, t);
+}
+/// Where SimOptions::stop_once_settled ends a run inside the ε-ball since candidate_ts: once it
+/// has stayed there for the dwell and for twice the time it took to enter (a run that needed long
+/// to settle must stay long to count). With the dwell alone, runs of poor gains that left the
+/// ball again after it were counted settled: on robot_arm's default tune the search's
+/// evaluations differed from full-horizon ones from the 25th on; with twice the entry time from
+/// the 105th, among gains whose value is 20 times the incumbent's (bench/README.md).
+inline bool stop_confirmed(double candidate_ts, double t, double dwell) {
+  return dwell_confirmed(candidate_ts, t, std::max(dwell, 2.0 * candidate_ts));
+}
 
 /// Metrics of SimResult (settling: docs/theory.md §10), accumulated point by point on the
 /// step grid.
@@ -122,6 +137,8 @@ class MetricsAccumulator {
   /// (else the status is already set to diverged / work_limit and no settling time is reported).
   void finish(SimResult* r, bool reached_end) const;
   bool inside() const { return m_.last_inside != 0.0; }
+  /// Inside the ε-ball at t and for the dwell before it (dwell_confirmed).
+  bool dwelt(double t) const { return inside() && stop_confirmed(m_.candidate_ts, t, dwell_); }
 
  private:
   double eps_, dwell_;

@@ -111,9 +111,10 @@ class FixedStepLane {
     double sigma_abs = 0.0, dist_err = 0.0;
     sliding_errors(L_, sigma_, z_, F_, &sigma_abs, &dist_err);
     metrics_.observe(t, h, err_, u_, sigma_abs, dist_err);
-    if (rec_.wants(k) || k == grid_.K) rec_.record(t, e_, x_, u_, sigma_, F_, z_);
+    const bool last = k == grid_.K || (opt_.stop_once_settled && metrics_.dwelt(t));
+    if (rec_.wants(k) || last) rec_.record(t, e_, x_, u_, sigma_, F_, z_);
 
-    if (k == grid_.K) return end(k, true);
+    if (last) return end(k, true);
     if (k >= opt_.settings.max_steps) {
       r_.status = SimStatus::work_limit;
       r_.message = "work limit of " + std::to_string(opt_.settings.max_steps) +

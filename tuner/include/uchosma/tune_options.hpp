@@ -56,6 +56,12 @@ struct TuneOptions {
   int max_rounds = 4;              ///< exchange rounds
   double exchange_tolerance = 0.02;
   int add_per_round = 3;
+  /// The search's evaluations end each run once it has stayed in the ε-ball for the dwell and
+  /// twice its settling time (SimOptions::stop_once_settled) instead of simulating the rest of the horizon; the acceptance
+  /// scans and the verification always run the full horizon, so the reported result is the full
+  /// runs'. Ignored (full horizons) with the ipopt back end, whose constraints use every run's
+  /// ITAE, and with a max_total_variation constraint (a rate over the whole run).
+  bool stop_runs_once_settled = true;
   /// Called with the checkpoint every `checkpoint_every` evaluations and at the end (uchosma-tune
   /// writes it to DIR/checkpoint.json).
   std::function<void(const nlohmann::json&)> on_checkpoint;

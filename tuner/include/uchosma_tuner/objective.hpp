@@ -57,6 +57,7 @@ struct Evaluation {
   std::vector<double> cases;
   std::vector<double> residuals;   ///< empty unless requested
   long long simulations = 0;       ///< trajectories simulated for this evaluation
+  long long ended_once_settled = 0;  ///< of them, ended before the horizon (SimOptions::stop_once_settled)
   double peak_u = 0.0;             ///< diagnostics (0 for test objectives)
   double settled_fraction = 1.0;
   /// max(0, max_c g_c): 0 when feasible.

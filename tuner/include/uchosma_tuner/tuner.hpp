@@ -106,6 +106,8 @@ struct TuneResult {
   int rounds = 0;
   std::size_t active_size = 0, full_size = 0;
   long long evaluations = 0, simulations = 0, replayed = 0;
+  /// The search's runs that ended once settled (TuneOptions::stop_runs_once_settled), of `simulations`.
+  long long runs_ended_once_settled = 0;
   long long budget = 0;                      ///< TuneOptions::budget: what the search may spend
   /// How long the search had stalled when it stopped: the evaluations at the end over which the
   /// last round's best did not improve.

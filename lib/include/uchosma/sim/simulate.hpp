@@ -33,6 +33,12 @@ struct SimOptions {
   /// horizon; one inside at T_end that entered later is not_settled, with SimResult::entered_at.
   /// < 0 = the default (effective_dwell); 0 = inside at the last grid point suffices.
   double dwell = -1.0;
+  /// End a run at the first grid point where it has stayed in the ε-ball for the dwell and for
+  /// twice its settling time (status settled, t_end there), instead of at the horizon. Its settling time is then the full run's
+  /// provided the run would not leave the ball again later, which a stopped run cannot see; its
+  /// ∫u², ITAE and total variation cover [0, t_end] only. For searches that check their result
+  /// on the full horizon afterwards (uchosma-tune's evaluations, tuner/README.md); off by default.
+  bool stop_once_settled = false;
   double output_rate = 0.0;      ///< samples per second of the recorded trajectory; 0 = every step
   bool record_trajectory = false;
   /// Evaluate the true lumped disturbance F at every step (one extra Plant::chain_rate per step).

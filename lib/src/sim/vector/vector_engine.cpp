@@ -416,8 +416,15 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
         if (!ended[static_cast<std::size_t>(col)] && (all_ok || at(M.ok, col) != 0.0))
           jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])].bounds.observe(
               t, &at(M.x, col), static_cast<std::size_t>(cap));
+    // SimOptions::stop_once_settled: a lane inside the ε-ball for the dwell ends here.
+    const double dwell = opt.effective_dwell();
+    auto dwelt = [&](int col) {
+      return opt.stop_once_settled && at(M.m + 0, col) != 0.0 && stop_confirmed(at(M.m + 1, col), t, dwell);
+    };
+    bool any_dwelt = false;
+    for (int col = 0; col < active && opt.stop_once_settled && !any_dwelt; ++col) any_dwelt = dwelt(col);
     // The common step: every lane goes on, nothing to record.
-    if (all_ok && !any_ended && !recording && k < grid.K && k < opt.settings.max_steps) {
+    if (all_ok && !any_ended && !any_dwelt && !recording && k < grid.K && k < opt.settings.max_steps) {
       advance(M, soa.data(), cap, active, h, implicit);
       continue;
     }
@@ -437,7 +444,8 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
         continue;
       }
       Job& job = jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])];
-      if (recording && (job.rec.wants(k) || k == grid.K)) {
+      const bool last = k == grid.K || dwelt(col);
+      if (recording && (job.rec.wants(k) || last)) {
         gather(col, x.data(), z.data(), es.data());
         for (int j = 0; j < nu; ++j) us[j] = at(M.u + j, col);
         for (int l = 0; l < nl; ++l) {
@@ -446,7 +454,7 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
         }
         job.rec.record(t, es.data(), x.data(), us.data(), sig.data(), Fs.data(), z.data());
       }
-      if (k == grid.K) {
+      if (last) {
         finish(col, k, true);
         ended[static_cast<std::size_t>(col)] = 1;
       } else if (k >= opt.settings.max_steps) {
