@@ -65,6 +65,21 @@ bool expect_cut(const SimResult& stopped, const SimResult& full, const SimOption
   return true;
 }
 
+// Each start run to the horizon and with stop_once_settled, on `engine`: expect_cut, and at least
+// one start cut.
+void expect_lone_runs_cut(const ClosedLoop& loop, const std::vector<std::vector<double>>& ics,
+                          const SimOptions& o, SimEngine engine) {
+  SimOptions stop = o;
+  stop.stop_once_settled = true;
+  int cut_runs = 0;
+  for (std::size_t i = 0; i < ics.size(); ++i) {
+    const SimResult full = simulate(loop, ics[i], o), cut = simulate(loop, ics[i], stop);
+    EXPECT_EQ(cut.engine, engine);
+    cut_runs += expect_cut(cut, full, o, "start " + std::to_string(i)) ? 1 : 0;
+  }
+  EXPECT_GT(cut_runs, 0) << "no start settled early enough to be cut";
+}
+
 SimOptions robot_arm_options(const Problem& p, SimulationMethod m, bool vector_lanes) {
   SimOptions o = sim_options_from_problem(p);
   o.settings.method = m;
@@ -77,17 +92,8 @@ TEST(StopOnceSettled, ScalarEngineCutsTheFullRunAtSettlingPlusTheDwell) {
   const Problem p = shipped("robot_arm");
   const ClosedLoop loop = make_closed_loop(p);
   for (SimulationMethod m : {SimulationMethod::euler, SimulationMethod::implicit}) {
-    SimOptions o = robot_arm_options(p, m, false);
-    int cut_runs = 0;
-    for (const auto& ic : starts(p, testing::full_or_light(4, 1))) {
-      const SimResult full = simulate(loop, ic, o);
-      SimOptions stop = o;
-      stop.stop_once_settled = true;
-      const SimResult cut = simulate(loop, ic, stop);
-      EXPECT_EQ(cut.engine, SimEngine::scalar_fixed_step);
-      cut_runs += expect_cut(cut, full, o, "scalar") ? 1 : 0;
-    }
-    EXPECT_GT(cut_runs, 0) << "no start settled early enough to be cut";
+    expect_lone_runs_cut(loop, starts(p, testing::full_or_light(4, 1)), robot_arm_options(p, m, false),
+                         SimEngine::scalar_fixed_step);
   }
 }
 
@@ -128,16 +134,7 @@ TEST(StopOnceSettled, SampledEngineCutsTheFullRun) {
   o.settings.sample_period = 1e-3;
   o.settings.step = 2.5e-4;
   o.horizon = 10.0;
-  int cut_runs = 0;
-  for (const auto& ic : starts(p, 2)) {
-    const SimResult full = simulate(loop, ic, o);
-    SimOptions stop = o;
-    stop.stop_once_settled = true;
-    const SimResult cut = simulate(loop, ic, stop);
-    EXPECT_EQ(cut.engine, SimEngine::sampled);
-    cut_runs += expect_cut(cut, full, o, "sampled") ? 1 : 0;
-  }
-  EXPECT_GT(cut_runs, 0) << "no start settled early enough to be cut";
+  expect_lone_runs_cut(loop, starts(p, 2), o, SimEngine::sampled);
 }
 
 // What the option cannot see (simulate.hpp says so): a disturbance bump long after the run has

@@ -1182,12 +1182,16 @@ TEST_F(VectorEngine, FirstOrderSuperTwistingAgreesWithTheScalarEngine) {
 // The implicit step's set-valued region (controllers/implicit_super_twisting.hpp): once σ_k = e1
 // is 0 and |w| ≤ h² λ2 μ1²/2, σ_{k+1} = 0 exactly and v_{k+1} = −F_k, so the applied input is
 // −d(t_k) − σ_k/h, and the Euler step of x1' = u + d lands x1 on 0 up to the rounding of that one
-// step (|σ| ~ 1e-21 here, docs/theory.md §11). From there |σ_k/h| is below half an ulp of d, so
-// the input is −d exactly and x1 stays where it landed: on the lanes as on doubles, once on the set
-// (0.1 s after settling: the approach inside ε takes finite time) every recorded e1 is one and the
-// same value of at most 1e-18 — no chattering, which a selection other than the exact 0 (a
-// nonzero σ_{k+1}, φ2 = ±μ1²/2) would cause at the scale h² λ2 ~ 1e-8 — and the estimate
-// −v_k = F_{k−1} + σ_{k−1}/h trails F_k = d(t_k) by at most h sup |d'| = h (d = 1 + 0.5 sin 2t).
+// step (|σ| ~ 1e-21 here, docs/theory.md §11). While |σ_k/h| is below half an ulp of d the input
+// is −d exactly and x1 stays where it landed. Where d crosses 1 (d = 1 + 0.5 sin 2t, at t = 3π/2
+// within the window) its ulp halves, and a landing above h·ulp(d)/2 ≈ 5.5e-21 is no longer below
+// it: the input rounds once more and x1 lands again, by at most h·ulp(d) (which value it lands on
+// depends on the last ulps of the approach, so the two engines need not agree there). So on the
+// lanes as on doubles, once on the set (0.1 s after settling: the approach inside ε takes finite
+// time) every recorded e1 is at most 1e-18 and changes at most at those crossings, by at most
+// h·2^-51 — no chattering, which a selection other than the exact 0 (a nonzero σ_{k+1},
+// φ2 = ±μ1²/2) would cause at the scale h² λ2 ~ 1e-8 with a change at nearly every step — and the
+// estimate −v_k = F_{k−1} + σ_{k−1}/h trails F_k = d(t_k) by at most h sup |d'| = h.
 TEST_F(VectorEngine, FirstOrderSuperTwistingStaysExactlyOnTheSlidingSetOnLanes) {
   for (const auto& [name, p] : first_order_problems()) {
     const ClosedLoop loop = make_closed_loop(p);
@@ -1203,19 +1207,24 @@ TEST_F(VectorEngine, FirstOrderSuperTwistingStaysExactlyOnTheSlidingSetOnLanes) 
         const std::string which = what + (r == &a ? " lanes" : " scalar");
         ASSERT_EQ(r->status, SimStatus::settled) << which;
         const Trajectory& tr = *r->trajectory;
-        int on_set = 0;
+        int on_set = 0, landings = 0;
         double landed = 0.0;
         for (std::size_t k = 0; k < tr.t.size(); ++k) {
           if (tr.t[k] < *r->settling_time + 0.1) continue;  // the last approach inside ε
           if (on_set == 0) landed = tr.e[k][0];
-          EXPECT_EQ(tr.e[k][0], landed) << which << " e1 at t = " << tr.t[k];
-          EXPECT_EQ(tr.sigma[k][0], landed) << which << " sigma at t = " << tr.t[k];
+          if (tr.e[k][0] != landed) {  // landed again (see above)
+            ++landings;
+            EXPECT_LE(std::abs(tr.e[k][0] - landed), h * 0x1p-51) << which << " e1 at t = " << tr.t[k];
+            landed = tr.e[k][0];
+          }
+          EXPECT_LE(std::abs(landed), 1e-18) << which << " e1 at t = " << tr.t[k];
+          EXPECT_EQ(tr.sigma[k][0], tr.e[k][0]) << which << " sigma at t = " << tr.t[k];
           EXPECT_LE(std::abs(tr.disturbance_estimate[k][0] - tr.disturbance[k][0]), 1.0001 * h + 1e-12)
               << which << " -v vs F at t = " << tr.t[k];
           EXPECT_NEAR(tr.disturbance[k][0], 1.0 + 0.5 * std::sin(2.0 * tr.t[k]), 1e-12) << which;
           ++on_set;
         }
-        EXPECT_LE(std::abs(landed), 1e-18) << which;
+        EXPECT_LE(landings, 2) << which << ": e1 may land again only where d crosses 1";
         EXPECT_GT(on_set, 50) << which << ": the run must spend time on the sliding set";
       }
     }
