@@ -9,6 +9,12 @@
 // expressions of t alone keep their last (t, value) in the per-thread parser, so evaluating them
 // again at the same t (several times per step, and once per trajectory of a lockstep block of the
 // batch engine) costs one compare.
+//
+// Time tables (TimeTable, Expression::time_table): the Impl keeps the tables of its last few
+// grids behind a mutex, and a generation counter says when that list changed; each thread's
+// parser holds a copy of the list, refreshed when the generation moves, so a table read by t
+// (operator()) takes no lock. A table is built with this thread's parser by the very evaluation
+// the direct path runs (eval_direct), so its values are those of at_time bit for bit.
 #include "uchosma/expr/expression.hpp"
 
 #include "uchosma/expr/syntax_tree.hpp"
@@ -19,9 +25,11 @@
 #include <array>
 #include <limits>
 #include <atomic>
+#include <bit>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <unordered_map>
@@ -66,9 +74,47 @@ struct CompiledParser {
   /// r'(t), d(t) several times per step (and once per trajectory of a lockstep block) at one t.
   double last_t = std::numeric_limits<double>::quiet_NaN();
   double last_value = 0.0;
+  /// This thread's copy of the expression's kept time tables (Impl::tables) as of generation
+  /// tables_seen.
+  std::uint64_t tables_seen = 0;
+  std::vector<std::shared_ptr<const TimeTable>> tables;
 };
 
+/// The evaluation at t of a time-only expression: at_time's and its table's.
+double eval_direct(CompiledParser& cp, double t) {
+  cp.vars[0] = t;
+  return cp.parser.Eval();
+}
+
+std::atomic<bool> g_tables_on{true};
+std::atomic<bool> g_count_reads{false};
+std::atomic<long long> g_reads{0};
+
+void count_read() {
+  if (g_count_reads.load(std::memory_order_relaxed)) g_reads.fetch_add(1, std::memory_order_relaxed);
+}
+
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
 }  // namespace
+
+bool TimeTable::get(long long k, double* v) const {
+  if (k < 0 || k >= valid()) return false;
+  *v = values_[static_cast<std::size_t>(k)];
+  count_read();
+  return true;
+}
+
+bool TimeTable::find(double t, double* v) const {
+  long long k = grid_.K;
+  if (!same_bits(t, grid_.T)) {
+    const double q = t / grid_.h;
+    if (!(q >= 0.0 && q < static_cast<double>(grid_.K))) return false;  // NaN t: never a point
+    k = std::llround(q);
+    if (k >= grid_.K || !same_bits(t, grid_.t(k))) return false;
+  }
+  return get(k, v);
+}
 
 struct Expression::Impl {
   std::uint64_t id = 0;
@@ -86,6 +132,10 @@ struct Expression::Impl {
   /// first, so its messages stay those of every other error).
   std::optional<expr::Tree> tree;
   std::string not_compiled;
+  /// The kept time tables, newest first (Expression::time_table), and the count of their changes.
+  mutable std::mutex tables_mutex;
+  mutable std::vector<std::shared_ptr<const TimeTable>> tables;
+  mutable std::atomic<std::uint64_t> tables_generation{0};
 
   /// A fresh parser bound to its own variable storage. The text was validated at construction.
   std::unique_ptr<CompiledParser> compile() const {
@@ -289,8 +339,16 @@ double Expression::operator()(double t, const double* x, const double* extra) co
   CompiledParser* cp = t_cache.get(impl.id, impl_, [&impl] { return impl.compile(); });
   if (impl.time_only) {
     if (t == cp->last_t) return cp->last_value;  // NaN t never matches: evaluated every time
-    cp->vars[0] = t;
-    cp->last_value = cp->parser.Eval();
+    if (impl.tables_generation.load(std::memory_order_acquire) != cp->tables_seen) {
+      std::lock_guard<std::mutex> lock(impl.tables_mutex);
+      cp->tables = impl.tables;
+      cp->tables_seen = impl.tables_generation.load(std::memory_order_relaxed);
+    }
+    bool found = false;
+    if (!cp->tables.empty() && g_tables_on.load(std::memory_order_relaxed))
+      for (std::size_t i = 0; i < cp->tables.size() && !found; ++i)
+        found = cp->tables[i]->find(t, &cp->last_value);
+    if (!found) cp->last_value = eval_direct(*cp, t);
     cp->last_t = t;
     return cp->last_value;
   }
@@ -311,5 +369,36 @@ bool Expression::depends_on_state() const { return impl_->uses_state; }
 bool Expression::depends_on_time() const { return impl_->uses_time; }
 const expr::Tree* Expression::syntax_tree() const { return impl_->tree ? &*impl_->tree : nullptr; }
 const std::string& Expression::not_compiled_reason() const { return impl_->not_compiled; }
+
+std::shared_ptr<const TimeTable> Expression::time_table(const TimeGrid& grid) const {
+  const Impl& impl = *impl_;
+  if (!impl.time_only || !g_tables_on.load(std::memory_order_relaxed)) return nullptr;
+  if (static_cast<double>(grid.K + 1) * sizeof(double) > static_cast<double>(kTimeTableBytes))
+    return nullptr;
+  std::lock_guard<std::mutex> lock(impl.tables_mutex);
+  for (auto it = impl.tables.begin(); it != impl.tables.end(); ++it)
+    if (same_bits((*it)->grid().h, grid.h) && same_bits((*it)->grid().T, grid.T)) {
+      std::rotate(impl.tables.begin(), it, it + 1);  // the most recently asked for is kept longest
+      return impl.tables.front();
+    }
+  // Built under the lock: a second thread asking for it waits rather than builds it again.
+  CompiledParser* cp = t_cache.get(impl.id, impl_, [&impl] { return impl.compile(); });
+  auto table = std::make_shared<const TimeTable>(grid, [cp](double t) { return eval_direct(*cp, t); });
+  std::size_t bytes = table->bytes();
+  for (const auto& kept : impl.tables) bytes += kept->bytes();
+  impl.tables.insert(impl.tables.begin(), table);
+  while (impl.tables.size() > kKeptTimeTables || (bytes > kTimeTableBytes && impl.tables.size() > 1)) {
+    bytes -= impl.tables.back()->bytes();
+    impl.tables.pop_back();
+  }
+  impl.tables_generation.fetch_add(1, std::memory_order_release);
+  return table;
+}
+
+void Expression::set_time_tables_enabled(bool on) { g_tables_on.store(on, std::memory_order_relaxed); }
+bool Expression::time_tables_enabled() { return g_tables_on.load(std::memory_order_relaxed); }
+void Expression::count_time_table_reads(bool on) { g_count_reads.store(on, std::memory_order_relaxed); }
+long long Expression::time_table_reads() { return g_reads.load(std::memory_order_relaxed); }
+void Expression::reset_time_table_reads() { g_reads.store(0, std::memory_order_relaxed); }
 
 }  // namespace uchosma

@@ -66,6 +66,10 @@ CarChainTerms CarPlant::chain_terms(const double* x) const {
   return {{q.e[0], q.e[1], q.e[2]}, q.f, q.g1};
 }
 
+std::vector<const Expression*> CarPlant::time_expressions() const {
+  return {&d_};
+}
+
 LanePlant CarPlant::lane_plant() const {
   LanePlant l;
   l.kind = LanePlant::Kind::car;

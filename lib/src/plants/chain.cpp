@@ -86,6 +86,12 @@ void ChainPlant::lumped_disturbance(double t, const double* x, const double* /*v
   F[0] = f_(t, x) + g_(t, x) * d_(t, x);
 }
 
+std::vector<const Expression*> ChainPlant::time_expressions() const {
+  std::vector<const Expression*> out{&f_, &g_, &d_};
+  for (const Expression& r : reference_) out.push_back(&r);
+  return out;
+}
+
 LanePlant ChainPlant::lane_plant() const {
   LanePlant l;
   if (n_ < kMinLaneChainOrder || n_ > kMaxLaneChainOrder) return l;

@@ -22,6 +22,10 @@ HelicopterPlant::HelicopterPlant(const HelicopterParams& params, Expression d)
   rate_ = LumpedRateSlot::none("the helicopter's lumped disturbances depend on the chain inputs v (the cross torques K_py V_y, K_yp V_p)");
 }
 
+std::vector<const Expression*> HelicopterPlant::time_expressions() const {
+  return {&d_};
+}
+
 LanePlant HelicopterPlant::lane_plant() const {
   LanePlant l;
   l.kind = LanePlant::Kind::helicopter;

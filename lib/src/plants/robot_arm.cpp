@@ -75,6 +75,12 @@ void RobotArmPlant::time_terms(double t, double* tt) const {
   for (int k = 0; k < 3; ++k) tt[k] = memo.tt[k];
 }
 
+std::vector<const Expression*> RobotArmPlant::time_expressions() const {
+  std::vector<const Expression*> out{&d_};
+  for (const Expression& r : reference_) out.push_back(&r);
+  return out;
+}
+
 LanePlant RobotArmPlant::lane_plant() const {
   LanePlant l;
   l.kind = LanePlant::Kind::robot_arm;

@@ -614,6 +614,12 @@ std::optional<BoxRates> StateSpacePlant::box_rates(int /*loop*/, const std::vect
                           reference_.empty() ? nullptr : &reference_.back(), x, t_hi, u_max, why);
 }
 
+std::vector<const Expression*> StateSpacePlant::time_expressions() const {
+  std::vector<const Expression*> out{&form_.d};
+  for (const Expression& r : reference_) out.push_back(&r);
+  return out;
+}
+
 LanePlant StateSpacePlant::lane_plant() const {
   LanePlant l;
   if (r_ < kMinLaneChainOrder || r_ > kMaxLaneChainOrder || n_ > kMaxLaneStateSpaceStates) return l;

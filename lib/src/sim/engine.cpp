@@ -9,6 +9,8 @@
 
 #include "sim/saturation.hpp"
 #include "sim/vector/vector_engine.hpp"
+#include "uchosma/expr/expression.hpp"
+#include "uchosma/plants/lumped_rate.hpp"
 
 namespace uchosma::sim_detail {
 
@@ -285,14 +287,9 @@ void TrajectoryRecorder::finish(SimResult* r) {
   if (active_) r->trajectory = std::move(traj_);
 }
 
-// ---- time grid --------------------------------------------------------------------------------
-TimeGrid::TimeGrid(double horizon, double step) : h(step), T(horizon) {
-  const double n = horizon / step;
-  const long long r = std::llround(n);
-  K = std::abs(n - static_cast<double>(r)) <= 1e-9 * std::max(1.0, n)
-          ? r
-          : static_cast<long long>(std::ceil(n));
-  if (K < 1) K = 1;
+void prepare_time_tables(const Plant& plant, const TimeGrid& grid) {
+  for (const Expression* e : plant.time_expressions()) e->time_table(grid);
+  if (plant.lumped_rate_time_only()) plant.lumped_rate_slot().form->dt.time_table(grid);
 }
 
 }  // namespace uchosma::sim_detail

@@ -11,6 +11,7 @@
 
 #include "sim/metrics_point.hpp"
 #include "uchosma/sim/simulate.hpp"
+#include "uchosma/sim/time_grid.hpp"
 
 namespace uchosma::sim_detail {
 
@@ -210,14 +211,10 @@ class TrajectoryRecorder {
   Trajectory traj_;
 };
 
-/// Number of grid steps for horizon T and step h, and the time of grid point k.
-struct TimeGrid {
-  double h = 0, T = 0;
-  long long K = 0;
-  TimeGrid(double horizon, double step);
-  double t(long long k) const { return k >= K ? T : static_cast<double>(k) * h; }
-  double step(long long k) const { return t(k + 1) - t(k); }
-};
+/// Makes sure the plant's time-only expressions (Plant::time_expressions, and a time-only lumped
+/// rate's ∂F/∂t) have their tables on `grid` (Expression::time_table): built by the first run on
+/// the grid, then read by the plant's own evaluations at the grid points, in every run.
+void prepare_time_tables(const Plant& plant, const TimeGrid& grid);
 
 /// The engines (simulate() validates and dispatches).
 SimResult run_fixed_step(const Layout& L, const std::vector<double>& ic, const SimOptions& opt,

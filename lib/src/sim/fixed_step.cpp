@@ -20,7 +20,8 @@
 //
 // One trajectory is a FixedStepLane. The batch engine runs a block of lanes in lockstep (grid
 // point k of every lane, then k + 1), so time-only terms — r(t), r'(t), d(t) through
-// Expression's per-thread (t, value) cache — are computed once per step for the whole block.
+// Expression's per-thread (t, value) cache — are read once per step for the whole block, from
+// their table on the grid (prepare_time_tables: evaluated once for every run on the grid).
 // Each lane performs exactly the operations of a lone run, so results do not depend on blocking.
 // A closed loop whose plant and law have lane models goes to the vector engine instead
 // (sim/vector/vector_engine.hpp), for lone runs as for blocks.
@@ -204,6 +205,7 @@ SimResult run_fixed_step(const Layout& L, const std::vector<double>& ic, const S
     return r;
   }
   const TimeGrid grid(opt.horizon, opt.settings.step);
+  prepare_time_tables(*L.plant, grid);
   FixedStepLane lane(L, opt, grid, implicit);
   lane.start(ic.data());
   for (long long k = 0; lane.step(k); ++k) {
@@ -219,6 +221,7 @@ void run_fixed_step_block(const Layout& L, const std::vector<const double*>& ics
     return;
   }
   const TimeGrid grid(opt.horizon, opt.settings.step);
+  prepare_time_tables(*L.plant, grid);
   const std::size_t n = ics.size();
   std::vector<FixedStepLane> lanes;
   lanes.reserve(n);

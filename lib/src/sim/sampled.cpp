@@ -210,6 +210,7 @@ SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimO
     if (m >= 1 && std::abs(static_cast<double>(m) * opt.settings.step - Ts) <= 1e-9 * Ts) sub = m;
   }
   const TimeGrid grid(opt.horizon, Ts / static_cast<double>(sub));
+  prepare_time_tables(plant, grid);  // read at the grid points (the RK4 substeps evaluate directly)
   const int nl = L.nloops;
   std::vector<double> x(L.nx), z(L.nz), znext(L.nz), e(L.ne), em(L.ne), de(L.ne), vchain(nl),
       dz(L.nz), sigma_c(nl), sigma(nl), u0(nl), u(L.nu), dx(L.nx), F(nl, 0.0), err(L.n_err());

@@ -69,6 +69,7 @@ class CarPlant final : public Plant {
   void chain_rate(double t, const double* x, const double* dx, double* de) const override;
   std::string describe() const override;
   LanePlant lane_plant() const override;
+  std::vector<const Expression*> time_expressions() const override;
 
   /// Chain coordinates and e3' = f + g1 θ' at physical state x.
   CarChainTerms chain_terms(const double* x) const;

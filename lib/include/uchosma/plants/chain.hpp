@@ -49,6 +49,7 @@ class ChainPlant final : public Plant {
   /// The chain lane model when f, g, d compile (on the first call; a one-line notice on stderr
   /// when they do not, and the plant stays on the scalar engine).
   LanePlant lane_plant() const override;
+  std::vector<const Expression*> time_expressions() const override;
   /// When f, g, d depend on t alone: sup |f| + sup |g| (u_max + sup |d|) + sup |r^(n)| over
   /// [0, horizon] (sampled); nullopt when any of them depends on the state.
   std::optional<double> chain_rate_bound(int loop, double u_max, double horizon) const override;

@@ -67,6 +67,7 @@ class HelicopterPlant final : public Plant {
   void chain_rate(double t, const double* x, const double* dx, double* de) const override;
   std::string describe() const override;
   LanePlant lane_plant() const override;
+  std::vector<const Expression*> time_expressions() const override;
 
   const HelicopterParams& params() const { return p_; }
 

@@ -159,6 +159,11 @@ class Plant {
   /// The plant's lane model for the vector engine (kind none by default).
   virtual LanePlant lane_plant() const { return {}; }
 
+  /// The plant's expressions that it evaluates at every grid point of a run (references, the
+  /// disturbance, ...): the engines tabulate those of t alone on their time grid, once for every
+  /// run (Expression::time_table; the others are skipped). Default: none.
+  virtual std::vector<const Expression*> time_expressions() const { return {}; }
+
   /// Human-readable summary: orders, actuator map, lumped disturbance.
   virtual std::string describe() const = 0;
 

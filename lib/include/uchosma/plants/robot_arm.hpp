@@ -59,6 +59,7 @@ class RobotArmPlant final : public Plant {
   void chain_rate(double t, const double* x, const double* dx, double* de) const override;
   std::string describe() const override;
   LanePlant lane_plant() const override;
+  std::vector<const Expression*> time_expressions() const override;
   /// e2' = −(g l_t/J_t) cos x1 + u/J_t + d − r'': g l_t/J_t + u_max/J_t + sup |d| + sup |r''| over
   /// [0, horizon] (sampled); nullopt when d depends on the state.
   std::optional<double> chain_rate_bound(int loop, double u_max, double horizon) const override;

@@ -107,6 +107,7 @@ class StateSpacePlant final : public Plant {
   /// the normal form compiles (on the first call; a one-line notice on stderr when it does not,
   /// and the plant stays on the scalar engine).
   LanePlant lane_plant() const override;
+  std::vector<const Expression*> time_expressions() const override;
   /// x' = f + g (u + d) and e_r' = a + b (u + d) − r^(r) over the box, enclosed from the normal
   /// form's syntax trees (plants/reachable_bound.hpp).
   std::optional<BoxRates> box_rates(int loop, const std::vector<expr::Interval>& x, double t_hi, double u_max,

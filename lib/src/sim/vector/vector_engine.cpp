@@ -298,6 +298,16 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
     in.loop_measured[l] = L.loop_measured[static_cast<std::size_t>(l)];
   const Expression* d_expr = plant.disturbance;
   in.d_per_lane = d_expr && d_expr->depends_on_state();
+  // The time-only terms' tables on this grid (Expression::time_table), shared by every block and
+  // run on it; null where there is none (then, and from where a table ends, at_time directly).
+  prepare_time_tables(*L.plant, grid);
+  std::shared_ptr<const TimeTable> tt_table[8], d_table;
+  for (std::size_t j = 0; j < plant.time_terms.size(); ++j) tt_table[j] = plant.time_terms[j]->time_table(grid);
+  if (d_expr && !in.d_per_lane) d_table = d_expr->time_table(grid);
+  auto time_term = [](const std::shared_ptr<const TimeTable>& table, const Expression& e, long long k, double t) {
+    double v;
+    return table && table->get(k, &v) ? v : e.at_time(t);
+  };
   const bool recording = opt.record_trajectory;
 
   // Lane values at the current point, for messages and the recorder.
@@ -343,8 +353,9 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
   };
 
   // sup |dF/dt| (RateTracker) after each step kernel, from the lanes' x and dx. A rate of t alone
-  // is evaluated once per step: the lanes run in lockstep from t = 0, so each lane's sup is the
-  // block's up to its end, and the lanes are visited only when that sup grows.
+  // is evaluated once per step (its ∂F/∂t read from its table, prepare_time_tables): the lanes run
+  // in lockstep from t = 0, so each lane's sup is the block's up to its end, and the lanes are
+  // visited only when that sup grows.
   const bool rate_time_only = L.track_rate && L.plant->lumped_rate_time_only();
   double block_rate = -1.0;
   std::vector<double> dxs(static_cast<std::size_t>(nx));
@@ -387,8 +398,8 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
     in.have_prev = k > 0;
     try {  // time-only terms, once for the block
       for (std::size_t j = 0; j < plant.time_terms.size(); ++j)
-        in.tt[j] = plant.time_terms[j]->at_time(t);
-      if (d_expr && !in.d_per_lane) in.d = d_expr->at_time(t);
+        in.tt[j] = time_term(tt_table[j], *plant.time_terms[j], k, t);
+      if (d_expr && !in.d_per_lane) in.d = time_term(d_table, *d_expr, k, t);
     } catch (...) {
       for (int col = 0; col < active; ++col) {
         errors[col_job[static_cast<std::size_t>(col)]] = std::current_exception();
