@@ -57,6 +57,7 @@ else()
                               ${CMAKE_CURRENT_SOURCE_DIR}/sim/sigma_subsystem_test.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/sim/state_space_test.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/sim/state_bounds_test.cpp
+                              ${CMAKE_CURRENT_SOURCE_DIR}/sim/time_table_test.cpp
                               ${CMAKE_CURRENT_SOURCE_DIR}/verify/test_lemma1.cpp
     PROPERTIES COMPILE_DEFINITIONS
     UCHOSMA_SIMD_LEVEL=$<IF:$<STREQUAL:${UCHOSMA_SIMD},x86-64-v4>,4,3>)
