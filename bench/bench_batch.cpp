@@ -3,7 +3,9 @@
 // at a time). Whole-program timing, not a test.
 //
 //   bench_batch [--arm N] [--car NX,NY,NZ] [--chain FILE,N] [--threads T] [--horizon S]
-//               [--method euler|implicit] [--scalar-engine] [--skip-baseline]
+//               [--method euler|implicit] [--scalar-engine] [--skip-baseline] [--no-time-tables]
+// --no-time-tables: time-only terms evaluated at every step (Expression::set_time_tables_enabled),
+// as before they were tabulated per grid (bench/README.md, "Time-only terms tabulated").
 // Defaults: robot_arm 32×32 (theorem variant, euler, h = 1e-4, 20 s), car 16×16×4, T = 2.
 // --chain: a chain or state_space plant from expressions on a grid of N points along each row of
 // its ic_box (problems/mass_spring_friction.toml and bench/pendulum_chain.toml have hand-written
@@ -20,6 +22,7 @@
 #include <vector>
 
 #include "uchosma/controllers/uchosma.hpp"
+#include "uchosma/expr/expression.hpp"
 #include "uchosma/plants/car.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/sim/simulate.hpp"
@@ -265,12 +268,13 @@ int main(int argc, char** argv) {
       if (comma != std::string::npos) chain_n = std::atoi(v.c_str() + comma + 1);
     }
     else if (a == "--scalar-engine") scalar_engine = true;
+    else if (a == "--no-time-tables") Expression::set_time_tables_enabled(false);
     else if (a == "--method" && i + 1 < argc && std::string(argv[i + 1]) == "euler") method = SimulationMethod::euler, ++i;
     else if (a == "--method" && i + 1 < argc && std::string(argv[i + 1]) == "implicit") method = SimulationMethod::implicit, ++i;
     else {
       std::fprintf(stderr,
                    "usage: bench_batch [--arm N] [--car NX,NY,NZ] [--chain FILE,N] [--threads T] [--horizon S] "
-                   "[--method euler|implicit] [--scalar-engine] [--skip-baseline]\n"
+                   "[--method euler|implicit] [--scalar-engine] [--skip-baseline] [--no-time-tables]\n"
                    "  (--arm 0 or --car 0 skips that problem; --scalar-engine adds a row with the\n"
                    "  scalar engine on the same jobs; the hand-written baseline is Euler only)\n");
       return 2;

@@ -48,9 +48,10 @@ static_assert(static_cast<int>(LaneLaw::Kind::quasi_continuous) == lanes::kQuasi
 static_assert(static_cast<int>(LaneLaw::Kind::super_twisting) == lanes::kSuperTwisting);
 
 /// Trajectories per block of the vector engine: eight AVX-512 vectors. The time-only terms (r,
-/// r', r'', d: muparser, ~28 % of the arm's time at 32 lanes) are evaluated once per step for
-/// all of them; the block's rows (~30 × 64 doubles = 15 KB) stay in L1. 128 lanes was 8 %
-/// faster on one thread but leaves too few blocks to balance two threads on a loaded machine.
+/// r', r'', d) are read once per step for all of them (from their tables since those exist; when
+/// they went through muparser at every step they were ~28 % of the arm's time at 32 lanes); the
+/// block's rows (~30 × 64 doubles = 15 KB) stay in L1. 128 lanes was 8 % faster on one thread
+/// but leaves too few blocks to balance two threads on a loaded machine.
 constexpr std::size_t kVectorBlockLanes = 64;
 
 
