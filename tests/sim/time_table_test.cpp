@@ -189,7 +189,7 @@ struct ThrowsPastHalf {
   int* calls;
   double operator()(double t) const {
     ++*calls;
-    if (t > 0.5) throw std::domain_error("sqrt of a negative number at t = " + std::to_string(t));
+    if (t > 0.5) throw std::domain_error(std::string("sqrt of a negative number at t = ") + std::to_string(t));
     return std::sqrt(0.5 - t);
   }
 };
@@ -326,8 +326,11 @@ std::string name_of(const EngineCase& c) {
   const char* m = c.method == SimulationMethod::euler      ? "euler"
                   : c.method == SimulationMethod::implicit ? "implicit"
                                                            : "sampled";
-  return c.problem + (c.d.empty() ? "" : " d = " + c.d) + " " + m + (c.vector_lanes ? " lanes" : " scalar") +
-         " T = " + std::to_string(c.horizon);
+  std::string s = c.problem;
+  if (!c.d.empty()) s += std::string(" d = ") + c.d;
+  s += std::string(" ") + m + (c.vector_lanes ? " lanes" : " scalar");
+  s += std::string(" T = ") + std::to_string(c.horizon);
+  return s;
 }
 
 // The batch of a few starts with tables and without; with tables, the count of table reads shows
@@ -342,9 +345,11 @@ void expect_tables_change_nothing(const EngineCase& c) {
   o.vector_lanes = c.vector_lanes;
   o.lumped_rate = true;
   std::vector<BatchJob> jobs;
+  jobs.reserve(5);
   const auto& box = p.scenario.ic_box;
   for (int i = 0; i < 5; ++i) {
     std::vector<double> ic;
+    ic.reserve(box.size());
     for (std::size_t d = 0; d < box.size(); ++d) {
       const double f = std::fmod(0.37 * (i + 1) * (d + 1.3), 1.0);
       ic.push_back(box[d].first + (box[d].second - box[d].first) * f);
@@ -373,6 +378,7 @@ void expect_tables_change_nothing(const EngineCase& c) {
 TEST_F(TimeTables, TheEnginesGiveTheSameResultsWithAndWithout) {
   const double T = testing::full_or_light(3.0, 1.0);
   std::vector<EngineCase> cases;
+  cases.reserve(17);
   for (bool lanes : {true, false}) {
     if (lanes && !testing::cpu_runs_simd()) continue;  // the scalar cases still run
     for (SimulationMethod m : {SimulationMethod::euler, SimulationMethod::implicit}) {

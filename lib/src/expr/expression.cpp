@@ -30,6 +30,7 @@
 #include <cmath>
 #include <cstdint>
 #include <mutex>
+#include <new>
 #include <optional>
 #include <set>
 #include <unordered_map>
@@ -383,7 +384,12 @@ std::shared_ptr<const TimeTable> Expression::time_table(const TimeGrid& grid) co
     }
   // Built under the lock: a second thread asking for it waits rather than builds it again.
   CompiledParser* cp = t_cache.get(impl.id, impl_, [&impl] { return impl.compile(); });
-  auto table = std::make_shared<const TimeTable>(grid, [cp](double t) { return eval_direct(*cp, t); });
+  std::shared_ptr<const TimeTable> table;
+  try {
+    table = std::make_shared<const TimeTable>(grid, [cp](double t) { return eval_direct(*cp, t); });
+  } catch (const std::bad_alloc&) {  // no memory for it: the caller evaluates at every step
+    return nullptr;
+  }
   std::size_t bytes = table->bytes();
   for (const auto& kept : impl.tables) bytes += kept->bytes();
   impl.tables.insert(impl.tables.begin(), table);
