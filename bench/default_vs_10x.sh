@@ -5,7 +5,8 @@
 # table: worst case over the full grid at the problem's step, evaluations, why the search
 # stopped, wall and CPU time (user + system), the load average before each run.
 # Usage: bench/default_vs_10x.sh [BUILD_DIR = build] [OUT_DIR = default_vs_10x_out]
-#   env: OPT (default 'default'), BUDGET (1000), SCALES ("1 10"), SEED (1), PROBLEMS (the four).
+#   env: OPT (default 'default'), BUDGET (1000), SCALES ("1 10"), SEED (1), PROBLEMS (the four),
+#   EXTRA (further uchosma-tune options, e.g. "--global-stages 2").
 # Deterministic for a seed (the result does not depend on --threads); only the times vary.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
@@ -17,6 +18,7 @@ budget=${BUDGET:-1000}
 scales=${SCALES:-1 10}
 seed=${SEED:-1}
 problems=${PROBLEMS:-robot_arm car helicopter_pitch mass_spring_friction}
+read -r -a extra <<<"${EXTRA:-}"
 mkdir -p "$out"
 table="$out/table.md"
 echo "| problem | optimizer | budget | worst case | evaluations | termination | last stage | wall | CPU | load before |" >"$table"
@@ -28,7 +30,7 @@ for p in $problems; do
     load=$(cut -d' ' -f1-3 /proc/loadavg)
     rc=0
     /usr/bin/time -f '%e %U %S' -o "$dir.time" nice -n 19 "$tune" "$here/problems/$p.toml" --optimizer "$opt" \
-        --budget "$b" --seed "$seed" --threads 2 --verify conditions --quiet --out "$dir" || rc=$?
+        --budget "$b" --seed "$seed" --threads 2 --verify conditions --quiet --out "$dir" ${extra[@]+"${extra[@]}"} || rc=$?
     python3 - "$dir/summary.json" "$dir.time" "$p" "$opt" "$b" "$load" "$rc" >>"$table" <<'PY'
 import json, sys
 summary, timef, p, opt, b, load, rc = sys.argv[1:]

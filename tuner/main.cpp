@@ -64,6 +64,8 @@ struct Options {
   double tune_step = 0.0;
   std::string verify = "full";
   std::string start;  ///< gains file to start from instead of the problem's [controller]
+  int global_stages = uchosma::TuneOptions{}.global_stages;
+  std::string local_starts = uchosma::TuneOptions{}.local_starts;
 };
 
 /// SIGINT/SIGTERM stop the search through the callback (the best gains so far are kept); the
@@ -114,6 +116,8 @@ int run(const Options& opt) {
   to.threads = opt.threads;
   to.loops = opt.loops;
   to.tune_step = opt.tune_step;
+  to.global_stages = opt.global_stages;
+  to.local_starts = opt.local_starts;
   TuneProgressLine line(progress);
   to.callbacks.push_back(&line);
   std::string why;
@@ -250,6 +254,14 @@ int program_main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--budget", opt.budget, "objective evaluations in total (one evaluation simulates the active ICs)")
       ->capture_default_str();
+  app.add_option("--global-stages", opt.global_stages,
+                 "round 0 of a GLOBAL+LOCAL optimizer: G independent global stages, each with its own seed "
+                 "(derived from --seed) and 1/G of the global share, before the local stage")
+      ->capture_default_str();
+  app.add_option("--local-starts", opt.local_starts,
+                 "where round 0's local stage starts: 'best' (the two best points of the global stages that "
+                 "lie 0.15 apart) or 'each_stage' (the best point of each global stage)")
+      ->check(CLI::IsMember({"best", "each_stage"}))->capture_default_str();
   app.add_option("--out", opt.out, "output folder (created if missing)")->capture_default_str();
   app.add_option("--seed", opt.seed, "seed of the randomised back ends and the verifier's searches")
       ->capture_default_str();

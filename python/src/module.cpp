@@ -362,6 +362,8 @@ std::string tune_json(const Problem& problem, const py::dict& options, py::objec
   kw.take("max_rounds", &to.max_rounds);
   kw.take("exchange_tolerance", &to.exchange_tolerance);
   kw.take("add_per_round", &to.add_per_round);
+  kw.take("global_stages", &to.global_stages);
+  kw.take("local_starts", &to.local_starts);
   kw.take("checkpoint_every", &to.checkpoint_every);
   std::optional<std::string> resume;
   kw.take("resume", &resume);

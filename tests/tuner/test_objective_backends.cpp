@@ -6,7 +6,10 @@
 
 #include <cmath>
 #include <cstdint>
+#include <set>
 #include <tuple>
+
+#include <fmt/format.h>
 
 #include "tuner_test_util.hpp"
 #include "uchosma/theory/conditions.hpp"
@@ -292,6 +295,56 @@ TEST(PopulationBackends, SayWhetherTheyConvergedOrRanOutOfGenerations) {
     EXPECT_LT(path.size(), 20000u) << large.message;
     const auto& last = path.back();
     EXPECT_NEAR(last[0] + last[1], 1.0, 0.02) << n << ": the last sample lies on the active constraint";
+  }
+}
+
+// ---- several global stages (TuneOptions::global_stages, local_starts) --------------------------
+// round_search, the pipeline's round 0, runs GLOBAL+LOCAL on the toy with 2 or 3 independent
+// global stages and either choice of local starts: it must still end at the optimum (0.5, 0.5).
+TEST(RoundSearch, SeveralGlobalStagesReachTheToyOptimum) {
+  for (const auto& global : backend_names()) {
+    if (!is_global_backend(global)) continue;
+    for (int g : {2, 3}) {
+      for (const char* starts : {"best", "each_stage"}) {
+        ToyObjective toy;
+        EvaluatorOptions eo;
+        eo.budget = 3000;
+        eo.feasibility_tolerance = 1e-4;
+        Evaluator ev(eo);
+        ev.set_objective(&toy, 0);
+        ev.evaluate({0.2, 0.3});
+        std::vector<std::string> lines;
+        RoundHooks hooks;
+        hooks.on_end = [&](const StageOutcome&, const std::string& line) { lines.push_back(line); };
+        (void)round_search(ev, {global, "nlopt:LN_COBYLA"}, 2500, 7, RoundPlan{g, starts}, hooks);
+        const std::string what = global + ", " + std::to_string(g) + " stages, " + starts;
+        ASSERT_TRUE(ev.best_feasible()) << what;
+        EXPECT_NEAR(ev.best_u()[0], 0.5, 0.02) << what;
+        EXPECT_NEAR(ev.best_u()[1], 0.5, 0.02) << what;
+        EXPECT_NEAR(ev.best().value, 0.18, 0.04) << what;
+        EXPECT_LE(ev.evaluations(), 2501) << what;
+        // One line per global stage, numbered, then the local stage(s).
+        ASSERT_GE(lines.size(), static_cast<std::size_t>(g) + 1) << what;
+        for (int k = 0; k < g; ++k)
+          EXPECT_EQ(lines[static_cast<std::size_t>(k)].rfind(fmt::format("global stage {} of {}", k + 1, g), 0), 0u)
+              << lines[static_cast<std::size_t>(k)];
+        EXPECT_NE(lines[static_cast<std::size_t>(g)].find("LN_COBYLA"), std::string::npos) << lines[static_cast<std::size_t>(g)];
+      }
+    }
+  }
+}
+
+TEST(RoundSearch, GlobalStageSeeds) {
+  // Stage 0 keeps the run's seed (one stage is the pipeline as before); the others are distinct
+  // from it, from each other and from the next seeds (no stage is stage 0 of a run seeded seed + g).
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    EXPECT_EQ(global_stage_seed(seed, 0), seed);
+    for (int g = 1; g < 4; ++g) {
+      const std::uint64_t s = global_stage_seed(seed, g);
+      EXPECT_GT(s, 16u) << seed << " " << g;
+      EXPECT_TRUE(seen.insert(s).second) << seed << " " << g;
+    }
   }
 }
 

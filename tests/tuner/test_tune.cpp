@@ -3,8 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <atomic>
 #include <cmath>
+#include <limits>
 
 #include "sanitized_build.hpp"
 #include "tuner_test_util.hpp"
@@ -461,6 +464,169 @@ TEST(Tune, StalledEvaluationsCountTheLastRoundsEvaluationsWithoutImprovement) {
   EXPECT_LT(r.stalled_evaluations, r.evaluations);
 }
 
+
+}  // namespace
+}  // namespace uchosma::tuner
+
+namespace uchosma::tuner {
+namespace {
+
+TuneOptions with_global_stages(int g, const char* local_starts) {
+  TuneOptions o;
+  o.budget = 30;
+  o.seed = 5;
+  o.threads = 1;
+  o.tune_step = 2e-3;
+  o.global_stages = g;
+  o.local_starts = local_starts;
+  return o;
+}
+
+// Several global stages (tuner/README.md, "The default pipeline"): resumable from a checkpoint
+// taken inside the second global stage, and the same for 1 and 2 threads.
+TEST(Tune, SeveralGlobalStagesResumeAndIgnoreTheThreadCount) {
+  const Problem p = tiny_problem();
+  for (const char* starts : {"best", "each_stage"}) {
+    // Budget 30: round 0 has 18, its global share 8 (4 per stage); evaluation 7 is in the second.
+    const TuneOptions o = with_global_stages(2, starts);
+    const TuneResult full = tune(p, o);
+    EXPECT_TRUE(full.feasible) << starts;
+    TuneOptions two = o;
+    two.threads = 2;
+    const TuneResult t = tune(p, two);
+    EXPECT_EQ(t.theta, full.theta) << starts;
+    ASSERT_EQ(t.log.size(), full.log.size()) << starts;
+    for (std::size_t i = 0; i < full.log.size(); ++i) EXPECT_EQ(t.log[i].u, full.log[i].u) << starts << " " << i;
+
+    std::atomic<bool> stop{false};
+    TuneOptions part_o = o;
+    part_o.stop = &stop;
+    part_o.after_evaluation = [&](long long count) {
+      if (count == 7) stop.store(true);
+    };
+    const TuneResult part = tune(p, part_o);
+    ASSERT_EQ(part.termination, Termination::interrupted) << starts;
+    TuneOptions resume = o;
+    resume.resume = nlohmann::json::parse(part.checkpoint.dump());
+    const TuneResult resumed = tune(p, resume);
+    EXPECT_EQ(resumed.replayed, 7) << starts;
+    EXPECT_EQ(resumed.theta, full.theta) << starts;
+    EXPECT_EQ(resumed.best_full.value, full.best_full.value) << starts;
+    ASSERT_EQ(resumed.log.size(), full.log.size()) << starts;
+    for (std::size_t i = 0; i < full.log.size(); ++i) EXPECT_EQ(resumed.log[i].u, full.log[i].u) << starts << " " << i;
+
+    // Another number of stages is another path: its checkpoint is rejected.
+    TuneOptions other = with_global_stages(3, starts);
+    other.resume = part.checkpoint;
+    try {
+      (void)tune(p, other);
+      ADD_FAILURE() << "a checkpoint of 2 global stages resumed a run of 3";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("'global_stages'"));
+    }
+  }
+}
+
+// A checkpoint written before global_stages and local_starts existed (no such keys) is one
+// global stage and "best": it resumes a run with those settings.
+TEST(Tune, ACheckpointWithoutGlobalStagesIsOneStage) {
+  const Problem p = tiny_problem();
+  TuneOptions o = with_global_stages(1, "best");
+  o.budget = 6;
+  nlohmann::json c = tune(p, o).checkpoint;
+  TuneOptions r = o;
+  r.resume = c;
+  const long long replayed = tune(p, r).replayed;
+  EXPECT_GT(replayed, 0);
+  c.erase("global_stages");
+  c.erase("local_starts");
+  r.resume = c;
+  EXPECT_EQ(tune(p, r).replayed, replayed);
+  r = with_global_stages(2, "best");
+  r.budget = 6;
+  r.resume = c;
+  EXPECT_THROW((void)tune(p, r), std::invalid_argument);
+}
+
+TEST(Tune, GlobalStagesOptionsAreChecked) {
+  std::string why;
+  TuneOptions o;
+  o.global_stages = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_THAT(why, ::testing::HasSubstr("global_stages = 0"));
+  o.global_stages = 2;
+  EXPECT_TRUE(o.IsValid(&why)) << why;
+  o.optimizer = "nlopt:LN_COBYLA";  // no global stage to repeat
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_THAT(why, ::testing::HasSubstr("needs a GLOBAL+LOCAL optimizer"));
+  o.optimizer = "default";
+  o.local_starts = "all";
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_THAT(why, ::testing::HasSubstr("local_starts = 'all'"));
+}
+
+// Round 0 with 3 global stages on the tiny problem: three ISRES runs with the seeds
+// global_stage_seed gives, an equal part of the global share each, from the same start; with
+// "each_stage" the local stage starts from the best point of each (those 0.15 apart).
+TEST(Tune, ThreeGlobalStagesThenTheBestOfEach) {
+  const Problem p = tiny_problem();
+  TuneOptions o = with_global_stages(3, "each_stage");
+  o.budget = 250;  // round 0: 150; global share 74: 24, 25, 25; local 75 (>= 2 · 4 (7 + 1))
+  const TuneResult r = tune(p, o);
+  std::vector<std::string> round0;
+  for (const std::string& s : r.stages)
+    if (s.rfind("round 0: ", 0) == 0 && s.find("u_max constraint") == std::string::npos) round0.push_back(s);
+  ASSERT_GE(round0.size(), 4u) << ::testing::PrintToString(r.stages);
+  auto count = [](const std::string& s) { return std::stoll(s.substr(s.rfind('(') + 1)); };
+  std::vector<std::pair<std::size_t, std::size_t>> ranges;
+  std::size_t at = 1;  // after the round's start
+  for (int g = 0; g < 3; ++g) {
+    const std::string& line = round0[static_cast<std::size_t>(g)];
+    EXPECT_EQ(line.rfind(fmt::format("round 0: global stage {} of 3 (seed {}): GN_ISRES", g + 1,
+                                     global_stage_seed(5, g)), 0), 0u) << line;
+    // Stage g gets (74 - what the earlier ones used) / (3 - g); ISRES may stop a generation early.
+    const auto n = static_cast<std::size_t>(count(line));
+    EXPECT_GE(n, 20u) << line;
+    EXPECT_LE(n, 28u) << line;
+    ranges.emplace_back(at, at + n);
+    at += n;
+  }
+  EXPECT_LE(at - 1, 74u) << "the global share";
+  // Independent runs from the same start: ISRES's first point is the start, its next ones are
+  // drawn from the stage's seed, so the stages' second points differ.
+  EXPECT_NE(r.log[ranges[0].first + 1].u, r.log[ranges[1].first + 1].u);
+  EXPECT_NE(r.log[ranges[1].first + 1].u, r.log[ranges[2].first + 1].u);
+  // The local starts: the feasible best of each stage (by value), best first, 0.15 apart.
+  std::vector<std::pair<double, std::vector<double>>> bests;
+  for (const auto& [first, last] : ranges) {
+    double v = std::numeric_limits<double>::infinity();
+    std::vector<double> u;
+    for (std::size_t i = first; i < last; ++i)
+      if (r.log[i].eval.violation() <= 1e-9 && r.log[i].eval.value < v) v = r.log[i].eval.value, u = r.log[i].u;
+    ASSERT_FALSE(u.empty()) << "a global stage of the tiny problem with no feasible point";
+    bests.emplace_back(v, u);
+  }
+  std::stable_sort(bests.begin(), bests.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::vector<double>> expected;
+  for (const auto& [v, u] : bests) {
+    bool far = true;
+    for (const auto& c : expected) {
+      double d2 = 0.0;
+      for (std::size_t j = 0; j < u.size(); ++j) d2 += (c[j] - u[j]) * (c[j] - u[j]);
+      far = far && std::sqrt(d2 / static_cast<double>(u.size())) >= 0.15;
+    }
+    if (far) expected.push_back(u);
+  }
+  ASSERT_GE(expected.size(), 2u) << "the test needs stages that end apart";
+  if (expected.size() > 2) expected.resize(2);  // 75 evaluations: two starts of 4 (7 + 1) = 32
+  ASSERT_EQ(round0.size(), 3 + expected.size()) << ::testing::PrintToString(round0);
+  for (std::size_t k = 0; k < expected.size(); ++k) {
+    EXPECT_EQ(round0[3 + k].rfind(fmt::format("round 0: start {}: LN_COBYLA", k + 1), 0), 0u) << round0[3 + k];
+    EXPECT_EQ(r.log[at].u, expected[k]) << "start " << k + 1 << " is the local stage's first evaluation";
+    at += static_cast<std::size_t>(count(round0[3 + k]));
+  }
+  EXPECT_LE(r.evaluations, 250);
+}
 
 }  // namespace
 }  // namespace uchosma::tuner

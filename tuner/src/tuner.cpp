@@ -39,6 +39,21 @@ long long min_local_evaluations(int dimension) { return 4LL * (dimension + 1); }
 // 20 (2 (d + 1) beyond 9 gains) gives it generations to evolve.
 unsigned isres_population(int dimension) { return std::max(20u, 2u * static_cast<unsigned>(dimension + 1)); }
 
+// RMS distance in the unit cube.
+double rms_distance(const std::vector<double>& a, const std::vector<double>& b) {
+  double d2 = 0.0;
+  for (std::size_t j = 0; j < a.size(); ++j) d2 += (a[j] - b[j]) * (a[j] - b[j]);
+  return std::sqrt(d2 / static_cast<double>(a.size()));
+}
+
+// The best entry of log[first, last) (Evaluator order: feasible first, then by value).
+std::size_t best_entry(const std::vector<LogEntry>& log, std::size_t first, std::size_t last, double tolerance) {
+  std::size_t best = first;
+  for (std::size_t i = first + 1; i < last; ++i)
+    if (better(log[i].eval, log[best].eval, tolerance)) best = i;
+  return best;
+}
+
 nlohmann::json eval_to_json(const LogEntry& e) {
   nlohmann::json j;
   j["round"] = e.round;
@@ -128,6 +143,13 @@ bool TuneOptions::IsValid(std::string* why) const {
     return fail(fmt::format("exchange_tolerance = {}: must be >= 0", exchange_tolerance));
   if (add_per_round < 1) return fail(fmt::format("add_per_round = {}: must be >= 1", add_per_round));
   if (checkpoint_every < 1) return fail(fmt::format("checkpoint_every = {}: must be >= 1", checkpoint_every));
+  if (global_stages < 1 || global_stages > 16)
+    return fail(fmt::format("global_stages = {}: must be between 1 and 16", global_stages));
+  if (global_stages > 1 && !(st.size() == 2 && tuner::is_global_backend(st[0])))
+    return fail(fmt::format("global_stages = {}: needs a GLOBAL+LOCAL optimizer ('default' or e.g. "
+                            "nlopt:GN_ISRES+nlopt:LN_COBYLA), not '{}'", global_stages, optimizer));
+  if (local_starts != "best" && local_starts != "each_stage")
+    return fail(fmt::format("local_starts = '{}': expected 'best' or 'each_stage'", local_starts));
   return true;
 }
 
@@ -217,6 +239,97 @@ std::vector<std::vector<double>> distinct_starts(const std::vector<LogEntry>& lo
     if (far) starts.push_back(u);
   }
   return starts;
+}
+
+std::uint64_t global_stage_seed(std::uint64_t seed, int g) {
+  // Stage 0 keeps the run's seed, so one stage is the pipeline as before; the others must not
+  // be stage 0 of a run seeded seed + g (that would couple the seeds one compares).
+  if (g == 0) return seed;
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(g);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+namespace {
+
+/// Where the local stage after the global stage(s) starts, `left` evaluations for all: the
+/// kMultiStarts best points of the global stages (log[round_first..]) that lie
+/// kMultiStartDistance apart ("best"; the incumbent when `left` does not give each
+/// min_local_evaluations), or the best point of each global stage (`ranges` of the log), best
+/// first, without those nearer than kMultiStartDistance to an earlier one and as many as get
+/// min_local_evaluations each ("each_stage"; the incumbent when one is left).
+std::vector<std::vector<double>> local_starts(const Evaluator& ev, const RoundPlan& plan, std::size_t round_first,
+                                              const std::vector<std::pair<std::size_t, std::size_t>>& ranges,
+                                              long long left, int d) {
+  const std::vector<LogEntry>& log = ev.log();
+  const double tol = ev.feasibility_tolerance();
+  if (plan.local_starts != "each_stage")
+    return left >= kMultiStarts * min_local_evaluations(d)
+               ? distinct_starts(log, round_first, kMultiStarts, kMultiStartDistance, tol)
+               : std::vector<std::vector<double>>{ev.best_u()};
+  std::vector<std::size_t> bests;
+  for (const auto& [first, last] : ranges)
+    if (last > first) bests.push_back(best_entry(log, first, last, tol));
+  std::stable_sort(bests.begin(), bests.end(),
+                   [&](std::size_t a, std::size_t b) { return better(log[a].eval, log[b].eval, tol); });
+  std::vector<std::vector<double>> starts;
+  for (std::size_t i : bests) {
+    bool far = true;
+    for (const auto& c : starts) far = far && rms_distance(c, log[i].u) >= kMultiStartDistance;
+    if (far) starts.push_back(log[i].u);
+  }
+  while (starts.size() > 1 && left < static_cast<long long>(starts.size()) * min_local_evaluations(d))
+    starts.pop_back();
+  if (starts.size() <= 1) starts = {ev.best_u()};
+  return starts;
+}
+
+}  // namespace
+
+StageOutcome round_search(Evaluator& ev, const std::vector<std::string>& run, long long left, std::uint64_t seed,
+                          const RoundPlan& plan, const RoundHooks& hooks) {
+  StageOutcome last_outcome;
+  const std::size_t round_first = ev.log().size();
+  const int d = ev.objective().dimension();
+  // [first, last) of each global stage's evaluations in the log.
+  std::vector<std::pair<std::size_t, std::size_t>> global_ranges;
+  for (std::size_t s = 0; s < run.size() && left > 0; ++s) {
+    if (hooks.on_begin) hooks.on_begin(run[s]);
+    const bool global_first = s + 1 < run.size();
+    // The global stage, several times: independent runs from the same start, each with its own
+    // seed and an equal part of the global share (tuner/README.md, "The default pipeline").
+    const int repeats = global_first ? std::max(1, plan.global_stages) : 1;
+    std::vector<std::vector<double>> starts(static_cast<std::size_t>(repeats), ev.best_u());
+    // After a global stage, the local one runs from several of its best points (multi-start):
+    // the surface has local minima a single start ends in (tuner/README.md).
+    if (s > 0 && is_global_backend(run[s - 1])) starts = local_starts(ev, plan, round_first, global_ranges, left, d);
+    const long long global_total = std::max<long long>(1, (left * kGlobalShare) / 100);
+    long long global_spent = 0;
+    for (std::size_t q = 0; q < starts.size() && left > 0; ++q) {
+      const long long b = global_first ? std::max<long long>(1, (global_total - global_spent) /
+                                                                    (repeats - static_cast<long long>(q)))
+                                       : left / static_cast<long long>(starts.size() - q);
+      const long long before = ev.evaluations();
+      const std::size_t log_before = ev.log().size();
+      // The population is the pipeline's choice for ISRES only; pagmo's keep their defaults.
+      const BackendSettings settings{run[s] == "nlopt:GN_ISRES" ? isres_population(d) : 0u};
+      const std::uint64_t stage_seed = global_first ? global_stage_seed(seed, static_cast<int>(q)) : seed;
+      last_outcome = run_backend(run[s], ev, starts[q], b, stage_seed, settings);
+      const long long used = ev.evaluations() - before;
+      left -= used;
+      if (global_first) {
+        global_spent += used;
+        global_ranges.emplace_back(log_before, ev.log().size());
+      }
+      std::string label;
+      if (starts.size() > 1)
+        label = global_first ? fmt::format("global stage {} of {} (seed {}): ", q + 1, starts.size(), stage_seed)
+                             : fmt::format("start {}: ", q + 1);
+      if (hooks.on_end) hooks.on_end(last_outcome, fmt::format("{}{} ({} evaluations)", label, last_outcome.message, used));
+    }
+  }
+  return last_outcome;
 }
 
 namespace {
@@ -330,6 +443,8 @@ class Pipeline {
     header["check_step"] = result_.check_step;
     header["dimension"] = space_.dimension();
     header["max_rounds"] = options_.max_rounds;
+    header["global_stages"] = options_.global_stages;
+    header["local_starts"] = options_.local_starts;
     header["start"] = gains_json(problem_, problem_.controllers);  // [controller] or uchosma-tune --start
     return header;
   }
@@ -338,9 +453,12 @@ class Pipeline {
   void check_resume() const {
     if (!options_.resume) return;
     const nlohmann::json& c = *options_.resume;
+    // A checkpoint without global_stages / local_starts predates them: one stage, "best".
+    const nlohmann::json defaults = {{"global_stages", 1}, {"local_starts", "best"}};
     for (const char* key : {"version", "problem", "optimizer", "seed", "budget", "loops", "tune_step",
-                            "check_step", "dimension", "max_rounds", "start"}) {
+                            "check_step", "dimension", "max_rounds", "global_stages", "local_starts", "start"}) {
       if (c.contains(key) && c.at(key) == header_.at(key)) continue;
+      if (!c.contains(key) && defaults.contains(key) && defaults.at(key) == header_.at(key)) continue;
       if (std::string_view(key) == "start" && c.contains(key))
         throw std::invalid_argument(
             "checkpoint: the start gains differ from this run's (the problem's [controller], or the gains "
@@ -411,29 +529,14 @@ class Pipeline {
       if (round_ > 0 && run.size() == 1 && is_global_backend(run[0])) run = {"nlopt:LN_COBYLA"};
       long long left = round_budget - 1;
       const std::uint64_t seed = options_.seed + static_cast<std::uint64_t>(round_);
-      const std::size_t round_first = ev_.log().size();
-      const int d = space_.dimension();
-      for (std::size_t s = 0; s < run.size() && left > 0; ++s) {
-        stage_name_ = run[s];
-        // After a global stage, the local one runs from each of its best distinct points
-        // (multi-start): the surface has local minima a single start ends in (tuner/README.md).
-        std::vector<std::vector<double>> starts{ev_.best_u()};
-        if (s > 0 && is_global_backend(run[s - 1]) && left >= kMultiStarts * min_local_evaluations(d))
-          starts = distinct_starts(ev_.log(), round_first, kMultiStarts, kMultiStartDistance,
-                                   ev_.feasibility_tolerance());
-        for (std::size_t q = 0; q < starts.size() && left > 0; ++q) {
-          const long long b = s + 1 < run.size() ? std::max<long long>(1, (left * kGlobalShare) / 100)
-                                                 : left / static_cast<long long>(starts.size() - q);
-          const long long before = ev_.evaluations();
-          // The population is the pipeline's choice for ISRES only; pagmo's keep their defaults.
-          const BackendSettings settings{run[s] == "nlopt:GN_ISRES" ? isres_population(d) : 0u};
-          last_stage_ = run_backend(run[s], ev_, starts[q], b, seed, settings);
-          left -= ev_.evaluations() - before;
-          result_.stages.push_back(fmt::format("round {}: {}{} ({} evaluations)", round_,
-                                               starts.size() > 1 ? fmt::format("start {}: ", q + 1) : "",
-                                               last_stage_.message, ev_.evaluations() - before));
-        }
-      }
+      const RoundPlan plan{round_ == 0 ? options_.global_stages : 1, options_.local_starts};
+      RoundHooks hooks;
+      hooks.on_begin = [this](const std::string& name) { stage_name_ = name; };
+      hooks.on_end = [this](const StageOutcome& outcome, const std::string& line) {
+        last_stage_ = outcome;  // also when a later run is interrupted
+        result_.stages.push_back(fmt::format("round {}: {}", round_, line));
+      };
+      (void)round_search(ev_, run, left, seed, plan, hooks);
     } catch (const EvaluationStop& s) {
       if (s.reason == EvaluationStop::Reason::interrupted) out.interrupted = true;
     }

@@ -56,6 +56,13 @@ struct TuneOptions {
   int max_rounds = 4;              ///< exchange rounds
   double exchange_tolerance = 0.02;
   int add_per_round = 3;
+  /// Round 0 of a GLOBAL+LOCAL pipeline: independent global stages, each with its own seed
+  /// (derived from `seed`) and 1/global_stages of the global share (tuner/README.md, "The default
+  /// pipeline"). 1 = one global stage, seeded with `seed`.
+  int global_stages = 1;
+  /// Where round 0's local stage starts: "best" (the best distinct points of all the global
+  /// stages together) or "each_stage" (the best point of each global stage).
+  std::string local_starts = "best";
   /// Called with the checkpoint every `checkpoint_every` evaluations and at the end (uchosma-tune
   /// writes it to DIR/checkpoint.json).
   std::function<void(const nlohmann::json&)> on_checkpoint;

@@ -43,6 +43,7 @@
 
 #include "uchosma/problem/problem.hpp"
 #include "uchosma/tune_options.hpp"
+#include "uchosma_tuner/backends.hpp"
 #include "uchosma_tuner/binding.hpp"
 #include "uchosma_tuner/objective.hpp"
 #include "uchosma_tuner/search_space.hpp"
@@ -67,6 +68,31 @@ struct TuneOptions : uchosma::TuneOptions {
 /// RMS distance >= min_distance (unit cube) from every point already chosen.
 std::vector<std::vector<double>> distinct_starts(const std::vector<LogEntry>& log, std::size_t first, int count,
                                                  double min_distance, double feasibility_tolerance);
+
+/// How a round's back ends run (TuneOptions::global_stages, local_starts).
+struct RoundPlan {
+  int global_stages = 1;              ///< independent runs of a first, global stage
+  std::string local_starts = "best";  ///< "best" or "each_stage"
+};
+
+/// Hooks of round_search: before each back end run (its name) and after it (its outcome and one
+/// line: which run, the back end's message, its evaluations).
+struct RoundHooks {
+  std::function<void(const std::string&)> on_begin;
+  std::function<void(const StageOutcome&, const std::string&)> on_end;
+};
+
+/// One round's back ends `run` (one, or GLOBAL then LOCAL) on `ev` from its incumbent, within
+/// `left` evaluations (tuner/README.md, "The default pipeline"): the global stage
+/// plan.global_stages times from the incumbent, run g seeded global_stage_seed(seed, g) with an
+/// equal part of half of `left`; then the local stage from the starts plan.local_starts names,
+/// sharing the rest. Returns the last run's outcome; lets EvaluationStop through.
+StageOutcome round_search(Evaluator& ev, const std::vector<std::string>& run, long long left, std::uint64_t seed,
+                          const RoundPlan& plan, const RoundHooks& hooks = {});
+
+/// The seed of global stage g (0-based) of round_search: `seed` for g = 0, else a splitmix64
+/// mix of seed and g (no stage shares a seed with stage 0 of a run seeded seed + g).
+std::uint64_t global_stage_seed(std::uint64_t seed, int g);
 
 struct ScanResult {
   double value = 0.0;           ///< aggregate as the objective: max c_j + T · unsettled fraction
