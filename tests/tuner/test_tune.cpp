@@ -596,13 +596,18 @@ TEST(Tune, ThreeGlobalStagesThenTheBestOfEach) {
   // drawn from the stage's seed, so the stages' second points differ.
   EXPECT_NE(r.log[ranges[0].first + 1].u, r.log[ranges[1].first + 1].u);
   EXPECT_NE(r.log[ranges[1].first + 1].u, r.log[ranges[2].first + 1].u);
-  // The local starts: the feasible best of each stage (by value), best first, 0.15 apart.
+  // Stages 2 and 3 begin with the round's start (log[0]), which stage 1's log does not repeat.
+  EXPECT_EQ(r.log[ranges[1].first].u, r.log[0].u);
+  EXPECT_EQ(r.log[ranges[2].first].u, r.log[0].u);
+  // The local starts: the feasible best of each stage (by value) other than the round's start,
+  // best first, 0.15 apart.
   std::vector<std::pair<double, std::vector<double>>> bests;
   for (const auto& [first, last] : ranges) {
     double v = std::numeric_limits<double>::infinity();
     std::vector<double> u;
     for (std::size_t i = first; i < last; ++i)
-      if (r.log[i].eval.violation() <= 1e-9 && r.log[i].eval.value < v) v = r.log[i].eval.value, u = r.log[i].u;
+      if (r.log[i].u != r.log[0].u && r.log[i].eval.violation() <= 1e-9 && r.log[i].eval.value < v)
+        v = r.log[i].eval.value, u = r.log[i].u;
     ASSERT_FALSE(u.empty()) << "a global stage of the tiny problem with no feasible point";
     bests.emplace_back(v, u);
   }

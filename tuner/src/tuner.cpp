@@ -254,22 +254,32 @@ std::uint64_t global_stage_seed(std::uint64_t seed, int g) {
 namespace {
 
 /// Where the local stage after the global stage(s) starts, `left` evaluations for all: the
-/// kMultiStarts best points of the global stages (log[round_first..]) that lie
-/// kMultiStartDistance apart ("best"; the incumbent when `left` does not give each
-/// min_local_evaluations), or the best point of each global stage (`ranges` of the log), best
+/// kMultiStarts best points of the global stages (the `ranges` of the log, their start u0 left
+/// out) that lie kMultiStartDistance apart ("best"; the incumbent when `left` does not give each
+/// min_local_evaluations), or the best point of each global stage, best
 /// first, without those nearer than kMultiStartDistance to an earlier one and as many as get
 /// min_local_evaluations each ("each_stage"; the incumbent when one is left).
-std::vector<std::vector<double>> local_starts(const Evaluator& ev, const RoundPlan& plan, std::size_t round_first,
+std::vector<std::vector<double>> local_starts(const Evaluator& ev, const RoundPlan& plan, const std::vector<double>& u0,
                                               const std::vector<std::pair<std::size_t, std::size_t>>& ranges,
                                               long long left, int d) {
-  const std::vector<LogEntry>& log = ev.log();
   const double tol = ev.feasibility_tolerance();
+  // The global stages' points without their start u0: each stage begins with it (ISRES's first
+  // individual is u0), but only the first stage's is not logged again (the Evaluator returns a
+  // repeat of its last point without logging it), so with one stage u0 is never a candidate.
+  std::vector<LogEntry> log;
+  std::vector<std::pair<std::size_t, std::size_t>> kept;
+  for (const auto& [first, last] : ranges) {
+    const std::size_t from = log.size();
+    for (std::size_t i = first; i < last; ++i)
+      if (ev.log()[i].u != u0) log.push_back(ev.log()[i]);
+    kept.emplace_back(from, log.size());
+  }
   if (plan.local_starts != "each_stage")
-    return left >= kMultiStarts * min_local_evaluations(d)
-               ? distinct_starts(log, round_first, kMultiStarts, kMultiStartDistance, tol)
+    return left >= kMultiStarts * min_local_evaluations(d) && !log.empty()
+               ? distinct_starts(log, 0, kMultiStarts, kMultiStartDistance, tol)
                : std::vector<std::vector<double>>{ev.best_u()};
   std::vector<std::size_t> bests;
-  for (const auto& [first, last] : ranges)
+  for (const auto& [first, last] : kept)
     if (last > first) bests.push_back(best_entry(log, first, last, tol));
   std::stable_sort(bests.begin(), bests.end(),
                    [&](std::size_t a, std::size_t b) { return better(log[a].eval, log[b].eval, tol); });
@@ -290,7 +300,7 @@ std::vector<std::vector<double>> local_starts(const Evaluator& ev, const RoundPl
 StageOutcome round_search(Evaluator& ev, const std::vector<std::string>& run, long long left, std::uint64_t seed,
                           const RoundPlan& plan, const RoundHooks& hooks) {
   StageOutcome last_outcome;
-  const std::size_t round_first = ev.log().size();
+  const std::vector<double> u0 = ev.best_u();  // every global stage's start
   const int d = ev.objective().dimension();
   // [first, last) of each global stage's evaluations in the log.
   std::vector<std::pair<std::size_t, std::size_t>> global_ranges;
@@ -300,10 +310,10 @@ StageOutcome round_search(Evaluator& ev, const std::vector<std::string>& run, lo
     // The global stage, several times: independent runs from the same start, each with its own
     // seed and an equal part of the global share (tuner/README.md, "The default pipeline").
     const int repeats = global_first ? std::max(1, plan.global_stages) : 1;
-    std::vector<std::vector<double>> starts(static_cast<std::size_t>(repeats), ev.best_u());
+    std::vector<std::vector<double>> starts(static_cast<std::size_t>(repeats), s == 0 ? u0 : ev.best_u());
     // After a global stage, the local one runs from several of its best points (multi-start):
     // the surface has local minima a single start ends in (tuner/README.md).
-    if (s > 0 && is_global_backend(run[s - 1])) starts = local_starts(ev, plan, round_first, global_ranges, left, d);
+    if (s > 0 && is_global_backend(run[s - 1])) starts = local_starts(ev, plan, u0, global_ranges, left, d);
     const long long global_total = std::max<long long>(1, (left * kGlobalShare) / 100);
     long long global_spent = 0;
     for (std::size_t q = 0; q < starts.size() && left > 0; ++q) {
