@@ -314,6 +314,7 @@ TEST(RoundSearch, SeveralGlobalStagesReachTheToyOptimum) {
         ev.set_objective(&toy, 0);
         ev.evaluate({0.2, 0.3});
         std::vector<std::string> lines;
+        lines.reserve(8);
         RoundHooks hooks;
         hooks.on_end = [&](const StageOutcome&, const std::string& line) { lines.push_back(line); };
         (void)round_search(ev, {global, "nlopt:LN_COBYLA"}, 2500, 7, RoundPlan{g, starts}, hooks);

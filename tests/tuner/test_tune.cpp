@@ -574,11 +574,13 @@ TEST(Tune, ThreeGlobalStagesThenTheBestOfEach) {
   o.budget = 250;  // round 0: 150; global share 74: 24, 25, 25; local 75 (>= 2 · 4 (7 + 1))
   const TuneResult r = tune(p, o);
   std::vector<std::string> round0;
+  round0.reserve(r.stages.size());
   for (const std::string& s : r.stages)
     if (s.rfind("round 0: ", 0) == 0 && s.find("u_max constraint") == std::string::npos) round0.push_back(s);
   ASSERT_GE(round0.size(), 4u) << ::testing::PrintToString(r.stages);
   auto count = [](const std::string& s) { return std::stoll(s.substr(s.rfind('(') + 1)); };
   std::vector<std::pair<std::size_t, std::size_t>> ranges;
+  ranges.reserve(3);
   std::size_t at = 1;  // after the round's start
   for (int g = 0; g < 3; ++g) {
     const std::string& line = round0[static_cast<std::size_t>(g)];
@@ -602,6 +604,7 @@ TEST(Tune, ThreeGlobalStagesThenTheBestOfEach) {
   // The local starts: the feasible best of each stage (by value) other than the round's start,
   // best first, 0.15 apart.
   std::vector<std::pair<double, std::vector<double>>> bests;
+  bests.reserve(3);
   for (const auto& [first, last] : ranges) {
     double v = std::numeric_limits<double>::infinity();
     std::vector<double> u;
@@ -613,6 +616,7 @@ TEST(Tune, ThreeGlobalStagesThenTheBestOfEach) {
   }
   std::stable_sort(bests.begin(), bests.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<std::vector<double>> expected;
+  expected.reserve(3);
   for (const auto& [v, u] : bests) {
     bool far = true;
     for (const auto& c : expected) {
