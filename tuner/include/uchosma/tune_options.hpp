@@ -57,11 +57,18 @@ struct TuneOptions {
   double exchange_tolerance = 0.02;
   int add_per_round = 3;
   /// The search's evaluations end each run once it has stayed in the ε-ball for the dwell and
-  /// twice its settling time (SimOptions::stop_once_settled) instead of simulating the rest of the horizon; the acceptance
-  /// scans and the verification always run the full horizon, so the reported result is the full
-  /// runs'. Ignored (full horizons) with the ipopt back end, whose constraints use every run's
+  /// twice its settling time (SimOptions::stop_once_settled) instead of simulating the rest of
+  /// the horizon; the acceptance scans and the verification always run the full horizon, so the
+  /// reported result is the full runs'. Ignored (full horizons) with the ipopt back end, whose constraints use every run's
   /// ITAE, and with a max_total_variation constraint (a rate over the whole run).
   bool stop_runs_once_settled = true;
+  /// Round 0 of a GLOBAL+LOCAL pipeline: independent global stages, each with its own seed
+  /// (derived from `seed`) and 1/global_stages of the global share (tuner/README.md, "The default
+  /// pipeline"). 1 = one global stage, seeded with `seed`.
+  int global_stages = 1;
+  /// Where round 0's local stage starts: "best" (the best distinct points of all the global
+  /// stages together) or "each_stage" (the best point of each global stage).
+  std::string local_starts = "best";
   /// Called with the checkpoint every `checkpoint_every` evaluations and at the end (uchosma-tune
   /// writes it to DIR/checkpoint.json).
   std::function<void(const nlohmann::json&)> on_checkpoint;
