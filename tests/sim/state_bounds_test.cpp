@@ -156,7 +156,8 @@ TEST(StateBounds, OffByDefault) {
 }
 
 // problems/robot_arm.toml: F = d = 2 + 4 sin(t/2) + 0.6 sin(10 t), dF/dt = 2 cos(t/2) + 6 cos(10 t),
-// sup 8 at t = 0 (tests/verify/test_scenario_rate.cpp), now on the sampled engine too.
+// sup 8 at t = 0 (tests/verify/test_scenario_rate.cpp), now on the sampled engine too: on the
+// scalar engine and, where the CPU runs them, on the lanes.
 TEST(StateBounds, TheSampledEngineTracksTheLumpedRate) {
   const Problem p = load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/robot_arm.toml");
   SimOptions o = sim_options_from_problem(p);
@@ -165,11 +166,15 @@ TEST(StateBounds, TheSampledEngineTracksTheLumpedRate) {
   o.settings.step = 1e-3;
   o.horizon = 0.5;
   o.lumped_rate = true;
-  const SimResult r = simulate(make_closed_loop(p), {0.5, 0.0}, o);
-  ASSERT_EQ(r.engine, SimEngine::sampled);
-  ASSERT_TRUE(r.lumped_rate.has_value());
-  EXPECT_NEAR(r.lumped_rate->value, 8.0, 1e-12);
-  EXPECT_EQ(r.lumped_rate->t, 0.0);
+  for (const bool lanes : {false, true}) {
+    if (lanes && !testing::cpu_runs_simd()) continue;
+    o.vector_lanes = lanes;
+    const SimResult r = simulate(make_closed_loop(p), {0.5, 0.0}, o);
+    ASSERT_EQ(r.engine, lanes ? SimEngine::vector_lanes : SimEngine::sampled);
+    ASSERT_TRUE(r.lumped_rate.has_value());
+    EXPECT_NEAR(r.lumped_rate->value, 8.0, 1e-12);
+    EXPECT_EQ(r.lumped_rate->t, 0.0);
+  }
 }
 
 }  // namespace

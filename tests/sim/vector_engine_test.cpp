@@ -1,7 +1,8 @@
 // The vector engine (lib/src/sim/vector/: SIMD across the trajectories of a block, for `euler`
 // and `implicit` on the robot arm, the car, the helicopter and chain plants from compiled
 // expressions, the same model and law templates as the scalar engine) against the scalar engine
-// (SimOptions::vector_lanes = false), which is the reference. Every test runs both methods.
+// (SimOptions::vector_lanes = false), which is the reference. Every test runs both methods;
+// `sampled` (RK4 between the samples) has its own section at the end.
 //
 // The two perform the same floating-point operations in the same order except cos/sin/tan, ∛
 // and pow, where the vector versions (sim/vector/lane_math.hpp) differ from glibc's by a few
@@ -147,7 +148,7 @@ void expect_engines_agree(const SimResult& a, const SimResult& b, double h, doub
   expect_rel(a.total_variation, b.total_variation, tv_tol, what + " total_variation");
 }
 
-TEST_F(VectorEngine, RunsTheShippedArmCarAndHelicopterOnEulerAndImplicitButNotSampled) {
+TEST_F(VectorEngine, RunsTheShippedArmCarAndHelicopterOnEveryMethodButCvode) {
   for (const std::string name : {"robot_arm", "car", "helicopter"}) {
     const Problem p = shipped(name);
     const ClosedLoop loop = make_closed_loop(p);
@@ -158,9 +159,17 @@ TEST_F(VectorEngine, RunsTheShippedArmCarAndHelicopterOnEulerAndImplicitButNotSa
       o.measured_loops = {0};
       EXPECT_TRUE(runs_on_vector_engine(loop, o)) << name << " measuring loop 0";
     }
+    // `sampled` with RK4 between the samples runs on the lanes; CVODE and a state-dependent d
+    // (needed at every RK4 stage's state) stay on the scalar engine.
     SimOptions o = options(p, SimulationMethod::sampled, 1e-3, 1.0);
-    EXPECT_FALSE(runs_on_vector_engine(loop, o)) << name;
+    EXPECT_TRUE(runs_on_vector_engine(loop, o)) << name;
+    EXPECT_FALSE(runs_on_vector_engine(loop, scalar(o))) << name;
+    o.settings.plant_integrator = PlantIntegrator::cvode;
+    EXPECT_FALSE(runs_on_vector_engine(loop, o)) << name << " cvode";
   }
+  const Problem q = shipped_with_d("robot_arm", "2 + 0.01*x2");
+  EXPECT_FALSE(runs_on_vector_engine(make_closed_loop(q), options(q, SimulationMethod::sampled, 1e-3, 1.0)));
+  EXPECT_TRUE(runs_on_vector_engine(make_closed_loop(q), options(q, SimulationMethod::euler, 1e-3, 1.0)));
 }
 
 TEST_F(VectorEngine, AgreesWithTheScalarEngineWithinTheStatedTolerances) {
@@ -540,7 +549,7 @@ TEST_F(VectorEngine, RunsEveryComparisonLawOnEulerAndImplicit) {
       EXPECT_TRUE(runs_on_vector_engine(loop, o)) << c.law << " on " << c.plant << " " << method_name(m);
       EXPECT_FALSE(runs_on_vector_engine(loop, scalar(o))) << c.law << " on " << c.plant;
     }
-    EXPECT_FALSE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << c.law;
+    EXPECT_TRUE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << c.law;
   }
 }
 
@@ -708,7 +717,13 @@ TEST_F(VectorEngine, RunsChainPlantsFromExpressionsOnEulerAndImplicit) {
       ASSERT_TRUE(runs_on_vector_engine(loop, o)) << name << " " << method_name(m);
       EXPECT_FALSE(runs_on_vector_engine(loop, scalar(o))) << name;
     }
-    EXPECT_FALSE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << name;
+    // `sampled`: on the lanes by RK4 (d is compiled with f, g), except the chains whose x_n'
+    // depends on t only (constant f, g), which run_sampled propagates in closed form.
+    SimOptions so = options(p, SimulationMethod::sampled, 1e-3, 1.0);
+    const bool closed_form = name == "chain3" || name == "double_integrator";
+    EXPECT_EQ(runs_on_vector_engine(loop, so), !closed_form) << name;
+    so.force_ode_solver = true;
+    EXPECT_TRUE(runs_on_vector_engine(loop, so)) << name;
   }
   // What the syntax tree does not cover (here nesting deeper than expr::kMaxDepth) runs through
   // muparser, on the scalar engine.
@@ -927,7 +942,7 @@ TEST_F(VectorEngine, RunsStateSpacePlantsOnEulerAndImplicit) {
       ASSERT_TRUE(runs_on_vector_engine(loop, o)) << name << " " << method_name(m);
       EXPECT_FALSE(runs_on_vector_engine(loop, scalar(o))) << name;
     }
-    EXPECT_FALSE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << name;
+    EXPECT_TRUE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << name;
   }
   // Relative degree 1 (a first-order loop, StateSpaceModel<1>) runs on the lanes; five states
   // stay on the scalar engine.
@@ -1247,6 +1262,165 @@ TEST_F(VectorEngine, FirstOrderSuperTwistingBatchesGiveEveryJobItsLoneRunOnAnyTh
         EXPECT_GT(settled, 0) << name << ": the case needs lanes that settle";
       }
     }
+  }
+}
+
+// ---- `sampled` on the lanes (docs/theory.md §11, run_sampled's steps): the controller every Ts
+// on the encoder-quantised e, its output saturated and held, RK4 between the samples in substeps
+// of at most `step`. The same operations as the scalar engine (SimEngine::sampled) but the vector
+// sin/cos, ∛ and pow; a quantised e_1 can round the other way only where e_1/q is within an ulp
+// of a half-integer (none here). Cases: the arm, the car, the helicopter (both loops quantised
+// and saturated), chains from expressions (mass_spring_friction; pendulum_chain with d(t, x),
+// compiled with f) and state_space plants (internal4, pendulum_motor).
+std::vector<std::pair<std::string, Problem>> sampled_problems() {
+  std::vector<std::pair<std::string, Problem>> out;
+  out.reserve(7);  // no growth from an empty vector: GCC 12 warns falsely (-Warray-bounds)
+  for (const std::string name : {"robot_arm", "car", "helicopter", "mass_spring_friction", "pendulum_motor"})
+    out.emplace_back(name, shipped(name));
+  out.emplace_back("pendulum_chain", pendulum_chain());
+  out.emplace_back("internal4", internal_dynamics_4());
+  return out;
+}
+
+SimOptions sampled_options(const Problem& p, double Ts, double step, double horizon, std::size_t nloops) {
+  SimOptions o = options(p, SimulationMethod::sampled, step, horizon);
+  o.settings.sample_period = Ts;
+  o.settings.encoder_counts.assign(nloops, 65536.0);  // q = 2π/65536 ≈ 9.6e-5 < ε
+  return o;
+}
+
+TEST_F(VectorEngine, SampledAgreesWithTheScalarEngineWithQuantisationAndSaturation) {
+  // (Ts, step): step divides Ts (metrics every step, one RK4 substep each), and not (metrics at
+  // the samples only, 3 RK4 substeps per sample, the first from the point's x').
+  const std::pair<double, double> grids[] = {{1e-3, 2.5e-4}, {1e-3, 4e-4}};
+  for (const auto& [name, p] : sampled_problems()) {
+    const ClosedLoop loop = make_closed_loop(p);
+    const std::size_t nloops = loop.controllers.size();
+    for (const auto& [Ts, step] : grids) {
+      SimOptions o = sampled_options(p, Ts, step, testing::full_or_light(6.0, 1.5), nloops);
+      const double h = step < Ts && std::abs(Ts / step - std::round(Ts / step)) < 1e-9 ? step : Ts;
+      for (const auto& ic : ics_of(p, testing::full_or_light(2, 0))) {
+        const std::string what = name + " Ts " + std::to_string(Ts) + " step " + std::to_string(step) +
+                                 " ic " + ::testing::PrintToString(ic);
+        // Saturation active: every input limited to 0.7 of the unsaturated peak, which the
+        // saturated runs then reach exactly.
+        o.settings.u_limit.clear();
+        const double peak = simulate(loop, ic, scalar(o)).peak_u;
+        ASSERT_GT(peak, 0.0) << what;
+        o.settings.u_limit.assign(static_cast<std::size_t>(loop.plant->input_dim()), 0.7 * peak);
+        o.record_trajectory = true;
+        o.output_rate = 50.0;
+        const SimResult a = simulate(loop, ic, o), b = simulate(loop, ic, scalar(o));
+        ASSERT_EQ(a.engine, SimEngine::vector_lanes) << what;
+        ASSERT_EQ(b.engine, SimEngine::sampled) << what;
+        EXPECT_EQ(b.peak_u, 0.7 * peak) << what << ": saturation must be active";
+        // mass_spring_friction (λ2 = 125) chatters at Ts = 1e-3 with a band of ~1e-4 in x2, and
+        // from the first ulp-sized flip its two runs chatter apart (the file comment): the
+        // settling time within 5 Ts (observed ≤ 2 Ts), ∫u², ITAE to 5e-5 (observed ≤ 1.5e-5), TV
+        // to 2e-2 (observed ≤ 6.5e-3), the states to 5e-4 (observed ≤ 9.5e-5). Every other case
+        // within the smooth tolerances (peak |u| is the saturation limit on both).
+        const bool chatters = name == "mass_spring_friction";
+        if (chatters) {
+          ASSERT_EQ(a.status, b.status) << what;
+          ASSERT_EQ(a.settling_time.has_value(), b.settling_time.has_value()) << what;
+          if (a.settling_time) {
+            EXPECT_LE(std::abs(*a.settling_time - *b.settling_time), 5.0001 * Ts) << what;
+          }
+          expect_rel(a.peak_u, b.peak_u, 1e-8, what + " peak_u");
+          expect_rel(a.integral_u2, b.integral_u2, 5e-5, what + " integral_u2");
+          expect_rel(a.itae, b.itae, 5e-5, what + " itae");
+          expect_rel(a.total_variation, b.total_variation, 2e-2, what + " total_variation");
+        } else {
+          ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, h, 1e-8, what));
+        }
+        ASSERT_TRUE(a.trajectory && b.trajectory) << what;
+        const Trajectory &ta = *a.trajectory, &tb = *b.trajectory;
+        ASSERT_EQ(ta.t.size(), tb.t.size()) << what;
+        const double x_tol = chatters ? 5e-4 : 1e-5;
+        for (std::size_t k = 0; k < ta.t.size(); ++k)
+          for (std::size_t j = 0; j < ta.x[k].size(); ++j)
+            EXPECT_LE(std::abs(ta.x[k][j] - tb.x[k][j]), x_tol * std::max(1.0, std::abs(tb.x[k][j])))
+                << what << " x" << j + 1 << " at t = " << ta.t[k];
+      }
+    }
+  }
+}
+
+// The quantisation is applied on the lanes: the helicopter with coarse encoders (2π/512) runs
+// differently from the unquantised loop, on both engines alike.
+TEST_F(VectorEngine, SampledQuantisesEachLoopsAngleOnTheLanes) {
+  const Problem p = shipped("helicopter");
+  const ClosedLoop loop = make_closed_loop(p);
+  SimOptions o = sampled_options(p, 1e-3, 2.5e-4, testing::full_or_light(4.0, 1.0), 2);
+  const std::vector<double> ic = p.scenario.ics.front();
+  const SimResult fine = simulate(loop, ic, o);
+  for (const std::vector<double>& counts : {std::vector<double>{512.0, 0.0}, std::vector<double>{0.0, 512.0}}) {
+    o.settings.encoder_counts = counts;
+    const SimResult a = simulate(loop, ic, o), b = simulate(loop, ic, scalar(o));
+    ASSERT_EQ(a.engine, SimEngine::vector_lanes);
+    ASSERT_EQ(b.engine, SimEngine::sampled);
+    EXPECT_GT(std::abs(a.itae - fine.itae), 1e-6 * fine.itae) << "the encoder must change the run";
+    ASSERT_NO_FATAL_FAILURE(expect_engines_agree(a, b, 2.5e-4, 1e-8, ::testing::PrintToString(counts)));
+  }
+}
+
+TEST_F(VectorEngine, SampledBatchesGiveEveryJobItsLoneRunOnAnyThreadCount) {
+  // As ABatchOfAnySizeGivesEveryJobItsLoneRun: 143 jobs, some beyond the divergence limit at the
+  // start, some later in their x2 transient (compaction mid-run; in the light horizon of 0.3 s too).
+  const Problem p = shipped("robot_arm");
+  const ClosedLoop loop = make_closed_loop(p);
+  SimOptions o = sampled_options(p, 1e-3, 2.5e-4, testing::full_or_light(2.0, 0.3), 1);
+  o.divergence_limit = 90.0;
+  o.settings.u_limit = {40.0};
+  std::vector<BatchJob> jobs;
+  for (const auto& ic : ics_of(p, 140)) jobs.push_back({ic, nullptr});
+  for (int threads : {1, 2}) {
+    const BatchSummary s = simulate_batch(loop, jobs, o, threads);
+    int diverged = 0, late = 0;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      const SimResult lone = simulate(loop, jobs[i].e0, o);
+      const SimResult& r = s.results[i];
+      EXPECT_EQ(r.engine, SimEngine::vector_lanes) << i;
+      EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
+      diverged += r.status == SimStatus::diverged;
+      late += r.status == SimStatus::diverged && r.steps > 0;
+      expect_same_run(r, lone, "sampled " + std::to_string(threads) + " threads job " + std::to_string(i));
+    }
+    EXPECT_GT(diverged, late) << "the case needs lanes that end at the start";
+    EXPECT_GT(late, 0) << "the case needs lanes that end in the middle of the run";
+  }
+}
+
+TEST_F(VectorEngine, SampledDivergenceAndWorkLimitEndRunsAsOnTheScalarEngine) {
+  const Problem nan_d = shipped_with_d("robot_arm", "t > 0.5 ? sqrt(-1) : 2");
+  const Problem arm = shipped("robot_arm");
+  struct Case {
+    const Problem* p;
+    std::vector<double> ic;
+    double limit;
+    long long max_steps;
+    SimStatus status;
+  };
+  const Case cases[] = {
+      {&nan_d, {0.5, 0.0}, 1e6, 100000000, SimStatus::diverged},  // NaN from d(t > 0.5) in RK4
+      {&arm, {-100.0, -30.0}, 99.0, 100000000, SimStatus::diverged},  // beyond the limit at t = 0
+      {&arm, {-100.0, -30.0}, 1e6, 700, SimStatus::work_limit},
+  };
+  for (const Case& c : cases) {
+    const ClosedLoop loop = make_closed_loop(*c.p);
+    SimOptions o = sampled_options(*c.p, 1e-3, 2.5e-4, 1.0, 1);
+    o.divergence_limit = c.limit;
+    o.settings.max_steps = c.max_steps;
+    const SimResult a = simulate(loop, c.ic, o), b = simulate(loop, c.ic, scalar(o));
+    const std::string what = c.p->disturbance.d + " limit " + std::to_string(c.limit);
+    EXPECT_EQ(a.engine, SimEngine::vector_lanes) << what;
+    EXPECT_EQ(b.engine, SimEngine::sampled) << what;
+    EXPECT_EQ(b.status, c.status) << what << ": " << b.message;
+    EXPECT_EQ(a.status, b.status) << what;
+    EXPECT_EQ(a.steps, b.steps) << what;
+    EXPECT_EQ(a.t_end, b.t_end) << what;
+    EXPECT_EQ(a.message, b.message) << what;
+    expect_rel(a.itae, b.itae, 1e-8, what + " itae");
   }
 }
 

@@ -219,6 +219,18 @@ struct TimeGrid {
   double step(long long k) const { return t(k + 1) - t(k); }
 };
 
+/// `sampled`'s grid (run_sampled, docs/theory.md §11): the metrics' points every Ts/sub, sub =
+/// Ts/step when step divides Ts (else 1: the samples only); the controller runs when k % sub = 0.
+struct SampledGrid {
+  long long sub = 1;
+  TimeGrid grid;
+};
+SampledGrid sampled_grid(const SimOptions& opt);
+/// RK4's equal substeps over a span between grid points: ⌈span/step⌉ (at least 1).
+long long rk4_substeps(double span, double step);
+/// `sampled` propagates this plant in closed form (a chain whose x_n' depends on (t, u) only).
+bool sampled_exactly_integrable(const Layout& L, const SimOptions& opt);
+
 /// The engines (simulate() validates and dispatches).
 SimResult run_fixed_step(const Layout& L, const std::vector<double>& ic, const SimOptions& opt,
                          bool implicit);

@@ -218,8 +218,18 @@ void run_fixed_step_block(const Layout& L, const std::vector<const double*>& ics
     run_vector_block(L, ics, opt, implicit, results, errors);
     return;
   }
-  const TimeGrid grid(opt.horizon, opt.settings.step);
   const std::size_t n = ics.size();
+  if (opt.settings.method == SimulationMethod::sampled) {  // a block the vector engine does not run
+    for (std::size_t i = 0; i < n; ++i) {
+      try {
+        *results[i] = run_sampled(L, std::vector<double>(ics[i], ics[i] + L.ic_dim()), opt);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+    return;
+  }
+  const TimeGrid grid(opt.horizon, opt.settings.step);
   std::vector<FixedStepLane> lanes;
   lanes.reserve(n);
   std::vector<std::size_t> active;  // lanes still running, in job order

@@ -26,6 +26,7 @@
 
 #include "sim/engine.hpp"
 #include "sim/sundials.hpp"
+#include "sim/vector/vector_engine.hpp"
 #include "uchosma/plants/chain.hpp"
 
 namespace uchosma::sim_detail {
@@ -90,7 +91,7 @@ class Rk4Propagator {
 
   void advance(double t0, double t1, double* x, const double* u) {
     const double span = t1 - t0;
-    const long long m = std::max(1LL, static_cast<long long>(std::ceil(span / step_ * (1.0 - 1e-12))));
+    const long long m = rk4_substeps(span, step_);
     const double h = span / static_cast<double>(m);
     for (long long s = 0; s < m; ++s) {
       const double t = t0 + static_cast<double>(s) * h;
@@ -201,21 +202,43 @@ class CvodeIntegrator {
 
 }  // namespace
 
-SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimOptions& opt) {
-  const Plant& plant = *L.plant;
+SampledGrid sampled_grid(const SimOptions& opt) {
   const double Ts = opt.settings.sample_period;
   long long sub = 1;
   if (opt.settings.step < Ts) {
     const long long m = std::llround(Ts / opt.settings.step);
     if (m >= 1 && std::abs(static_cast<double>(m) * opt.settings.step - Ts) <= 1e-9 * Ts) sub = m;
   }
-  const TimeGrid grid(opt.horizon, Ts / static_cast<double>(sub));
+  return {sub, TimeGrid(opt.horizon, Ts / static_cast<double>(sub))};
+}
+
+long long rk4_substeps(double span, double step) {
+  return std::max(1LL, static_cast<long long>(std::ceil(span / step * (1.0 - 1e-12))));
+}
+
+bool sampled_exactly_integrable(const Layout& L, const SimOptions& opt) {
+  return !opt.force_ode_solver && exactly_integrable(*L.plant);
+}
+
+SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimOptions& opt) {
+  if (vector_engine_applies(L)) {  // RK4 on lanes (vector_engine.hpp): the same steps
+    SimResult r;
+    SimResult* slot = &r;
+    std::exception_ptr error;
+    run_vector_block(L, {ic.data()}, opt, false, &slot, &error);
+    if (error) std::rethrow_exception(error);
+    return r;
+  }
+  const Plant& plant = *L.plant;
+  const SampledGrid sg = sampled_grid(opt);
+  const long long sub = sg.sub;
+  const TimeGrid& grid = sg.grid;
   const int nl = L.nloops;
   std::vector<double> x(L.nx), z(L.nz), znext(L.nz), e(L.ne), em(L.ne), de(L.ne), vchain(nl),
       dz(L.nz), sigma_c(nl), sigma(nl), u0(nl), u(L.nu), dx(L.nx), F(nl, 0.0), err(L.n_err());
   initial_state(L, ic.data(), x.data(), z.data());
 
-  const bool exact = !opt.force_ode_solver && exactly_integrable(plant);
+  const bool exact = sampled_exactly_integrable(L, opt);
   std::unique_ptr<ExactChainPropagator> prop;
   std::unique_ptr<Rk4Propagator> rk4;
   std::unique_ptr<CvodeIntegrator> ode;

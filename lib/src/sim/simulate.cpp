@@ -207,7 +207,7 @@ BatchSummary simulate_batch(const ClosedLoop& loop, const std::vector<BatchJob>&
   // block size leaves at least two blocks per thread, so small batches still use every thread;
   // at most 8 trajectories per block on the scalar engine (a block's state stays in L1), 64 on
   // the vector engine, in whole vectors (preferred_block_shape).
-  const bool fixed_step = opt.settings.method != SimulationMethod::sampled;
+  bool fixed_step = opt.settings.method != SimulationMethod::sampled;
   const std::size_t nt = static_cast<std::size_t>(resolve_thread_count(threads));
   // The layout of `loop` is made once for every block that runs it (jobs with a loop of their
   // own make theirs); a malformed closed loop is reported by each of its blocks.
@@ -219,6 +219,9 @@ BatchSummary simulate_batch(const ClosedLoop& loop, const std::vector<BatchJob>&
     shared_layout_error = std::current_exception();
   }
   sim_detail::BlockShape shape;
+  // `sampled` is blocked too where the vector engine runs it (its blocks fall back to run_sampled
+  // lane by lane for a job loop of their own that it does not run: run_fixed_step_block).
+  if (!fixed_step && !shared_layout_error) fixed_step = sim_detail::vector_engine_applies(shared_layout);
   if (fixed_step && !shared_layout_error) shape = sim_detail::preferred_block_shape(shared_layout);
   auto loop_of = [&](std::size_t i) -> const ClosedLoop& { return jobs[i].loop ? *jobs[i].loop : loop; };
   std::vector<std::exception_ptr> errors(n);

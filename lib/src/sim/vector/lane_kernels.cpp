@@ -67,6 +67,49 @@ constexpr int law_aug() {
   else return 0;
 }
 
+// The point's end, the same for every method: sliding_errors, settling_coordinates and the
+// metrics (observe_metrics), then the rows e, u, x', F, σ and ok.
+template <class P, class Law>
+Mask observe_point(const StepInput& in, const RowMap& M, const Rows& R, int c, Mask ok,
+                   const Vec* e, const Vec* z, const Vec* F, const Vec* sigma, const Vec* u,
+                   const Vec* dx) {
+  constexpr int nx = P::nx, ne = P::ne, nu = P::nu, nl = P::nloops, lz = Law::nz;
+  // sliding_errors and settling_coordinates (engine.cpp): over the measured loops; a law's extra
+  // coordinates (law_aug) follow the chain's, one loop after the other.
+  constexpr int la = law_aug<Law>(), n_err = ne + nl * la;
+  Vec sigma_abs(0.0), dist_err(0.0), err[n_err];
+  for (int i = 0; i < ne; ++i) err[i] = e[i];
+  if constexpr (la > 0)
+    for (int l = 0; l < nl; ++l) err[ne + l] = z[l * lz + Law::v_index] + F[l];
+  for (int l = 0; l < nl; ++l) {
+    if (!in.measure_all && !in.loop_measured[l]) {
+      for (int i = 0; i < P::loop_order[l]; ++i) err[P::loop_offset[l] + i] = Vec(0.0);
+      if constexpr (la > 0) err[ne + l] = Vec(0.0);
+      continue;
+    }
+    if (!Law::has_sta) continue;  // sliding_errors: loops with a super-twisting part only
+    sigma_abs = Ops::max(sigma_abs, xsimd::abs(sigma[l]));
+    if (in.need_F)
+      dist_err = Ops::max(dist_err, xsimd::abs(Law::disturbance_estimate(z + l * lz) - F[l]));
+  }
+  MetricLanes<Vec> m = load_metrics(R, M.m, c);
+  Vec u_prev[nu];
+  for (int j = 0; j < nu; ++j) u_prev[j] = load(R[M.uprev + j] + c);
+  observe_metrics(m, ok, in.t, in.h, in.eps, err, n_err, u, u_prev, nu,
+                  in.measure_all ? nullptr : in.loop_measured, in.have_prev, sigma_abs, dist_err);
+  store_metrics(R, M.m, c, m);
+  for (int j = 0; j < nu; ++j) store(R[M.uprev + j] + c, u_prev[j]);
+  for (int i = 0; i < ne; ++i) store(R[M.e + i] + c, e[i]);
+  for (int j = 0; j < nu; ++j) store(R[M.u + j] + c, u[j]);
+  for (int i = 0; i < nx; ++i) store(R[M.dx + i] + c, dx[i]);
+  for (int l = 0; l < nl; ++l) {
+    store(R[M.F + l] + c, F[l]);
+    store(R[M.sigma + l] + c, sigma[l]);
+  }
+  store(R[M.ok] + c, xsimd::select(ok, Vec(1.0), Vec(0.0)));
+  return ok;
+}
+
 // One chunk of W lanes at column c: FixedStepLane::step's point, on the models' templates.
 template <class P, class Law>
 UCHOSMA_LANE_FLATTEN Mask chunk(const typename P::Params& pp, const typename Law::Params* lp, const StepInput& in,
@@ -122,44 +165,110 @@ UCHOSMA_LANE_FLATTEN Mask chunk(const typename P::Params& pp, const typename Law
   Vec dx[nx];
   P::rhs(pp, in.tt, local, x, u, d, dx);
   if (in.need_F && !implicit) lumped(dx);
-  // sliding_errors and settling_coordinates (engine.cpp): over the measured loops; a law's extra
-  // coordinates (law_aug) follow the chain's, one loop after the other.
-  constexpr int la = law_aug<Law>(), n_err = ne + nl * la;
-  Vec sigma_abs(0.0), dist_err(0.0), err[n_err];
-  for (int i = 0; i < ne; ++i) err[i] = e[i];
-  if constexpr (la > 0)
-    for (int l = 0; l < nl; ++l) err[ne + l] = z[l * lz + Law::v_index] + F[l];
-  for (int l = 0; l < nl; ++l) {
-    if (!in.measure_all && !in.loop_measured[l]) {
-      for (int i = 0; i < P::loop_order[l]; ++i) err[P::loop_offset[l] + i] = Vec(0.0);
-      if constexpr (la > 0) err[ne + l] = Vec(0.0);
-      continue;
-    }
-    if (!Law::has_sta) continue;  // sliding_errors: loops with a super-twisting part only
-    sigma_abs = Ops::max(sigma_abs, xsimd::abs(sigma[l]));
-    if (in.need_F)
-      dist_err = Ops::max(dist_err, xsimd::abs(Law::disturbance_estimate(z + l * lz) - F[l]));
-  }
-  MetricLanes<Vec> m = load_metrics(R, M.m, c);
-  Vec u_prev[nu];
-  for (int j = 0; j < nu; ++j) u_prev[j] = load(R[M.uprev + j] + c);
-  observe_metrics(m, ok, in.t, in.h, in.eps, err, n_err, u, u_prev, nu,
-                  in.measure_all ? nullptr : in.loop_measured, in.have_prev, sigma_abs, dist_err);
-  store_metrics(R, M.m, c, m);
-  for (int j = 0; j < nu; ++j) store(R[M.uprev + j] + c, u_prev[j]);
-  for (int i = 0; i < ne; ++i) store(R[M.e + i] + c, e[i]);
-  for (int j = 0; j < nu; ++j) store(R[M.u + j] + c, u[j]);
-  for (int i = 0; i < nx; ++i) store(R[M.dx + i] + c, dx[i]);
   for (int j = 0; j < nz; ++j) store(R[M.zn + j] + c, zn[j]);
-  for (int l = 0; l < nl; ++l) {
-    store(R[M.F + l] + c, F[l]);
-    store(R[M.sigma + l] + c, sigma[l]);
-  }
-  store(R[M.ok] + c, xsimd::select(ok, Vec(1.0), Vec(0.0)));
-  return ok;
+  return observe_point<P, Law>(in, M, R, c, ok, e, z, F, sigma, u, dx);
 }
 
+// The plant's local terms at time t (the chain's f, g, d depend on t as well).
+template <class P>
+auto local_at(const typename P::Params& pp, double t, const Vec* x) {
+  if constexpr (requires { P::local(pp, t, x); }) return P::local(pp, t, x);
+  else return P::local(pp, x);
+}
+
+// One chunk of W lanes at column c: run_sampled's grid point (sampled.cpp), in its order of
+// operations. At a sample the law runs on the quantised measurement and the actuator's saturated
+// output and v_chain are held (rows u, vchain) with z_next = z + (t_next − t) z' (row zn);
+// between samples they are read back. σ is that of the true state with the controller's I.
 template <class P, class Law>
+UCHOSMA_LANE_FLATTEN Mask sampled_chunk(const typename P::Params& pp, const typename Law::Params* lp,
+                                        const StepInput& in, const RowMap& M, const Rows& R, int c) {
+  constexpr int nx = P::nx, ne = P::ne, nu = P::nu, nl = P::nloops, lz = Law::nz, nz = nl * lz;
+  constexpr int nza = nz > 0 ? nz : 1;
+  Vec x[nx], z[nza];
+  for (int i = 0; i < nx; ++i) x[i] = load(R[M.x + i] + c);
+  for (int j = 0; j < nz; ++j) z[j] = load(R[M.z + j] + c);
+  const auto local = local_at<P>(pp, in.t, x);
+  Vec e[ne > 1 ? ne : 2];  // a spare row for r = 1, as in chunk
+  P::chain(pp, in.tt, local, x, e);
+  Vec vchain[nl], u[nu];
+  if (in.sample) {
+    Vec em[ne > 1 ? ne : 2];
+    for (int i = 0; i < ne; ++i) em[i] = e[i];
+    for (int l = 0; l < nl; ++l)
+      if (in.quantum[l] > 0.0) {  // xsimd::nearbyint rounds half to even, as std::nearbyint
+        const Vec q(in.quantum[l]);
+        Vec& e1 = em[P::loop_offset[l]];
+        e1 = q * xsimd::nearbyint(e1 / q);
+      }
+    Vec dz[nza], sigma_c[nl], u0[nl];
+    for (int l = 0; l < nl; ++l)
+      Law::evaluate(lp[l], em + P::loop_offset[l], z + l * lz, &vchain[l], dz + l * lz, &sigma_c[l], &u0[l]);
+    P::actuator(pp, in.tt, local, x, vchain, u);
+    for (int j = 0; j < nu; ++j) u[j] = saturate_input(u[j], in.u_limit[j]);
+    for (int j = 0; j < nz; ++j) store(R[M.zn + j] + c, z[j] + Vec(in.dt_next) * dz[j]);
+    for (int l = 0; l < nl; ++l) store(R[M.vchain + l] + c, vchain[l]);
+  } else {
+    for (int l = 0; l < nl; ++l) vchain[l] = load(R[M.vchain + l] + c);
+    for (int j = 0; j < nu; ++j) u[j] = load(R[M.u + j] + c);
+  }
+  const Vec limit(in.divergence_limit);
+  Mask ok = Vec(0.0) == Vec(0.0);
+  for (int i = 0; i < nx; ++i) ok = ok && (xsimd::abs(x[i]) <= limit);
+  for (int j = 0; j < nz; ++j) ok = ok && xsimd::isfinite(z[j]);
+  for (int j = 0; j < nu; ++j) ok = ok && xsimd::isfinite(u[j]);
+  Vec sigma[nl];
+  for (int l = 0; l < nl; ++l)
+    sigma[l] = in.sigma_e[l] < 0 ? Vec(std::numeric_limits<double>::quiet_NaN())
+                                 : e[in.sigma_e[l]] - (in.integral_z[l] >= 0 ? z[in.integral_z[l]] : Vec(0.0));
+  // x' with the held input: the rate along the flow (F, RateTracker) and RK4's first stage.
+  const Vec d[1] = {Vec(in.d)};
+  Vec dx[nx], F[nl];
+  P::rhs(pp, in.tt, local, x, u, d, dx);
+  for (int l = 0; l < nl; ++l) F[l] = Vec(0.0);
+  if (in.need_F) {
+    Vec de[ne];
+    P::chain_rate(pp, in.tt, local, x, dx, de);
+    for (int l = 0; l < nl; ++l) F[l] = de[P::loop_offset[l] + P::loop_order[l] - 1] - vchain[l];
+  }
+  return observe_point<P, Law>(in, M, R, c, ok, e, z, F, sigma, u, dx);
+}
+
+// One RK4 substep of W lanes at column c (sampled.cpp's Rk4Propagator, same operations).
+template <class P>
+UCHOSMA_LANE_FLATTEN void rk4_chunk(const typename P::Params& pp, const Rk4Input& in, const RowMap& M,
+                                    const Rows& R, int c) {
+  constexpr int nx = P::nx, nu = P::nu;
+  Vec x[nx], u[nu], k1[nx], k2[nx], k3[nx], k4[nx], y[nx];
+  for (int i = 0; i < nx; ++i) x[i] = load(R[M.x + i] + c);
+  for (int j = 0; j < nu; ++j) u[j] = load(R[M.u + j] + c);
+  const double t = in.t, h = in.h;
+  auto rhs = [&](int stage, double ts, const Vec* xs, Vec* dx) {
+    const Vec d[1] = {Vec(in.d[stage])};
+    P::rhs(pp, in.tt[stage], local_at<P>(pp, ts, xs), xs, u, d, dx);
+  };
+  if (in.k1_is_dx)
+    for (int i = 0; i < nx; ++i) k1[i] = load(R[M.dx + i] + c);
+  else
+    rhs(0, t, x, k1);
+  const Vec half_h(0.5 * h), hv(h), sixth(h / 6.0), two(2.0);
+  for (int i = 0; i < nx; ++i) y[i] = x[i] + half_h * k1[i];
+  rhs(1, t + 0.5 * h, y, k2);
+  for (int i = 0; i < nx; ++i) y[i] = x[i] + half_h * k2[i];
+  rhs(1, t + 0.5 * h, y, k3);
+  for (int i = 0; i < nx; ++i) y[i] = x[i] + hv * k3[i];
+  rhs(2, t + h, y, k4);
+  for (int i = 0; i < nx; ++i) store(R[M.x + i] + c, x[i] + sixth * (k1[i] + two * k2[i] + two * k3[i] + k4[i]));
+}
+
+template <class P>
+void rk4(const void* plant, const Rk4Input& in, const RowMap& M, double* soa, int cap, int n) {
+  const auto& pp = *static_cast<const typename P::Params*>(plant);
+  const Rows R{soa, cap};
+  for (int c = 0; c < n; c += W) rk4_chunk<P>(pp, in, M, R, c);
+}
+
+template <class P, class Law, bool Sampled>
 bool step(const void* plant, const void* law, const StepInput& in, const RowMap& M, double* soa,
           int cap, int n) {
   const auto& pp = *static_cast<const typename P::Params*>(plant);
@@ -167,7 +276,7 @@ bool step(const void* plant, const void* law, const StepInput& in, const RowMap&
   const Rows R{soa, cap};
   Mask all_ok = Vec(0.0) == Vec(0.0);
   for (int c = 0; c < n; c += W) {
-    const Mask ok = chunk<P, Law>(pp, lp, in, M, R, c);
+    const Mask ok = Sampled ? sampled_chunk<P, Law>(pp, lp, in, M, R, c) : chunk<P, Law>(pp, lp, in, M, R, c);
     if (c + W <= n) {
       all_ok = all_ok && ok;
     } else {  // a partial last chunk: only its first n − c lanes count
@@ -193,6 +302,12 @@ void advance(const RowMap& M, double* soa, int cap, int n, double h, bool implic
   }
 }
 
+// The kernels of a pair: `euler`/`implicit`, `sampled`'s point and the plant's RK4 substep.
+template <class P, class Law>
+PairKernels kernels() {
+  return {&step<P, Law, false>, &step<P, Law, true>, &rk4<P>};
+}
+
 }  // namespace
 
 // Plants of one loop of order N from expressions, with the laws that exist for order N (N = 1..6
@@ -202,25 +317,25 @@ void advance(const RowMap& M, double* soa, int cap, int n, double h, bool implic
 // P is ChainModel<N> (f, g, d compiled: expr/codegen.hpp) or StateSpaceModel<N> (relative
 // degree N, the normal form compiled).
 template <class P, int N>
-StepKernel order_kernel(int law_kind) {
-  if (law_kind == kLinear) return &step<P, LinearLoopModel>;
+PairKernels order_kernel(int law_kind) {
+  if (law_kind == kLinear) return kernels<P, LinearLoopModel>();
   if constexpr (N <= kNestedHosmLawOrder)
-    if (law_kind == kNestedHosm) return &step<P, NestedHosmLoopModel>;
-  if (law_kind == kUchosma) return &step<P, UchosmaLoopModel>;
-  if (law_kind == kNominal) return &step<P, NominalLoopModel>;
+    if (law_kind == kNestedHosm) return kernels<P, NestedHosmLoopModel>();
+  if (law_kind == kUchosma) return kernels<P, UchosmaLoopModel>();
+  if (law_kind == kNominal) return kernels<P, NominalLoopModel>();
   if constexpr (N == 1)
-    if (law_kind == kSuperTwisting) return &step<P, SuperTwistingLoopModel>;
+    if (law_kind == kSuperTwisting) return kernels<P, SuperTwistingLoopModel>();
   if constexpr (N == 2 || N == 3)
-    if (law_kind == kHostc) return &step<P, HostcLoopModel>;
+    if (law_kind == kHostc) return kernels<P, HostcLoopModel>();
   if constexpr (N == 2) {
-    if (law_kind == kTwisting) return &step<P, TwistingLoopModel>;
-    if (law_kind == kCtsmc) return &step<P, CtsmcLoopModel>;
-    if (law_kind == kQuasiContinuous) return &step<P, QuasiContinuousLoopModel>;
+    if (law_kind == kTwisting) return kernels<P, TwistingLoopModel>();
+    if (law_kind == kCtsmc) return kernels<P, CtsmcLoopModel>();
+    if (law_kind == kQuasiContinuous) return kernels<P, QuasiContinuousLoopModel>();
   }
-  return nullptr;
+  return {};
 }
 
-StepKernel step_kernel(int plant_kind, int law_kind) {
+PairKernels pair_kernels(int plant_kind, int law_kind) {
   static_assert(kMinLaneChainOrder == 1 && kMaxLaneChainOrder == 6 && kMaxLaneStateSpaceStates == 4);
   if (plant_kind == kChain1) return order_kernel<ChainModel<1>, 1>(law_kind);
   if (plant_kind == kChain1 + 1) return order_kernel<ChainModel<2>, 2>(law_kind);
@@ -234,45 +349,45 @@ StepKernel step_kernel(int plant_kind, int law_kind) {
   if (plant_kind == kStateSpace1 + 3) return order_kernel<StateSpaceModel<4>, 4>(law_kind);
   // One line per plant and law with a lane model.
   if (law_kind == kUchosma) {
-    if (plant_kind == kRobotArm) return &step<RobotArmModel, UchosmaLoopModel>;
-    if (plant_kind == kCar) return &step<CarModel, UchosmaLoopModel>;
-    if (plant_kind == kHelicopter) return &step<HelicopterModel, UchosmaLoopModel>;
+    if (plant_kind == kRobotArm) return kernels<RobotArmModel, UchosmaLoopModel>();
+    if (plant_kind == kCar) return kernels<CarModel, UchosmaLoopModel>();
+    if (plant_kind == kHelicopter) return kernels<HelicopterModel, UchosmaLoopModel>();
   }
   if (law_kind == kNominal) {
-    if (plant_kind == kRobotArm) return &step<RobotArmModel, NominalLoopModel>;
-    if (plant_kind == kCar) return &step<CarModel, NominalLoopModel>;
-    if (plant_kind == kHelicopter) return &step<HelicopterModel, NominalLoopModel>;
+    if (plant_kind == kRobotArm) return kernels<RobotArmModel, NominalLoopModel>();
+    if (plant_kind == kCar) return kernels<CarModel, NominalLoopModel>();
+    if (plant_kind == kHelicopter) return kernels<HelicopterModel, NominalLoopModel>();
   }
   // The comparison laws (comparison_laws.hpp), on the plants whose loops have their order: the
   // arm's and the helicopter's loops are of order 2, the car's of order 3.
   if (law_kind == kLinear) {
-    if (plant_kind == kRobotArm) return &step<RobotArmModel, LinearLoopModel>;
-    if (plant_kind == kCar) return &step<CarModel, LinearLoopModel>;
-    if (plant_kind == kHelicopter) return &step<HelicopterModel, LinearLoopModel>;
+    if (plant_kind == kRobotArm) return kernels<RobotArmModel, LinearLoopModel>();
+    if (plant_kind == kCar) return kernels<CarModel, LinearLoopModel>();
+    if (plant_kind == kHelicopter) return kernels<HelicopterModel, LinearLoopModel>();
   }
   if (law_kind == kTwisting) {  // n = 2 only
-    if (plant_kind == kRobotArm) return &step<RobotArmModel, TwistingLoopModel>;
-    if (plant_kind == kHelicopter) return &step<HelicopterModel, TwistingLoopModel>;
+    if (plant_kind == kRobotArm) return kernels<RobotArmModel, TwistingLoopModel>();
+    if (plant_kind == kHelicopter) return kernels<HelicopterModel, TwistingLoopModel>();
   }
   if (law_kind == kCtsmc) {  // n = 2 only
-    if (plant_kind == kRobotArm) return &step<RobotArmModel, CtsmcLoopModel>;
-    if (plant_kind == kHelicopter) return &step<HelicopterModel, CtsmcLoopModel>;
+    if (plant_kind == kRobotArm) return kernels<RobotArmModel, CtsmcLoopModel>();
+    if (plant_kind == kHelicopter) return kernels<HelicopterModel, CtsmcLoopModel>();
   }
   if (law_kind == kHostc) {  // n = 2, 3
-    if (plant_kind == kRobotArm) return &step<RobotArmModel, HostcLoopModel>;
-    if (plant_kind == kCar) return &step<CarModel, HostcLoopModel>;
-    if (plant_kind == kHelicopter) return &step<HelicopterModel, HostcLoopModel>;
+    if (plant_kind == kRobotArm) return kernels<RobotArmModel, HostcLoopModel>();
+    if (plant_kind == kCar) return kernels<CarModel, HostcLoopModel>();
+    if (plant_kind == kHelicopter) return kernels<HelicopterModel, HostcLoopModel>();
   }
   if (law_kind == kNestedHosm) {  // n = 1..4
-    if (plant_kind == kRobotArm) return &step<RobotArmModel, NestedHosmLoopModel>;
-    if (plant_kind == kCar) return &step<CarModel, NestedHosmLoopModel>;
-    if (plant_kind == kHelicopter) return &step<HelicopterModel, NestedHosmLoopModel>;
+    if (plant_kind == kRobotArm) return kernels<RobotArmModel, NestedHosmLoopModel>();
+    if (plant_kind == kCar) return kernels<CarModel, NestedHosmLoopModel>();
+    if (plant_kind == kHelicopter) return kernels<HelicopterModel, NestedHosmLoopModel>();
   }
   if (law_kind == kQuasiContinuous) {  // n = 2 only
-    if (plant_kind == kRobotArm) return &step<RobotArmModel, QuasiContinuousLoopModel>;
-    if (plant_kind == kHelicopter) return &step<HelicopterModel, QuasiContinuousLoopModel>;
+    if (plant_kind == kRobotArm) return kernels<RobotArmModel, QuasiContinuousLoopModel>();
+    if (plant_kind == kHelicopter) return kernels<HelicopterModel, QuasiContinuousLoopModel>();
   }
-  return nullptr;
+  return {};
 }
 AdvanceKernel advance_kernel() { return &advance; }
 int lane_width() { return W; }
@@ -282,7 +397,7 @@ int lane_width() { return W; }
 #else  // no SIMD path in this build
 
 namespace uchosma::sim_detail::lanes {
-StepKernel step_kernel(int, int) { return nullptr; }
+PairKernels pair_kernels(int, int) { return {}; }
 AdvanceKernel advance_kernel() { return nullptr; }
 int lane_width() { return 1; }
 }  // namespace uchosma::sim_detail::lanes

@@ -6,7 +6,9 @@
 // plants/chain_model.hpp, plants/state_space_model.hpp,
 // controllers/uchosma_loop.hpp, controllers/comparison_laws.hpp), here
 // instantiated for the lane type. Explicit Euler, or the implicit super-twisting step
-// (docs/theory.md §11), as FixedStepLane::step does, in the same order of operations.
+// (docs/theory.md §11), as FixedStepLane::step does, in the same order of operations; or
+// `sampled` (run_sampled, docs/theory.md §11): SampledKernel is its grid point, Rk4Kernel one RK4
+// substep of the plant with the input held.
 //
 // Plain-data interface only: lane_kernels.cpp is the one file compiled with the SIMD ISA flags
 // (UCHOSMA_SIMD in lib/CMakeLists.txt), and nothing that other files also compile (std::string,
@@ -42,6 +44,7 @@ struct RowMap {
   int ok = 0;     ///< 1 where the point is finite and bounded, else 0
   int m = 0;      ///< 8 metric rows: MetricLanes' fields in declaration order
   int uprev = 0;  ///< nu rows: the previous point's inputs
+  int vchain = 0; ///< nloops rows: `sampled`'s held chain inputs (zn holds z_next, u the held u)
   int rows = 0;
 };
 
@@ -60,6 +63,22 @@ struct StepInput {
   /// input l belongs to loop l: SimOptions::measured_loops).
   bool measure_all = true;
   char loop_measured[kMaxLoops] = {};
+  // `sampled` only (SampledKernel):
+  bool sample = false;          ///< the controller runs at this point
+  double dt_next = 0;           ///< t_next − t: z_next = z + dt_next z'
+  double quantum[kMaxLoops] = {};  ///< 2π / encoder_counts of loop l's e_1; 0 = not quantised
+  /// σ of the true state with the controller's I (run_sampled): e[sigma_e[l]] − z[integral_z[l]]
+  /// (LoopSlot's absolute indices; integral_z −1: no I; sigma_e −1: no σ, NaN).
+  int sigma_e[kMaxLoops] = {-1, -1, -1, -1}, integral_z[kMaxLoops] = {-1, -1, -1, -1};
+};
+
+/// One RK4 substep [t, t + h] of the plant with the input (row u) held (run_sampled's
+/// Rk4Propagator): the time-only terms and d at t, t + h/2, t + h.
+struct Rk4Input {
+  double t = 0, h = 0;
+  double tt[3][8] = {};
+  double d[3] = {};
+  bool k1_is_dx = false;  ///< the substep starts at the point: k1 = row dx (its x' with the held u)
 };
 
 /// One grid point of columns [0, n); returns true when every one of them is ok. `plant` points
@@ -68,6 +87,20 @@ using StepKernel = bool (*)(const void* plant, const void* law, const StepInput&
                             double* soa, int cap, int n);
 /// x += h x' and z += h z' (explicit) or z = z_{k+1} (implicit) on columns [0, n).
 using AdvanceKernel = void (*)(const RowMap&, double* soa, int cap, int n, double h, bool implicit);
+/// `sampled`'s grid point (run_sampled's loop body up to the metrics) on columns [0, n): at a
+/// sample, the law on the quantised e, the actuator and saturation → rows u, vchain (held) and
+/// zn = z_next; then σ, x' with the held u, F and the metrics as StepKernel. Returns true when
+/// every lane is ok.
+using SampledKernel = StepKernel;
+/// One RK4 substep of x on columns [0, n) (Rk4Input).
+using Rk4Kernel = void (*)(const void* plant, const Rk4Input&, const RowMap&, double* soa, int cap, int n);
+
+/// The kernels of one plant and law (null members when there are none).
+struct PairKernels {
+  StepKernel step = nullptr;
+  SampledKernel sampled = nullptr;
+  Rk4Kernel rk4 = nullptr;
+};
 
 /// Plant and law kinds as ints (the values of LanePlant::Kind and LaneLaw::Kind, checked by the
 /// driver), so this header needs neither the plant nor the controller classes.
@@ -80,9 +113,9 @@ enum LawKindId : int {
   kQuasiContinuous = 8, kSuperTwisting = 9
 };
 
-/// The kernel for a plant and a law, or nullptr when the build has no SIMD path or the pair has
+/// The kernels for a plant and a law, null when the build has no SIMD path or the pair has
 /// no kernel. The caller checks that the CPU runs the ISA first (cpu_runs_simd_kernels).
-StepKernel step_kernel(int plant_kind, int law_kind);
+PairKernels pair_kernels(int plant_kind, int law_kind);
 AdvanceKernel advance_kernel();
 int lane_width();
 

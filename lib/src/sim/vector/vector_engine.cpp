@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "sim/vector/lane_kernels.hpp"
@@ -182,6 +183,7 @@ lanes::RowMap row_map(const PlantDims& p, int nz) {
   M.ok = take(1);
   M.m = take(8);
   M.uprev = take(p.nu);
+  M.vchain = take(p.nloops);
   M.rows = r;
   return M;
 }
@@ -202,12 +204,19 @@ struct VectorModels {
   LoopLaws laws;
   PlantDims dims;  ///< dims.params points into `plant`
   lanes::StepKernel step = nullptr;
+  lanes::SampledKernel sampled = nullptr;
+  lanes::Rk4Kernel rk4 = nullptr;
   lanes::RowMap rows;
 };
 
 std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const SimOptions& opt) {
   const SimulationMethod m = opt.settings.method;
-  if (!(m == SimulationMethod::euler || m == SimulationMethod::implicit) || !opt.vector_lanes ||
+  // `sampled` with RK4 between the samples; CVODE (an independent check) and the closed-form
+  // chains (sampled_exactly_integrable) stay on the scalar engine (run_sampled).
+  const bool sampled = m == SimulationMethod::sampled;
+  if (sampled && (opt.settings.plant_integrator != PlantIntegrator::rk4 || sampled_exactly_integrable(L, opt)))
+    return nullptr;
+  if (!(m == SimulationMethod::euler || m == SimulationMethod::implicit || sampled) || !opt.vector_lanes ||
       !cpu_runs_simd_kernels())
     return nullptr;
   if (L.nloops > lanes::kMaxLoops || L.nu > lanes::kMaxInputs) return nullptr;
@@ -220,8 +229,14 @@ std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const
   const int plant_id = chain         ? lanes::kChain1 + v->plant.chain_order - 1
                        : state_space ? lanes::kStateSpace1 + v->plant.chain_order - 1
                                      : static_cast<int>(v->plant.kind);
-  v->step = lanes::step_kernel(plant_id, static_cast<int>(v->laws.kind));
+  const lanes::PairKernels kernels = lanes::pair_kernels(plant_id, static_cast<int>(v->laws.kind));
+  v->step = kernels.step;
+  v->sampled = kernels.sampled;
+  v->rk4 = kernels.rk4;
   if (!v->step) return nullptr;
+  // The RK4 stages would need a state-dependent d at every stage's state, lane by lane (the
+  // driver evaluates it per lane at the grid points only): such plants run sampled on the scalar engine.
+  if (sampled && v->plant.disturbance && v->plant.disturbance->depends_on_state()) return nullptr;
   // The models must agree with the layout (a plant class and its model written apart).
   const PlantDims& d = v->dims;
   // A state_space model's state is padded: its first L.nx rows are the plant's.
@@ -243,6 +258,22 @@ std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const
   return v;
 }
 
+namespace {
+
+// `sampled`'s per-loop inputs of the kernel: the encoder quanta and σ's indices (run_sampled).
+void set_sampled_inputs(const Layout& L, const SimOptions& opt, lanes::StepInput* in) {
+  const std::vector<double>& counts = opt.settings.encoder_counts;
+  for (int l = 0; l < L.nloops; ++l) {
+    const LoopSlot& s = L.loops[static_cast<std::size_t>(l)];
+    if (l < static_cast<int>(counts.size()) && counts[static_cast<std::size_t>(l)] > 0.0)
+      in->quantum[l] = 2.0 * std::numbers::pi / counts[static_cast<std::size_t>(l)];
+    in->sigma_e[l] = s.split ? s.sigma_e : -1;
+    in->integral_z[l] = s.split ? s.integral_z : -1;
+  }
+}
+
+}  // namespace
+
 BlockShape preferred_block_shape(const Layout& L) {
   if (vector_engine_applies(L)) return {kVectorBlockLanes, static_cast<std::size_t>(lanes::lane_width())};
   return {8, 1};
@@ -258,7 +289,9 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
   const lanes::StepKernel step = models.step;
   const lanes::AdvanceKernel advance = lanes::advance_kernel();
   const lanes::RowMap& M = models.rows;
-  const TimeGrid grid(opt.horizon, opt.settings.step);
+  const bool sampled = opt.settings.method == SimulationMethod::sampled;  // run_sampled on lanes
+  const SampledGrid sgrid = sampled ? sampled_grid(opt) : SampledGrid{1, TimeGrid(opt.horizon, opt.settings.step)};
+  const TimeGrid& grid = sgrid.grid;
   const int nx = L.nx, ne = L.ne, nz = L.nz, nu = L.nu, W = lanes::lane_width();
   const std::size_t n = ics.size();
   const int cap = std::max(W, static_cast<int>((n + W - 1) / W) * W);
@@ -299,6 +332,7 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
   const Expression* d_expr = plant.disturbance;
   in.d_per_lane = d_expr && d_expr->depends_on_state();
   const bool recording = opt.record_trajectory;
+  if (sampled) set_sampled_inputs(L, opt, &in);
 
   // Lane values at the current point, for messages and the recorder.
   auto gather = [&](int col, double* xs, double* zs, double* es) {
@@ -372,6 +406,38 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
     }
   };
 
+  // `sampled`: x from t_k to t_{k+1} by RK4 with the held input (run_sampled's Rk4Propagator), the
+  // time-only terms at every stage's time; then z = z_next where the sample period ends. False
+  // (every lane's error set) when a time-only term throws.
+  auto advance_sampled = [&](long long k, int lanes_n) {
+    const double t0 = grid.t(k), span = grid.t(k + 1) - t0;
+    const long long m = rk4_substeps(span, opt.settings.step);
+    lanes::Rk4Input rk;
+    rk.h = span / static_cast<double>(m);
+    for (long long s = 0; s < m; ++s) {
+      rk.t = t0 + static_cast<double>(s) * rk.h;
+      rk.k1_is_dx = s == 0;
+      const double ts[3] = {rk.t, rk.t + 0.5 * rk.h, rk.t + rk.h};
+      try {
+        for (int q = 0; q < 3; ++q) {
+          for (std::size_t j = 0; j < plant.time_terms.size(); ++j) rk.tt[q][j] = plant.time_terms[j]->at_time(ts[q]);
+          if (d_expr) rk.d[q] = d_expr->at_time(ts[q]);
+        }
+      } catch (...) {
+        for (int col = 0; col < lanes_n; ++col) {
+          errors[col_job[static_cast<std::size_t>(col)]] = std::current_exception();
+          jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])].running = false;
+        }
+        return false;
+      }
+      models.rk4(dims.params, rk, M, soa.data(), cap, lanes_n);
+    }
+    if ((k + 1) % sgrid.sub == 0 || k + 1 == grid.K)
+      for (int j = 0; j < nz; ++j)
+        std::copy_n(&at(M.zn + j, 0), lanes_n, &at(M.z + j, 0));
+    return true;
+  };
+
   const int nl = L.nloops;
   std::vector<double> es(static_cast<std::size_t>(ne)), us(static_cast<std::size_t>(nu)),
       sig(static_cast<std::size_t>(nl)), Fs(static_cast<std::size_t>(nl));
@@ -385,6 +451,8 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
     in.h = h;
     in.h_implicit = k < grid.K ? h : grid.step(grid.K - 1);
     in.have_prev = k > 0;
+    in.sample = k % sgrid.sub == 0;
+    in.dt_next = grid.t(std::min(k + sgrid.sub, grid.K)) - t;
     try {  // time-only terms, once for the block
       for (std::size_t j = 0; j < plant.time_terms.size(); ++j)
         in.tt[j] = plant.time_terms[j]->at_time(t);
@@ -409,7 +477,7 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
       }
     }
 
-    const bool all_ok = step(dims.params, laws.params(), in, M, soa.data(), cap, active);
+    const bool all_ok = (sampled ? models.sampled : step)(dims.params, laws.params(), in, M, soa.data(), cap, active);
     if (L.track_rate) track_rates(t, active, all_ok);
     if (L.track_bounds)  // sup |x_j| (BoundsTracker) of the lanes whose point is ok, read in place
       for (int col = 0; col < active; ++col)
@@ -418,7 +486,11 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
               t, &at(M.x, col), static_cast<std::size_t>(cap));
     // The common step: every lane goes on, nothing to record.
     if (all_ok && !any_ended && !recording && k < grid.K && k < opt.settings.max_steps) {
-      advance(M, soa.data(), cap, active, h, implicit);
+      if (sampled) {
+        if (!advance_sampled(k, active)) return;
+      } else {
+        advance(M, soa.data(), cap, active, h, implicit);
+      }
       continue;
     }
 
@@ -458,7 +530,11 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
       }
     }
     compact();
-    if (!col_job.empty()) advance(M, soa.data(), cap, static_cast<int>(col_job.size()), h, implicit);
+    if (sampled) {
+      if (!col_job.empty() && !advance_sampled(k, static_cast<int>(col_job.size()))) return;
+    } else if (!col_job.empty()) {
+      advance(M, soa.data(), cap, static_cast<int>(col_job.size()), h, implicit);
+    }
   }
 }
 
