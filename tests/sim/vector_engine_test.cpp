@@ -1424,5 +1424,34 @@ TEST_F(VectorEngine, SampledDivergenceAndWorkLimitEndRunsAsOnTheScalarEngine) {
   }
 }
 
+// The comparison laws under `sampled` on lanes against the scalar engine, from the problem's
+// starts and its box corner, within comparison_tolerance (the same reasoning: the held input
+// changes the chattering's period, not which signs are decided at an ulp).
+TEST_F(VectorEngine, SampledComparisonLawsAgreeWithTheScalarEngine) {
+  for (const ComparisonCase& c : comparison_cases()) {
+    const Problem p = with_law(c);
+    const ClosedLoop loop = make_closed_loop(p);
+    const ComparisonTolerance tol = comparison_tolerance(c);
+    SimOptions o = sampled_options(p, 1e-3, 2.5e-4, testing::full_or_light(3.0, 1.0), loop.controllers.size());
+    if (tol.eps > 0) o.eps = tol.eps;
+    for (const auto& ic : ics_of(p, 0)) {
+      const std::string what = c.law + " on " + c.plant + " sampled ic " + ::testing::PrintToString(ic);
+      const SimResult a = simulate(loop, ic, o), b = simulate(loop, ic, scalar(o));
+      ASSERT_EQ(a.engine, SimEngine::vector_lanes) << what;
+      ASSERT_EQ(b.engine, SimEngine::sampled) << what;
+      ASSERT_EQ(a.status, b.status) << what;
+      EXPECT_EQ(a.steps, b.steps) << what;
+      ASSERT_EQ(a.settling_time.has_value(), b.settling_time.has_value()) << what;
+      if (a.settling_time) {
+        EXPECT_LE(std::abs(*a.settling_time - *b.settling_time), 1.0001 * 2.5e-4) << what;
+      }
+      expect_rel(a.peak_u, b.peak_u, tol.peak_u, what + " peak_u");
+      expect_rel(a.integral_u2, b.integral_u2, tol.u2 < 0 ? tol.smooth : tol.u2, what + " integral_u2");
+      expect_rel(a.itae, b.itae, tol.smooth, what + " itae");
+      expect_rel(a.total_variation, b.total_variation, tol.tv, what + " total_variation");
+    }
+  }
+}
+
 }  // namespace
 }  // namespace uchosma

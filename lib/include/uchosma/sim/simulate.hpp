@@ -53,9 +53,9 @@ struct SimOptions {
   /// `sampled`: integrate chain plants with settings.plant_integrator (RK4 or CVODE) even when
   /// they could be propagated exactly (tests compare them).
   bool force_ode_solver = false;
-  /// `euler` on one UCHOSMA loop of a robot_arm or car plant: run the vector engine (SIMD
-  /// across the trajectories of a block; vector cos/sin/∛/pow, within a few ulps of glibc's).
-  /// false forces the scalar engine (tests compare the two). Ignored where it does not apply.
+  /// Run the vector engine (SIMD across the trajectories of a block; vector cos/sin/∛/pow, within
+  /// a few ulps of glibc's) where it applies (runs_on_vector_engine). false forces the scalar
+  /// engines (tests compare the two). Ignored where it does not apply.
   bool vector_lanes = true;
   /// Loops the metrics measure (indices into Plant::loops(); empty = every loop): settling time
   /// and ITAE over their chain coordinates (and z2 of a first-order super-twisting loop), peak
@@ -79,8 +79,8 @@ SimOptions sim_options_from_problem(const Problem& problem);
 SimResult simulate(const ClosedLoop& loop, const std::vector<double>& e0, const SimOptions& opt);
 
 /// True when simulate/simulate_batch run this closed loop with these options on the vector
-/// engine (opt.vector_lanes, `euler` or `implicit`, one loop whose plant and law have lane models
-/// — today UCHOSMA on robot_arm or car —, a build with the SIMD kernels and a CPU that runs them). Throws std::invalid_argument for a malformed loop.
+/// engine (opt.vector_lanes, `euler`, `implicit` or `sampled` with RK4, a plant and laws with lane
+/// models: docs/theory.md §11, lib/src/sim/vector/vector_engine.hpp —, a build with the SIMD kernels and a CPU that runs them). Throws std::invalid_argument for a malformed loop.
 bool runs_on_vector_engine(const ClosedLoop& loop, const SimOptions& opt);
 
 struct BatchJob {

@@ -10,9 +10,12 @@
 // degree 1..4 with at most 4 states whose normal form compiles (StateSpaceModel, the state padded
 // to 4 rows), with the same laws where the order fits, and on first-order loops of those also the
 // super-twisting laws uniform_sta and sta (SuperTwistingLoopModel, with their augmented
-// coordinate z2 = v + F, paper eq. 5). Everything else — `sampled`, chain plants of higher order,
+// coordinate z2 = v + F, paper eq. 5). `sampled` with RK4 between the samples (run_sampled's steps,
+// docs/theory.md §11) runs on the same loops, except the chains sampled.cpp propagates in closed
+// form and plants with a d that depends on the state outside compiled code (it would be needed at
+// every RK4 stage). Everything else — `sampled` with CVODE, chain plants of higher order,
 // state_space plants of N > 4, expressions outside the compiled grammar — runs on the scalar
-// engine (fixed_step.cpp).
+// engine (fixed_step.cpp, sampled.cpp).
 //
 // It is the engine for those loops whether the block has one lane (simulate) or many
 // (simulate_batch), so a job's result does not depend on the blocking or the thread count, and
@@ -36,8 +39,8 @@ namespace uchosma::sim_detail {
 /// (Plant::lane_plant), every loop's law (Controller::lane_law) and the kernel for the pair.
 struct VectorModels;
 
-/// The lane models when the vector engine runs this closed loop under `opt`: method euler or
-/// implicit, opt.vector_lanes, no augmented coordinates, a plant and laws with a lane kernel
+/// The lane models when the vector engine runs this closed loop under `opt`: method euler,
+/// implicit or sampled (RK4, no closed form, no state-dependent d outside compiled code), opt.vector_lanes, no augmented coordinates, a plant and laws with a lane kernel
 /// whose dimensions agree with the layout, a build with the SIMD kernels and a CPU that runs
 /// their instruction set. Null otherwise. make_layout stores it in Layout::vector.
 std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const SimOptions& opt);
@@ -57,7 +60,8 @@ struct BlockShape {
 };
 BlockShape preferred_block_shape(const Layout& L);
 
-/// As run_fixed_step_block for a closed loop where vector_engine_applies.
+/// As run_fixed_step_block (or run_sampled, lane by lane, for `sampled`) for a closed loop where
+/// vector_engine_applies.
 void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
                       const SimOptions& opt, bool implicit, SimResult* const* results,
                       std::exception_ptr* errors);
