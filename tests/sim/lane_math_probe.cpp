@@ -32,6 +32,8 @@ void std_max(const double* a, const double* b, double* r) {
   L::store(r, L::std_max(L::load(a), L::load(b)));
 }
 
+void nearbyint(const double* x, double* r) { L::store(r, xsimd::nearbyint(L::load(x))); }
+
 namespace {
 void load_rows(int r, const double* x, L::Vec* v) {
   for (int j = 0; j < r; ++j) v[j] = L::load(x + j * L::W);

@@ -18,6 +18,8 @@ void sign(const double* x, double* r);
 /// ⌈x⌋^p with the SignedPowerForm kind (as an int, Kind order) and integer n of lanes::signed_power.
 void signed_power(int kind, int n, double p, const double* x, double* r);
 void std_max(const double* a, const double* b, double* r);
+/// xsimd::nearbyint (the sampled kernel's encoder rounding, lane_kernels.cpp).
+void nearbyint(const double* x, double* r);
 /// Levant's N_{i,r} and u (controllers/comparison_laws.hpp) on lanes: x holds g.r rows of width()
 /// doubles (row j: the lanes' x_{j+1}).
 void nested_hosm_norm(const NestedHosmLaw& g, int i, const double* x, double* r);

@@ -521,5 +521,26 @@ TEST_F(LaneMath, StdMaxIsStdMaxToTheBitIncludingNaNAndSignedZeros) {
   EXPECT_EQ(mismatches, 0u);
 }
 
+// The sampled kernel quantises e_1 as q · nearbyint(e_1 / q) on lanes, run_sampled with
+// std::nearbyint: the two must round alike, halves to even included (0.5 → 0, 1.5 → 2, −2.5 → −2),
+// signed zeros, the largest non-integers and random values at every scale.
+TEST_F(LaneMath, NearbyintIsStdNearbyintToTheBit) {
+  std::vector<double> vals = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994,
+                              4503599627370495.5, -4503599627370495.5, 4503599627370497.0, 1e300,
+                              kInf, -kInf, 0x1p-1074};
+  vals.reserve(vals.size() + 4096);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < 2048; ++i) vals.push_back(u(rng) * std::pow(10.0, (i % 12) - 2));
+  for (int i = 0; i < 2048; ++i) vals.push_back(std::floor(u(rng) * 1000.0) + 0.5);  // exact halves
+  std::size_t mismatches = 0;
+  for (std::size_t k = 0; k + static_cast<std::size_t>(w) <= vals.size(); k += static_cast<std::size_t>(w)) {
+    double r[kMaxW];
+    P::nearbyint(vals.data() + k, r);
+    for (int i = 0; i < w; ++i) mismatches += !same_bits(r[i], std::nearbyint(vals[k + static_cast<std::size_t>(i)]));
+  }
+  EXPECT_EQ(mismatches, 0u);
+}
+
 }  // namespace
 }  // namespace uchosma

@@ -55,9 +55,10 @@ void store_metrics(const Rows& R, int m, int c, const MetricLanes<Vec>& s) {
 }
 
 // UCHOSMA_LANE_FLATTEN (sim/vector/lane_flatten.hpp): every call into the models is inlined
-// into the chunk. In Release the file compiles in ~26 s of CPU with its 70 (plant, law) pairs (24 s
-// with 64, 18 s with 54; GCC 12, bench/README.md "Compile time of the lane kernels"), so one
-// translation unit still serves.
+// into the chunk. In Release the file compiled in ~26 s of CPU with its 70 (plant, law) pairs (24 s
+// with 64, 18 s with 54; GCC 12, bench/README.md "Compile time of the lane kernels"); the sampled
+// point per pair (sampled_chunk) and the RK4 substep per plant make it 1.8× that (bench/README.md,
+// "sampled on the vector engine"), so one translation unit still serves.
 
 // A law's extra settling coordinates per loop (engine.cpp settling_coordinates): z_v + F for the
 // first-order super-twisting laws (Law::aug = 1, paper eq. 5), none for the others.
