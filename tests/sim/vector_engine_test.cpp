@@ -717,13 +717,14 @@ TEST_F(VectorEngine, RunsChainPlantsFromExpressionsOnEulerAndImplicit) {
       ASSERT_TRUE(runs_on_vector_engine(loop, o)) << name << " " << method_name(m);
       EXPECT_FALSE(runs_on_vector_engine(loop, scalar(o))) << name;
     }
-    // `sampled`: on the lanes by RK4 (d is compiled with f, g), except the chains whose x_n'
-    // depends on t only (constant f, g), which run_sampled propagates in closed form.
+    // `sampled`: on the lanes, by RK4 (d is compiled with f, g) or, for the chains whose x_n'
+    // depends on t only (constant f, g), in closed form, as run_sampled; CVODE on the scalar engine.
     SimOptions so = options(p, SimulationMethod::sampled, 1e-3, 1.0);
-    const bool closed_form = name == "chain3" || name == "double_integrator";
-    EXPECT_EQ(runs_on_vector_engine(loop, so), !closed_form) << name;
+    EXPECT_TRUE(runs_on_vector_engine(loop, so)) << name;
     so.force_ode_solver = true;
     EXPECT_TRUE(runs_on_vector_engine(loop, so)) << name;
+    so.settings.plant_integrator = PlantIntegrator::cvode;
+    EXPECT_FALSE(runs_on_vector_engine(loop, so)) << name;
   }
   // What the syntax tree does not cover (here nesting deeper than expr::kMaxDepth) runs through
   // muparser, on the scalar engine.
@@ -1148,7 +1149,7 @@ TEST_F(VectorEngine, RunsTheFirstOrderSuperTwistingLawsOnEulerAndImplicit) {
       o.measured_loops = {0};
       EXPECT_TRUE(runs_on_vector_engine(loop, o)) << name << " measuring loop 0";
     }
-    EXPECT_FALSE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << name;
+    EXPECT_TRUE(runs_on_vector_engine(loop, options(p, SimulationMethod::sampled, 1e-3, 1.0))) << name;  // closed form
   }
 }
 
@@ -1271,11 +1272,14 @@ TEST_F(VectorEngine, FirstOrderSuperTwistingBatchesGiveEveryJobItsLoneRunOnAnyTh
 // sin/cos, ∛ and pow; a quantised e_1 can round the other way only where e_1/q is within an ulp
 // of a half-integer (none here). Cases: the arm, the car, the helicopter (both loops quantised
 // and saturated), chains from expressions (mass_spring_friction; pendulum_chain with d(t, x),
-// compiled with f) and state_space plants (internal4, pendulum_motor).
+// compiled with f; chain3, double_integrator and the first-order uniform_sta chain, whose x_n'
+// depends on t only: the closed form between samples) and state_space plants (internal4,
+// pendulum_motor).
 std::vector<std::pair<std::string, Problem>> sampled_problems() {
   std::vector<std::pair<std::string, Problem>> out;
-  out.reserve(7);  // no growth from an empty vector: GCC 12 warns falsely (-Warray-bounds)
-  for (const std::string name : {"robot_arm", "car", "helicopter", "mass_spring_friction", "pendulum_motor"})
+  out.reserve(10);  // no growth from an empty vector: GCC 12 warns falsely (-Warray-bounds)
+  for (const std::string name : {"robot_arm", "car", "helicopter", "mass_spring_friction", "pendulum_motor",
+                                  "chain3", "double_integrator", "uniform_sta"})
     out.emplace_back(name, shipped(name));
   out.emplace_back("pendulum_chain", pendulum_chain());
   out.emplace_back("internal4", internal_dynamics_4());

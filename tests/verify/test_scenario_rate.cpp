@@ -126,14 +126,16 @@ TEST(ScenarioRate, EstimateUsesTheObservedSupTimesTheMargin) {
   EXPECT_NE(format_summary(r).find("estimated (observed x 2)"), std::string::npos) << format_summary(r);
 }
 
-// The sampled engine observes the rate too: dF/dt = 6 cos 3t does not depend on the state, so
-// the sup is 6 at t = 0 whatever the method, and the estimate is 2 × 6 again.
+// The sampled method observes the rate too (on either engine): dF/dt = 6 cos 3t does not depend
+// on the state, so the sup is 6 at t = 0 whatever the method, and the estimate is 2 × 6 again.
 TEST(ScenarioRate, TheSampledMethodObservesTheSameRate) {
   Problem p = chain("\"estimate\"\nDelta_margin = 2.0");
   p.simulation.method = SimulationMethod::sampled;
   p.simulation.sample_period = 1e-3;
   const VerificationResult r = verify_problem(p, scenario_only());
-  ASSERT_EQ(r.worst_case.worst.result.engine, SimEngine::sampled);
+  // The scalar sampled engine, or the vector engine's sampled lanes where the CPU runs them.
+  const SimEngine engine = r.worst_case.worst.result.engine;
+  ASSERT_TRUE(engine == SimEngine::sampled || engine == SimEngine::vector_lanes) << to_string(engine);
   const ScenarioRate& s = r.delta_scenario;
   ASSERT_TRUE(s.observed.has_value()) << s.unavailable;
   EXPECT_NEAR(*s.observed, 6.0, 1e-12);

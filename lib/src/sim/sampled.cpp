@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "sim/engine.hpp"
+#include "sim/sampled_steps.hpp"
 #include "sim/sundials.hpp"
 #include "sim/vector/vector_engine.hpp"
 #include "uchosma/plants/chain.hpp"
@@ -45,35 +46,14 @@ class ExactChainPropagator {
       : plant_(plant), n_(plant.state_dim()), dx_(n_), tmp_(n_) {}
 
   void advance(double t0, double t1, double* x, const double* u) {
-    // 5-point Gauss–Legendre nodes and weights on [−1, 1].
-    static constexpr std::array<double, 5> node = {-0.9061798459386640, -0.5384693101056831, 0.0,
-                                                   0.5384693101056831, 0.9061798459386640};
-    static constexpr std::array<double, 5> weight = {0.2369268850561891, 0.4786286704993665,
-                                                     0.5688888888888889, 0.4786286704993665,
-                                                     0.2369268850561891};
     const double tau = t1 - t0;
     std::array<double, 5> s{}, a{};
+    exact_chain_nodes(tau, s.data());
     for (int q = 0; q < 5; ++q) {
-      s[q] = 0.5 * tau * (node[q] + 1.0);
       plant_.rhs(t0 + s[q], x, u, dx_.data());
       a[q] = dx_[n_ - 1];
     }
-    for (int i = 0; i < n_; ++i) {
-      const int order = n_ - 1 - i;  // ∫ (τ−s)^order / order! a(s) ds
-      double taylor = 0.0, pw = 1.0;
-      for (int m = 0; m <= order; ++m) {
-        taylor += x[i + m] * pw;
-        pw *= tau / (m + 1);
-      }
-      double integral = 0.0;
-      for (int q = 0; q < 5; ++q) {
-        double kern = 1.0;
-        for (int m = 1; m <= order; ++m) kern *= (tau - s[q]) / m;
-        integral += weight[q] * kern * a[q];
-      }
-      tmp_[i] = taylor + 0.5 * tau * integral;
-    }
-    for (int i = 0; i < n_; ++i) x[i] = tmp_[i];
+    exact_chain_advance(n_, tau, s.data(), a.data(), x, tmp_.data());
   }
 
  private:
@@ -96,13 +76,8 @@ class Rk4Propagator {
     for (long long s = 0; s < m; ++s) {
       const double t = t0 + static_cast<double>(s) * h;
       plant_.rhs(t, x, u, k1_.data());
-      for (int i = 0; i < n_; ++i) y_[i] = x[i] + 0.5 * h * k1_[i];
-      plant_.rhs(t + 0.5 * h, y_.data(), u, k2_.data());
-      for (int i = 0; i < n_; ++i) y_[i] = x[i] + 0.5 * h * k2_[i];
-      plant_.rhs(t + 0.5 * h, y_.data(), u, k3_.data());
-      for (int i = 0; i < n_; ++i) y_[i] = x[i] + h * k3_[i];
-      plant_.rhs(t + h, y_.data(), u, k4_.data());
-      for (int i = 0; i < n_; ++i) x[i] += h / 6.0 * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
+      rk4_substep(n_, t, h, x, k1_.data(), k2_.data(), k3_.data(), k4_.data(), y_.data(),
+                  [&](int, double ts, const double* y, double* k) { plant_.rhs(ts, y, u, k); });
     }
   }
 
@@ -201,6 +176,10 @@ class CvodeIntegrator {
 };
 
 }  // namespace
+
+void exact_chain_nodes(double tau, double* s) {
+  for (int q = 0; q < 5; ++q) s[q] = 0.5 * tau * (kGaussLegendreNode[q] + 1.0);
+}
 
 SampledGrid sampled_grid(const SimOptions& opt) {
   const double Ts = opt.settings.sample_period;

@@ -6,7 +6,10 @@
 
 #ifdef UCHOSMA_SIMD_KERNELS
 
+#include <type_traits>
+
 #include "sim/metrics_point.hpp"
+#include "sim/sampled_steps.hpp"
 #include "sim/saturation.hpp"
 #include "sim/vector/lane_flatten.hpp"
 #include "sim/vector/lane_math.hpp"
@@ -235,7 +238,7 @@ UCHOSMA_LANE_FLATTEN Mask sampled_chunk(const typename P::Params& pp, const type
   return observe_point<P, Law>(in, M, R, c, ok, e, z, F, sigma, u, dx);
 }
 
-// One RK4 substep of W lanes at column c (sampled.cpp's Rk4Propagator, same operations).
+// One RK4 substep of W lanes at column c (sampled_steps.hpp, as sampled.cpp's Rk4Propagator).
 template <class P>
 UCHOSMA_LANE_FLATTEN void rk4_chunk(const typename P::Params& pp, const Rk4Input& in, const RowMap& M,
                                     const Rows& R, int c) {
@@ -243,7 +246,6 @@ UCHOSMA_LANE_FLATTEN void rk4_chunk(const typename P::Params& pp, const Rk4Input
   Vec x[nx], u[nu], k1[nx], k2[nx], k3[nx], k4[nx], y[nx];
   for (int i = 0; i < nx; ++i) x[i] = load(R[M.x + i] + c);
   for (int j = 0; j < nu; ++j) u[j] = load(R[M.u + j] + c);
-  const double t = in.t, h = in.h;
   auto rhs = [&](int stage, double ts, const Vec* xs, Vec* dx) {
     const Vec d[1] = {Vec(in.d[stage])};
     P::rhs(pp, in.tt[stage], local_at<P>(pp, ts, xs), xs, u, d, dx);
@@ -251,15 +253,9 @@ UCHOSMA_LANE_FLATTEN void rk4_chunk(const typename P::Params& pp, const Rk4Input
   if (in.k1_is_dx)
     for (int i = 0; i < nx; ++i) k1[i] = load(R[M.dx + i] + c);
   else
-    rhs(0, t, x, k1);
-  const Vec half_h(0.5 * h), hv(h), sixth(h / 6.0), two(2.0);
-  for (int i = 0; i < nx; ++i) y[i] = x[i] + half_h * k1[i];
-  rhs(1, t + 0.5 * h, y, k2);
-  for (int i = 0; i < nx; ++i) y[i] = x[i] + half_h * k2[i];
-  rhs(1, t + 0.5 * h, y, k3);
-  for (int i = 0; i < nx; ++i) y[i] = x[i] + hv * k3[i];
-  rhs(2, t + h, y, k4);
-  for (int i = 0; i < nx; ++i) store(R[M.x + i] + c, x[i] + sixth * (k1[i] + two * k2[i] + two * k3[i] + k4[i]));
+    rhs(0, in.t, x, k1);
+  rk4_substep(nx, in.t, in.h, x, k1, k2, k3, k4, y, rhs);
+  for (int i = 0; i < nx; ++i) store(R[M.x + i] + c, x[i]);
 }
 
 template <class P>
@@ -267,6 +263,37 @@ void rk4(const void* plant, const Rk4Input& in, const RowMap& M, double* soa, in
   const auto& pp = *static_cast<const typename P::Params*>(plant);
   const Rows R{soa, cap};
   for (int c = 0; c < n; c += W) rk4_chunk<P>(pp, in, M, R, c);
+}
+
+template <class P>
+struct IsChainModel : std::false_type {};
+template <int N>
+struct IsChainModel<ChainModel<N>> : std::true_type {};
+
+// ExactChainPropagator::advance on W lanes at column c (sampled_steps.hpp): x_n' at the nodes with
+// x(t0) and the held u, then the closed form.
+template <class P>
+UCHOSMA_LANE_FLATTEN void exact_chunk(const typename P::Params& pp, const ExactInput& in, const RowMap& M,
+                                      const Rows& R, int c) {
+  constexpr int n = P::nx, nu = P::nu;
+  Vec x[n], u[nu], a[5], tmp[n];
+  for (int i = 0; i < n; ++i) x[i] = load(R[M.x + i] + c);
+  for (int j = 0; j < nu; ++j) u[j] = load(R[M.u + j] + c);
+  for (int q = 0; q < 5; ++q) {
+    const Vec d[1] = {Vec(0.0)};  // the chain's d is in its local terms
+    Vec dx[n];
+    P::rhs(pp, in.tt[q], local_at<P>(pp, in.t0 + in.s[q], x), x, u, d, dx);
+    a[q] = dx[n - 1];
+  }
+  exact_chain_advance(n, in.tau, in.s, a, x, tmp);
+  for (int i = 0; i < n; ++i) store(R[M.x + i] + c, x[i]);
+}
+
+template <class P>
+void exact(const void* plant, const ExactInput& in, const RowMap& M, double* soa, int cap, int n) {
+  const auto& pp = *static_cast<const typename P::Params*>(plant);
+  const Rows R{soa, cap};
+  for (int c = 0; c < n; c += W) exact_chunk<P>(pp, in, M, R, c);
 }
 
 template <class P, class Law, bool Sampled>
@@ -306,7 +333,8 @@ void advance(const RowMap& M, double* soa, int cap, int n, double h, bool implic
 // The kernels of a pair: `euler`/`implicit`, `sampled`'s point and the plant's RK4 substep.
 template <class P, class Law>
 PairKernels kernels() {
-  return {&step<P, Law, false>, &step<P, Law, true>, &rk4<P>};
+  if constexpr (IsChainModel<P>::value) return {&step<P, Law, false>, &step<P, Law, true>, &rk4<P>, &exact<P>};
+  else return {&step<P, Law, false>, &step<P, Law, true>, &rk4<P>, nullptr};
 }
 
 }  // namespace
@@ -392,6 +420,7 @@ PairKernels pair_kernels(int plant_kind, int law_kind) {
 }
 AdvanceKernel advance_kernel() { return &advance; }
 int lane_width() { return W; }
+
 
 }  // namespace uchosma::sim_detail::lanes
 

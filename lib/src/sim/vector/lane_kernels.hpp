@@ -95,11 +95,22 @@ using SampledKernel = StepKernel;
 /// One RK4 substep of x on columns [0, n) (Rk4Input).
 using Rk4Kernel = void (*)(const void* plant, const Rk4Input&, const RowMap&, double* soa, int cap, int n);
 
-/// The kernels of one plant and law (null members when there are none).
+/// A chain plant whose x_n' depends on (t, u) only over [t0, t0 + tau] in closed form with the
+/// input held (run_sampled's ExactChainPropagator): the time-only terms at the 5 Gauss–Legendre
+/// nodes t0 + s_q.
+struct ExactInput {
+  double t0 = 0, tau = 0;
+  double s[5] = {};  ///< the node offsets (exact_chain_nodes)
+  double tt[5][8] = {};
+};
+using ExactKernel = void (*)(const void* plant, const ExactInput&, const RowMap&, double* soa, int cap, int n);
+
+/// The kernels of one plant and law (null members when there are none; `exact` for chains only).
 struct PairKernels {
   StepKernel step = nullptr;
   SampledKernel sampled = nullptr;
   Rk4Kernel rk4 = nullptr;
+  ExactKernel exact = nullptr;
 };
 
 /// Plant and law kinds as ints (the values of LanePlant::Kind and LaneLaw::Kind, checked by the

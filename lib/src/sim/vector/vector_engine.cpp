@@ -9,6 +9,7 @@
 #include <numbers>
 #include <string>
 
+#include "sim/sampled_steps.hpp"
 #include "sim/vector/lane_kernels.hpp"
 #include "uchosma/controllers/comparison_laws.hpp"
 #include "uchosma/controllers/uchosma_loop.hpp"
@@ -206,16 +207,17 @@ struct VectorModels {
   lanes::StepKernel step = nullptr;
   lanes::SampledKernel sampled = nullptr;
   lanes::Rk4Kernel rk4 = nullptr;
+  lanes::ExactKernel exact = nullptr;  ///< set when `sampled` propagates the chain in closed form
   lanes::RowMap rows;
 };
 
 std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const SimOptions& opt) {
   const SimulationMethod m = opt.settings.method;
-  // `sampled` with RK4 between the samples; CVODE (an independent check) and the closed-form
-  // chains (sampled_exactly_integrable) stay on the scalar engine (run_sampled).
+  // `sampled` with RK4 or the closed form between the samples, as run_sampled chooses; CVODE (an
+  // independent check) stays on the scalar engine.
   const bool sampled = m == SimulationMethod::sampled;
-  if (sampled && (opt.settings.plant_integrator != PlantIntegrator::rk4 || sampled_exactly_integrable(L, opt)))
-    return nullptr;
+  const bool closed_form = sampled && sampled_exactly_integrable(L, opt);
+  if (sampled && !closed_form && opt.settings.plant_integrator != PlantIntegrator::rk4) return nullptr;
   if (!(m == SimulationMethod::euler || m == SimulationMethod::implicit || sampled) || !opt.vector_lanes ||
       !cpu_runs_simd_kernels())
     return nullptr;
@@ -233,7 +235,8 @@ std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const
   v->step = kernels.step;
   v->sampled = kernels.sampled;
   v->rk4 = kernels.rk4;
-  if (!v->step) return nullptr;
+  if (closed_form) v->exact = kernels.exact;
+  if (!v->step || (closed_form && !v->exact)) return nullptr;
   // The RK4 stages would need a state-dependent d at every stage's state, lane by lane (the
   // driver evaluates it per lane at the grid points only): such plants run sampled on the scalar engine.
   if (sampled && v->plant.disturbance && v->plant.disturbance->depends_on_state()) return nullptr;
@@ -411,9 +414,26 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
   // (every lane's error set) when a time-only term throws.
   auto advance_sampled = [&](long long k, int lanes_n) {
     const double t0 = grid.t(k), span = grid.t(k + 1) - t0;
-    const long long m = rk4_substeps(span, opt.settings.step);
+    if (models.exact) {  // the closed form (ExactChainPropagator), time-only terms at the nodes
+      lanes::ExactInput ex;
+      ex.t0 = t0;
+      ex.tau = span;
+      exact_chain_nodes(span, ex.s);
+      try {
+        for (int q = 0; q < 5; ++q)
+          for (std::size_t j = 0; j < plant.time_terms.size(); ++j) ex.tt[q][j] = plant.time_terms[j]->at_time(t0 + ex.s[q]);
+      } catch (...) {
+        for (int col = 0; col < lanes_n; ++col) {
+          errors[col_job[static_cast<std::size_t>(col)]] = std::current_exception();
+          jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])].running = false;
+        }
+        return false;
+      }
+      models.exact(dims.params, ex, M, soa.data(), cap, lanes_n);
+    }
+    const long long m = models.exact ? 0 : rk4_substeps(span, opt.settings.step);
     lanes::Rk4Input rk;
-    rk.h = span / static_cast<double>(m);
+    rk.h = m > 0 ? span / static_cast<double>(m) : 0.0;
     for (long long s = 0; s < m; ++s) {
       rk.t = t0 + static_cast<double>(s) * rk.h;
       rk.k1_is_dx = s == 0;
