@@ -14,7 +14,8 @@
 //     sample, where the input jumps: adaptive, but every restart begins with tiny steps, which
 //     made it 5–14× the cost of RK4 at step = 10⁻⁴ (bench/README.md, "engines_table").
 // Metrics are taken on the grid of `step` inside each sample period when step divides Ts (else
-// at the samples only), with the true (unquantised) chain coordinates.
+// at the samples only), with the true (unquantised) chain coordinates. RK4 and the closed form
+// are sim/sampled_steps.hpp, which the vector engine runs on lanes (vector/vector_engine.hpp).
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -23,7 +23,7 @@ std::string_view to_string(SimStatus s);
 bool parse_sim_status(std::string_view text, SimStatus* out);
 
 /// Which engine ran a trajectory: the scalar fixed-step engine (euler, implicit), the vector
-/// engine (SIMD lanes: euler, implicit, sampled with RK4), or the scalar sampled-data engine. Tests assert on it, so that a comparison
+/// engine (SIMD lanes: euler, implicit, sampled but CVODE), or the scalar sampled-data engine. Tests assert on it, so that a comparison
 /// of the vector engine with the scalar one cannot silently compare scalar with scalar.
 enum class SimEngine { scalar_fixed_step, vector_lanes, sampled };
 std::string_view to_string(SimEngine e);

@@ -79,7 +79,7 @@ SimOptions sim_options_from_problem(const Problem& problem);
 SimResult simulate(const ClosedLoop& loop, const std::vector<double>& e0, const SimOptions& opt);
 
 /// True when simulate/simulate_batch run this closed loop with these options on the vector
-/// engine (opt.vector_lanes, `euler`, `implicit` or `sampled` with RK4, a plant and laws with lane
+/// engine (opt.vector_lanes, `euler`, `implicit` or `sampled` but CVODE, a plant and laws with lane
 /// models: docs/theory.md §11, lib/src/sim/vector/vector_engine.hpp —, a build with the SIMD kernels and a CPU that runs them). Throws std::invalid_argument for a malformed loop.
 bool runs_on_vector_engine(const ClosedLoop& loop, const SimOptions& opt);
 

@@ -8,7 +8,8 @@
 // instantiated for the lane type. Explicit Euler, or the implicit super-twisting step
 // (docs/theory.md §11), as FixedStepLane::step does, in the same order of operations; or
 // `sampled` (run_sampled, docs/theory.md §11): SampledKernel is its grid point, Rk4Kernel one RK4
-// substep of the plant with the input held.
+// substep of the plant with the input held, ExactKernel a chain's closed form between two grid
+// points (the propagators' arithmetic is sim/sampled_steps.hpp, shared with run_sampled).
 //
 // Plain-data interface only: lane_kernels.cpp is the one file compiled with the SIMD ISA flags
 // (UCHOSMA_SIMD in lib/CMakeLists.txt), and nothing that other files also compile (std::string,

@@ -10,10 +10,9 @@
 // degree 1..4 with at most 4 states whose normal form compiles (StateSpaceModel, the state padded
 // to 4 rows), with the same laws where the order fits, and on first-order loops of those also the
 // super-twisting laws uniform_sta and sta (SuperTwistingLoopModel, with their augmented
-// coordinate z2 = v + F, paper eq. 5). `sampled` with RK4 between the samples (run_sampled's steps,
-// docs/theory.md §11) runs on the same loops, except the chains sampled.cpp propagates in closed
-// form and plants with a d that depends on the state outside compiled code (it would be needed at
-// every RK4 stage). Everything else — `sampled` with CVODE, chain plants of higher order,
+// coordinate z2 = v + F, paper eq. 5). `sampled` (run_sampled's steps, docs/theory.md §11: RK4 or
+// the chains' closed form between the samples) runs on the same loops, except plants with a d
+// that depends on the state outside compiled code (it would be needed at every RK4 stage). Everything else — `sampled` with CVODE, chain plants of higher order,
 // state_space plants of N > 4, expressions outside the compiled grammar — runs on the scalar
 // engine (fixed_step.cpp, sampled.cpp).
 //
@@ -40,7 +39,7 @@ namespace uchosma::sim_detail {
 struct VectorModels;
 
 /// The lane models when the vector engine runs this closed loop under `opt`: method euler,
-/// implicit or sampled (RK4, no closed form, no state-dependent d outside compiled code), opt.vector_lanes, no augmented coordinates, a plant and laws with a lane kernel
+/// implicit or sampled (not CVODE, no state-dependent d outside compiled code), opt.vector_lanes, no augmented coordinates, a plant and laws with a lane kernel
 /// whose dimensions agree with the layout, a build with the SIMD kernels and a CPU that runs
 /// their instruction set. Null otherwise. make_layout stores it in Layout::vector.
 std::shared_ptr<const VectorModels> resolve_vector_models(const Layout& L, const SimOptions& opt);
