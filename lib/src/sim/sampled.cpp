@@ -14,7 +14,8 @@
 //     sample, where the input jumps: adaptive, but every restart begins with tiny steps, which
 //     made it 5–14× the cost of RK4 at step = 10⁻⁴ (bench/README.md, "engines_table").
 // Metrics are taken on the grid of `step` inside each sample period when step divides Ts (else
-// at the samples only), with the true (unquantised) chain coordinates.
+// at the samples only), with the true (unquantised) chain coordinates. RK4 and the closed form
+// are sim/sampled_steps.hpp, which the vector engine runs on lanes (vector/vector_engine.hpp).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -25,7 +26,9 @@
 #include <vector>
 
 #include "sim/engine.hpp"
+#include "sim/sampled_steps.hpp"
 #include "sim/sundials.hpp"
+#include "sim/vector/vector_engine.hpp"
 #include "uchosma/plants/chain.hpp"
 
 namespace uchosma::sim_detail {
@@ -44,35 +47,14 @@ class ExactChainPropagator {
       : plant_(plant), n_(plant.state_dim()), dx_(n_), tmp_(n_) {}
 
   void advance(double t0, double t1, double* x, const double* u) {
-    // 5-point Gauss–Legendre nodes and weights on [−1, 1].
-    static constexpr std::array<double, 5> node = {-0.9061798459386640, -0.5384693101056831, 0.0,
-                                                   0.5384693101056831, 0.9061798459386640};
-    static constexpr std::array<double, 5> weight = {0.2369268850561891, 0.4786286704993665,
-                                                     0.5688888888888889, 0.4786286704993665,
-                                                     0.2369268850561891};
     const double tau = t1 - t0;
     std::array<double, 5> s{}, a{};
+    exact_chain_nodes(tau, s.data());
     for (int q = 0; q < 5; ++q) {
-      s[q] = 0.5 * tau * (node[q] + 1.0);
       plant_.rhs(t0 + s[q], x, u, dx_.data());
       a[q] = dx_[n_ - 1];
     }
-    for (int i = 0; i < n_; ++i) {
-      const int order = n_ - 1 - i;  // ∫ (τ−s)^order / order! a(s) ds
-      double taylor = 0.0, pw = 1.0;
-      for (int m = 0; m <= order; ++m) {
-        taylor += x[i + m] * pw;
-        pw *= tau / (m + 1);
-      }
-      double integral = 0.0;
-      for (int q = 0; q < 5; ++q) {
-        double kern = 1.0;
-        for (int m = 1; m <= order; ++m) kern *= (tau - s[q]) / m;
-        integral += weight[q] * kern * a[q];
-      }
-      tmp_[i] = taylor + 0.5 * tau * integral;
-    }
-    for (int i = 0; i < n_; ++i) x[i] = tmp_[i];
+    exact_chain_advance(n_, tau, s.data(), a.data(), x, tmp_.data());
   }
 
  private:
@@ -90,18 +72,13 @@ class Rk4Propagator {
 
   void advance(double t0, double t1, double* x, const double* u) {
     const double span = t1 - t0;
-    const long long m = std::max(1LL, static_cast<long long>(std::ceil(span / step_ * (1.0 - 1e-12))));
+    const long long m = rk4_substeps(span, step_);
     const double h = span / static_cast<double>(m);
     for (long long s = 0; s < m; ++s) {
       const double t = t0 + static_cast<double>(s) * h;
       plant_.rhs(t, x, u, k1_.data());
-      for (int i = 0; i < n_; ++i) y_[i] = x[i] + 0.5 * h * k1_[i];
-      plant_.rhs(t + 0.5 * h, y_.data(), u, k2_.data());
-      for (int i = 0; i < n_; ++i) y_[i] = x[i] + 0.5 * h * k2_[i];
-      plant_.rhs(t + 0.5 * h, y_.data(), u, k3_.data());
-      for (int i = 0; i < n_; ++i) y_[i] = x[i] + h * k3_[i];
-      plant_.rhs(t + h, y_.data(), u, k4_.data());
-      for (int i = 0; i < n_; ++i) x[i] += h / 6.0 * (k1_[i] + 2.0 * k2_[i] + 2.0 * k3_[i] + k4_[i]);
+      rk4_substep(n_, t, h, x, k1_.data(), k2_.data(), k3_.data(), k4_.data(), y_.data(),
+                  [&](int, double ts, const double* y, double* k) { plant_.rhs(ts, y, u, k); });
     }
   }
 
@@ -201,22 +178,48 @@ class CvodeIntegrator {
 
 }  // namespace
 
-SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimOptions& opt) {
-  const Plant& plant = *L.plant;
+void exact_chain_nodes(double tau, double* s) {
+  for (int q = 0; q < 5; ++q) s[q] = 0.5 * tau * (kGaussLegendreNode[q] + 1.0);
+}
+
+SampledGrid sampled_grid(const SimOptions& opt) {
   const double Ts = opt.settings.sample_period;
   long long sub = 1;
   if (opt.settings.step < Ts) {
     const long long m = std::llround(Ts / opt.settings.step);
     if (m >= 1 && std::abs(static_cast<double>(m) * opt.settings.step - Ts) <= 1e-9 * Ts) sub = m;
   }
-  const TimeGrid grid(opt.horizon, Ts / static_cast<double>(sub));
+  return {sub, TimeGrid(opt.horizon, Ts / static_cast<double>(sub))};
+}
+
+long long rk4_substeps(double span, double step) {
+  return std::max(1LL, static_cast<long long>(std::ceil(span / step * (1.0 - 1e-12))));
+}
+
+bool sampled_exactly_integrable(const Layout& L, const SimOptions& opt) {
+  return !opt.force_ode_solver && exactly_integrable(*L.plant);
+}
+
+SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimOptions& opt) {
+  if (vector_engine_applies(L)) {  // RK4 on lanes (vector_engine.hpp): the same steps
+    SimResult r;
+    SimResult* slot = &r;
+    std::exception_ptr error;
+    run_vector_block(L, {ic.data()}, opt, false, &slot, &error);
+    if (error) std::rethrow_exception(error);
+    return r;
+  }
+  const Plant& plant = *L.plant;
+  const SampledGrid sg = sampled_grid(opt);
+  const long long sub = sg.sub;
+  const TimeGrid& grid = sg.grid;
   prepare_time_tables(plant, grid);  // read at the grid points (the RK4 substeps evaluate directly)
   const int nl = L.nloops;
   std::vector<double> x(L.nx), z(L.nz), znext(L.nz), e(L.ne), em(L.ne), de(L.ne), vchain(nl),
       dz(L.nz), sigma_c(nl), sigma(nl), u0(nl), u(L.nu), dx(L.nx), F(nl, 0.0), err(L.n_err());
   initial_state(L, ic.data(), x.data(), z.data());
 
-  const bool exact = !opt.force_ode_solver && exactly_integrable(plant);
+  const bool exact = sampled_exactly_integrable(L, opt);
   std::unique_ptr<ExactChainPropagator> prop;
   std::unique_ptr<Rk4Propagator> rk4;
   std::unique_ptr<CvodeIntegrator> ode;
