@@ -2,8 +2,8 @@
 // ε-ball for the dwell and for twice its settling time. Checked against the same run to the horizon (the reference, an
 // independent run): the same status and settling time, the stop at the first grid time at least
 // a dwell after it, metrics that only accumulate (∫u², ITAE, total variation) no larger, on the
-// scalar engine, the vector engine (asserted by SimResult::engine), `sampled`, and in a batch equal
-// to the lone runs. And what it cannot see: a run that leaves the ball after the dwell.
+// scalar engine, the vector engine (asserted by SimResult::engine), `sampled` on both, and in a
+// batch equal to the lone runs. And what it cannot see: a run that leaves the ball after the dwell.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -126,7 +126,7 @@ TEST(StopOnceSettled, VectorEngineCutsTheFullRunAndABatchEqualsItsLoneRuns) {
   }
 }
 
-TEST(StopOnceSettled, SampledEngineCutsTheFullRun) {
+TEST(StopOnceSettled, SampledCutsTheFullRunOnBothEngines) {
   const Problem p = shipped("double_integrator");
   const ClosedLoop loop = make_closed_loop(p);
   SimOptions o = sim_options_from_problem(p);
@@ -134,7 +134,12 @@ TEST(StopOnceSettled, SampledEngineCutsTheFullRun) {
   o.settings.sample_period = 1e-3;
   o.settings.step = 2.5e-4;
   o.horizon = 10.0;
+  o.vector_lanes = false;
   expect_lone_runs_cut(loop, starts(p, 2), o, SimEngine::sampled);
+  if (testing::cpu_runs_simd()) {  // sampled on the lanes
+    o.vector_lanes = true;
+    expect_lone_runs_cut(loop, starts(p, 2), o, SimEngine::vector_lanes);
+  }
 }
 
 // What the option cannot see (simulate.hpp says so): a disturbance bump long after the run has
