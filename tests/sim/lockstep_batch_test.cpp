@@ -8,32 +8,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "shipped_problems.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/sim/simulate.hpp"
 
 namespace uchosma {
 namespace {
 
-Problem shipped(const std::string& name) {
-  return load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
-}
+using testing::shipped;
 
-void expect_same(const SimResult& a, const SimResult& b, const std::string& what) {
-  EXPECT_EQ(a.status, b.status) << what;
-  EXPECT_EQ(a.steps, b.steps) << what;
-  EXPECT_EQ(a.t_end, b.t_end) << what;
-  EXPECT_EQ(a.settling_time.has_value(), b.settling_time.has_value()) << what;
-  if (a.settling_time && b.settling_time) {
-    EXPECT_EQ(*a.settling_time, *b.settling_time) << what;
-  }
-  EXPECT_EQ(a.peak_u, b.peak_u) << what;
-  EXPECT_EQ(a.total_variation, b.total_variation) << what;
-  EXPECT_EQ(a.integral_u2, b.integral_u2) << what;
-  EXPECT_EQ(a.itae, b.itae) << what;
-  EXPECT_EQ(a.sup_sigma_after_settling, b.sup_sigma_after_settling) << what;
-  EXPECT_EQ(a.disturbance_error_after_settling, b.disturbance_error_after_settling) << what;
-  EXPECT_EQ(a.message, b.message) << what;
-}
 
 class LockstepBatch : public ::testing::TestWithParam<SimulationMethod> {};
 
@@ -60,7 +43,7 @@ TEST_P(LockstepBatch, EveryJobEqualsALoneRunForAnyThreadCount) {
       const BatchSummary s = simulate_batch(loop, jobs, o, threads);
       ASSERT_EQ(s.results.size(), jobs.size());
       for (std::size_t i = 0; i < jobs.size(); ++i)
-        expect_same(s.results[i], simulate(loop, jobs[i].e0, o),
+        testing::expect_same_results(s.results[i], simulate(loop, jobs[i].e0, o),
                     name + " job " + std::to_string(i) + " threads " + std::to_string(threads));
     }
   }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "shipped_problems.hpp"
 #include "../../lib/src/sim/engine.hpp"  // white-box: which path the layout chose
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/sim/simulate.hpp"
@@ -16,9 +17,7 @@
 namespace uchosma {
 namespace {
 
-Problem shipped(const std::string& name) {
-  return load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
-}
+using testing::shipped;
 
 struct PaperCase {
   std::string problem;

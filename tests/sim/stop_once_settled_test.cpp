@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "shipped_problems.hpp"
 #include "sanitized_build.hpp"
 #include "sim/simd_cpu.hpp"
 #include "uchosma/problem/problem_file.hpp"
@@ -19,9 +20,7 @@
 namespace uchosma {
 namespace {
 
-Problem shipped(const std::string& name) {
-  return load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
-}
+using testing::shipped;
 
 // The grid's corner and a few interior starts of the problem's box.
 std::vector<std::vector<double>> starts(const Problem& p, int n) {

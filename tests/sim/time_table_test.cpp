@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "shipped_problems.hpp"
 #include "sanitized_build.hpp"
 #include "sim/simd_cpu.hpp"
 #include "uchosma/expr/expression.hpp"
@@ -278,42 +279,10 @@ TEST_F(TimeTables, TwoThreadsAtOnceShareOneTable) {
 
 // ---- the engines: the same results with tables and without ---------------------------------
 
-Problem shipped(const std::string& name) {
-  return load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
-}
+using testing::shipped;
 
-Problem shipped_with_d(const std::string& name, const std::string& d) {
-  std::ifstream in(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string edited =
-      std::regex_replace(text.str(), std::regex("\nd = \"[^\"]*\""), "\nd = \"" + d + "\"");
-  return parse_problem(edited, name + "_edited.toml");
-}
+using testing::shipped_with_d;
 
-void expect_same(const SimResult& a, const SimResult& b, const std::string& what) {
-  EXPECT_EQ(a.engine, b.engine) << what;
-  EXPECT_EQ(a.status, b.status) << what;
-  EXPECT_EQ(a.steps, b.steps) << what;
-  EXPECT_EQ(a.t_end, b.t_end) << what;
-  EXPECT_EQ(a.settling_time.has_value(), b.settling_time.has_value()) << what;
-  if (a.settling_time && b.settling_time) {
-    EXPECT_EQ(*a.settling_time, *b.settling_time) << what;
-  }
-  EXPECT_EQ(a.peak_u, b.peak_u) << what;
-  EXPECT_EQ(a.total_variation, b.total_variation) << what;
-  EXPECT_EQ(a.integral_u2, b.integral_u2) << what;
-  EXPECT_EQ(a.itae, b.itae) << what;
-  EXPECT_EQ(a.sup_sigma_after_settling, b.sup_sigma_after_settling) << what;
-  EXPECT_EQ(a.disturbance_error_after_settling, b.disturbance_error_after_settling) << what;
-  EXPECT_EQ(a.message, b.message) << what;
-  ASSERT_EQ(a.lumped_rate.has_value(), b.lumped_rate.has_value()) << what;
-  if (a.lumped_rate) {
-    EXPECT_EQ(a.lumped_rate->value, b.lumped_rate->value) << what;
-    EXPECT_EQ(a.lumped_rate->t, b.lumped_rate->t) << what;
-    EXPECT_EQ(a.lumped_rate->x, b.lumped_rate->x) << what;
-  }
-}
 
 struct EngineCase {
   std::string problem, d;  // d: "" = the problem's
@@ -371,7 +340,7 @@ void expect_tables_change_nothing(const EngineCase& c) {
                                                                  : SimEngine::scalar_fixed_step;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     EXPECT_EQ(tabled.results[i].engine, engine) << what << " job " << i;
-    expect_same(direct.results[i], tabled.results[i], what + " job " + std::to_string(i));
+    testing::expect_same_results(direct.results[i], tabled.results[i], what + " job " + std::to_string(i));
   }
 }
 

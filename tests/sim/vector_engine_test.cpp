@@ -36,6 +36,7 @@
 #include <utility>
 #include <vector>
 
+#include "shipped_problems.hpp"
 #include "sanitized_build.hpp"
 #include "sim/simd_cpu.hpp"
 #include "uchosma/controllers/registry.hpp"
@@ -45,19 +46,9 @@
 namespace uchosma {
 namespace {
 
-Problem shipped(const std::string& name) {
-  return load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
-}
+using testing::shipped;
 
-// A shipped problem with its disturbance d replaced.
-Problem shipped_with_d(const std::string& name, const std::string& d) {
-  std::ifstream in(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string edited =
-      std::regex_replace(text.str(), std::regex("\nd = \"[^\"]*\""), "\nd = \"" + d + "\"");
-  return parse_problem(edited, name + "_fault.toml");
-}
+using testing::shipped_with_d;
 
 // A shipped UCHOSMA problem under variant fixed_time (docs/theory.md §13): its gains plus the
 // high-degree part −Σ k∞_i ⌈x_i⌋^{β_i}, without delta0 (the variant has none).
