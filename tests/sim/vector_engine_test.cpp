@@ -354,18 +354,6 @@ TEST_F(VectorEngine, HugeAnglesAgreeWithTheScalarEngine) {
   }
 }
 
-// A batch job's result against its lone run: equal to the bit.
-void expect_same_run(const SimResult& r, const SimResult& lone, const std::string& what) {
-  EXPECT_EQ(r.status, lone.status) << what;
-  EXPECT_EQ(r.steps, lone.steps) << what;
-  EXPECT_EQ(r.settling_time, lone.settling_time) << what;
-  EXPECT_EQ(r.peak_u, lone.peak_u) << what;
-  EXPECT_EQ(r.total_variation, lone.total_variation) << what;
-  EXPECT_EQ(r.integral_u2, lone.integral_u2) << what;
-  EXPECT_EQ(r.itae, lone.itae) << what;
-  EXPECT_EQ(r.message, lone.message) << what;
-}
-
 TEST_F(VectorEngine, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
   // Blocks of up to 64 lanes, a partial last vector, lanes that end early (beyond the divergence
   // limit at the start; NaN in d(t, x) from t = 0.3 where x1 > 0) and are replaced by the last
@@ -387,7 +375,7 @@ TEST_F(VectorEngine, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
       EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
       diverged += r.status == SimStatus::diverged;
       late += r.status == SimStatus::diverged && r.steps > 0;
-      expect_same_run(r, lone, std::to_string(i));
+      testing::expect_same_results(r, lone, std::to_string(i));
     }
     EXPECT_GT(diverged, late) << "the case needs lanes that end at the start";
     EXPECT_GT(late, 0) << "the case needs lanes that end in the middle of the run";
@@ -652,7 +640,7 @@ TEST_F(VectorEngine, ComparisonLawBatchesGiveEveryJobItsLoneRun) {
         const SimResult lone = simulate(loop, jobs[i].e0, o);
         const SimResult& r = s.results[i];
         EXPECT_EQ(r.engine, SimEngine::vector_lanes) << c.law << " " << i;
-        expect_same_run(r, lone, c.law + " on " + c.plant + " job " + std::to_string(i));
+        testing::expect_same_results(r, lone, c.law + " on " + c.plant + " job " + std::to_string(i));
       }
     }
   }
@@ -806,7 +794,7 @@ TEST_F(VectorEngine, ChainBatchesGiveEveryJobItsLoneRunOnAnyThreadCount) {
         const SimResult lone = simulate(loop, jobs[i].e0, o);
         EXPECT_EQ(s.results[i].engine, SimEngine::vector_lanes) << i;
         EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
-        expect_same_run(s.results[i], lone, method_name(m) + " " + std::to_string(i));
+        testing::expect_same_results(s.results[i], lone, method_name(m) + " " + std::to_string(i));
       }
     }
   }
@@ -1044,7 +1032,7 @@ TEST_F(VectorEngine, StateSpaceBatchesGiveEveryJobItsLoneRunOnAnyThreadCount) {
           EXPECT_EQ(s.results[i].engine, SimEngine::vector_lanes) << i;
           EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
           ended_early += lone.status == SimStatus::diverged;
-          expect_same_run(s.results[i], lone, p.name + " " + method_name(m) + " " + std::to_string(i));
+          testing::expect_same_results(s.results[i], lone, p.name + " " + method_name(m) + " " + std::to_string(i));
         }
         EXPECT_GT(ended_early, 0) << p.name << ": the case needs lanes that end early";
       }
@@ -1257,7 +1245,7 @@ TEST_F(VectorEngine, FirstOrderSuperTwistingBatchesGiveEveryJobItsLoneRunOnAnyTh
           EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
           ended_early += lone.status == SimStatus::diverged;
           settled += lone.status == SimStatus::settled;
-          expect_same_run(s.results[i], lone, name + " " + method_name(m) + " " + std::to_string(i));
+          testing::expect_same_results(s.results[i], lone, name + " " + method_name(m) + " " + std::to_string(i));
         }
         EXPECT_GT(ended_early, 0) << name << ": the case needs lanes that end early";
         EXPECT_GT(settled, 0) << name << ": the case needs lanes that settle";
@@ -1388,7 +1376,7 @@ TEST_F(VectorEngine, SampledBatchesGiveEveryJobItsLoneRunOnAnyThreadCount) {
       EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
       diverged += r.status == SimStatus::diverged;
       late += r.status == SimStatus::diverged && r.steps > 0;
-      expect_same_run(r, lone, "sampled " + std::to_string(threads) + " threads job " + std::to_string(i));
+      testing::expect_same_results(r, lone, "sampled " + std::to_string(threads) + " threads job " + std::to_string(i));
     }
     EXPECT_GT(diverged, late) << "the case needs lanes that end at the start";
     EXPECT_GT(late, 0) << "the case needs lanes that end in the middle of the run";
