@@ -62,7 +62,7 @@ struct Options {
   bool quiet = false;
   std::vector<std::string> loops;
   double tune_step = 0.0;
-  bool full_runs = false;
+  bool stop_runs_once_settled = false;
   std::string verify = "full";
   std::string start;  ///< gains file to start from instead of the problem's [controller]
   int global_stages = uchosma::TuneOptions{}.global_stages;
@@ -117,7 +117,7 @@ int run(const Options& opt) {
   to.threads = opt.threads;
   to.loops = opt.loops;
   to.tune_step = opt.tune_step;
-  to.stop_runs_once_settled = !opt.full_runs;
+  to.stop_runs_once_settled = opt.stop_runs_once_settled;
   to.global_stages = opt.global_stages;
   to.local_starts = opt.local_starts;
   TuneProgressLine line(progress);
@@ -278,10 +278,12 @@ int program_main(int argc, char** argv) {
   app.add_option("--tune-step", opt.tune_step,
                  "simulation step while tuning [s] (default: max(h, min(5 h, horizon/40000)), h the problem's step)")
       ->check(CLI::PositiveNumber);
-  app.add_flag("--full-runs", opt.full_runs,
-               "simulate every run of the search to the horizon (default: a run ends once it has stayed in "
-               "the eps-ball for the dwell and twice its settling time; the acceptance scans and the verification always run the full "
-               "horizon). For plants whose runs may leave the ball again after the dwell");
+  app.add_flag("--stop-runs-once-settled", opt.stop_runs_once_settled,
+               "end each run of the search once it has stayed in the eps-ball for the dwell and twice its "
+               "settling time, instead of at the horizon (the acceptance scan and the verification always run "
+               "the full horizon): faster (robot_arm 1.3x less CPU), but runs of poor gains that leave the ball "
+               "later are counted settled, which moves the search (measured worse on 2 of 3 seeds; "
+               "tuner/README.md)");
   app.add_option("--verify", opt.verify,
                  "final verification: 'full' (uchosma-verify's full verification, report in DIR/report) or "
                  "'conditions' (Theorem 1 conditions only, DIR/report/conditions.json)")

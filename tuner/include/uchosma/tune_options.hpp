@@ -56,12 +56,14 @@ struct TuneOptions {
   int max_rounds = 4;              ///< exchange rounds
   double exchange_tolerance = 0.02;
   int add_per_round = 3;
-  /// The search's evaluations end each run once it has stayed in the ε-ball for the dwell and
-  /// twice its settling time (SimOptions::stop_once_settled) instead of simulating the rest of
-  /// the horizon; the acceptance scans and the verification always run the full horizon, so the
-  /// reported result is the full runs'. Ignored (full horizons) with the ipopt back end, whose constraints use every run's
-  /// ITAE, and with a max_total_variation constraint (a rate over the whole run).
-  bool stop_runs_once_settled = true;
+  /// Opt-in: the search's evaluations end each run once it has stayed in the ε-ball for the
+  /// dwell and twice its settling time (SimOptions::stop_once_settled) instead of simulating the
+  /// rest of the horizon; the acceptance scans and the verification always run the full horizon,
+  /// so the reported result is the full runs'. Off by default: the cut runs' values differ from
+  /// full runs' for poor gains, which moved the search, measured worse on 2 of 3 seeds
+  /// (tuner/README.md). Ignored with the ipopt back end, whose constraints use every run's ITAE,
+  /// and with a max_total_variation constraint (a rate over the whole run).
+  bool stop_runs_once_settled = false;
   /// Round 0 of a GLOBAL+LOCAL pipeline: independent global stages, each with its own seed
   /// (derived from `seed`) and 1/global_stages of the global share (tuner/README.md, "The default
   /// pipeline"). 1 = one global stage, seeded with `seed`.
