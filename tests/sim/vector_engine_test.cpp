@@ -354,17 +354,13 @@ TEST_F(VectorEngine, HugeAnglesAgreeWithTheScalarEngine) {
   }
 }
 
-TEST_F(VectorEngine, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
-  // Blocks of up to 64 lanes, a partial last vector, lanes that end early (beyond the divergence
-  // limit at the start; NaN in d(t, x) from t = 0.3 where x1 > 0) and are replaced by the last
-  // running lane: every job equals its lone run to the bit.
-  const Problem p = shipped_with_d("robot_arm", "t > 0.3 ? (x1 > 0 ? sqrt(-1) : 2) : 2");
-  const ClosedLoop loop = make_closed_loop(p);
-  for (SimulationMethod m : kMethods) {
-  SimOptions o = options(p, m, 1e-3, 2.0);
-  o.divergence_limit = 90.0;  // starts beyond it end at once, the x2 transients of others later
+// 143 jobs (blocks of 64 on one thread, a partial last vector) in a batch on 1 and 2 threads:
+// every job equals its lone run to the bit, both on the vector engine; the options must make some
+// lanes end at the start and some in the middle of the run (compaction).
+void expect_batches_give_lone_runs(const Problem& p, const ClosedLoop& loop, const SimOptions& o,
+                                   const std::string& what) {
   std::vector<BatchJob> jobs;
-  for (const auto& ic : ics_of(p, 140)) jobs.push_back({ic, nullptr});  // 143: blocks of 64 on 1 thread
+  for (const auto& ic : ics_of(p, 140)) jobs.push_back({ic, nullptr});
   for (int threads : {1, 2}) {
     const BatchSummary s = simulate_batch(loop, jobs, o, threads);
     int diverged = 0, late = 0;
@@ -375,11 +371,23 @@ TEST_F(VectorEngine, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
       EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
       diverged += r.status == SimStatus::diverged;
       late += r.status == SimStatus::diverged && r.steps > 0;
-      testing::expect_same_results(r, lone, std::to_string(i));
+      testing::expect_same_results(r, lone, what + ", " + std::to_string(threads) + " threads, job " + std::to_string(i));
     }
-    EXPECT_GT(diverged, late) << "the case needs lanes that end at the start";
-    EXPECT_GT(late, 0) << "the case needs lanes that end in the middle of the run";
+    EXPECT_GT(diverged, late) << what << ": the case needs lanes that end at the start";
+    EXPECT_GT(late, 0) << what << ": the case needs lanes that end in the middle of the run";
   }
+}
+
+TEST_F(VectorEngine, ABatchOfAnySizeGivesEveryJobItsLoneRun) {
+  // Blocks of up to 64 lanes, a partial last vector, lanes that end early (beyond the divergence
+  // limit at the start; NaN in d(t, x) from t = 0.3 where x1 > 0) and are replaced by the last
+  // running lane: every job equals its lone run to the bit.
+  const Problem p = shipped_with_d("robot_arm", "t > 0.3 ? (x1 > 0 ? sqrt(-1) : 2) : 2");
+  const ClosedLoop loop = make_closed_loop(p);
+  for (SimulationMethod m : kMethods) {
+    SimOptions o = options(p, m, 1e-3, 2.0);
+    o.divergence_limit = 90.0;  // starts beyond it end at once, the x2 transients of others later
+    expect_batches_give_lone_runs(p, loop, o, method_name(m));
   }
 }
 
@@ -1364,23 +1372,7 @@ TEST_F(VectorEngine, SampledBatchesGiveEveryJobItsLoneRunOnAnyThreadCount) {
   SimOptions o = sampled_options(p, 1e-3, 2.5e-4, testing::full_or_light(2.0, 0.3), 1);
   o.divergence_limit = 90.0;
   o.settings.u_limit = {40.0};
-  std::vector<BatchJob> jobs;
-  for (const auto& ic : ics_of(p, 140)) jobs.push_back({ic, nullptr});
-  for (int threads : {1, 2}) {
-    const BatchSummary s = simulate_batch(loop, jobs, o, threads);
-    int diverged = 0, late = 0;
-    for (std::size_t i = 0; i < jobs.size(); ++i) {
-      const SimResult lone = simulate(loop, jobs[i].e0, o);
-      const SimResult& r = s.results[i];
-      EXPECT_EQ(r.engine, SimEngine::vector_lanes) << i;
-      EXPECT_EQ(lone.engine, SimEngine::vector_lanes) << i;
-      diverged += r.status == SimStatus::diverged;
-      late += r.status == SimStatus::diverged && r.steps > 0;
-      testing::expect_same_results(r, lone, "sampled " + std::to_string(threads) + " threads job " + std::to_string(i));
-    }
-    EXPECT_GT(diverged, late) << "the case needs lanes that end at the start";
-    EXPECT_GT(late, 0) << "the case needs lanes that end in the middle of the run";
-  }
+  expect_batches_give_lone_runs(p, loop, o, "sampled");
 }
 
 TEST_F(VectorEngine, SampledDivergenceAndWorkLimitEndRunsAsOnTheScalarEngine) {

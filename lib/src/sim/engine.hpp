@@ -108,8 +108,8 @@ struct MetricSums {
 /// settled only when inside the ball since candidate_ts with t_end − candidate_ts ≥ dwell.
 void finish_metrics(const MetricSums& m, SimResult* r, bool reached_end, double dwell);
 /// A run inside the ε-ball since candidate_ts has dwelt there long enough at time t (the test of
-/// finish_metrics, with a relative slack for the rounding of grid times k·h); what
-/// SimOptions::stop_once_settled stops on.
+/// finish_metrics, with a relative slack for the rounding of grid times k·h; stop_confirmed
+/// builds on it).
 inline bool dwell_confirmed(double candidate_ts, double t, double dwell) {
   return t - candidate_ts >= dwell - 1e-12 * std::max(1.0, t);
 }
@@ -138,8 +138,9 @@ class MetricsAccumulator {
   /// (else the status is already set to diverged / work_limit and no settling time is reported).
   void finish(SimResult* r, bool reached_end) const;
   bool inside() const { return m_.last_inside != 0.0; }
-  /// Inside the ε-ball at t and for the dwell before it (dwell_confirmed).
-  bool dwelt(double t) const { return inside() && stop_confirmed(m_.candidate_ts, t, dwell_); }
+  /// Inside the ε-ball at t for long enough that SimOptions::stop_once_settled ends the run
+  /// (stop_confirmed).
+  bool stops_at(double t) const { return inside() && stop_confirmed(m_.candidate_ts, t, dwell_); }
 
  private:
   double eps_, dwell_;

@@ -112,7 +112,7 @@ class FixedStepLane {
     double sigma_abs = 0.0, dist_err = 0.0;
     sliding_errors(L_, sigma_, z_, F_, &sigma_abs, &dist_err);
     metrics_.observe(t, h, err_, u_, sigma_abs, dist_err);
-    const bool last = k == grid_.K || (opt_.stop_once_settled && metrics_.dwelt(t));
+    const bool last = k == grid_.K || (opt_.stop_once_settled && metrics_.stops_at(t));
     if (rec_.wants(k) || last) rec_.record(t, e_, x_, u_, sigma_, F_, z_);
 
     if (last) return end(k, true);

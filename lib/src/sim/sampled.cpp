@@ -282,7 +282,7 @@ SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimO
     double sigma_abs = 0.0, dist_err = 0.0;
     sliding_errors(L, sigma.data(), z.data(), F.data(), &sigma_abs, &dist_err);
     metrics.observe(t, h, err.data(), u.data(), sigma_abs, dist_err);
-    const bool last = k == grid.K || (opt.stop_once_settled && metrics.dwelt(t));
+    const bool last = k == grid.K || (opt.stop_once_settled && metrics.stops_at(t));
     if (rec.wants(k) || last)
       rec.record(t, e.data(), x.data(), u.data(), sigma.data(), F.data(), z.data());
     if (last) {

@@ -34,9 +34,9 @@ struct SimOptions {
   /// < 0 = the default (effective_dwell); 0 = inside at the last grid point suffices.
   double dwell = -1.0;
   /// End a run at the first grid point where it has stayed in the ε-ball for the dwell and for
-  /// twice its settling time (status settled, t_end there), instead of at the horizon. Its settling time is then the full run's
-  /// provided the run would not leave the ball again later, which a stopped run cannot see; its
-  /// ∫u², ITAE and total variation cover [0, t_end] only. For searches that check their result
+  /// twice its settling time (status settled, t_end there), instead of at the horizon. Its
+  /// settling time is then the full run's provided the run would not leave the ball again later,
+  /// which a stopped run cannot see; its ∫u², ITAE and total variation cover [0, t_end] only. For searches that check their result
   /// on the full horizon afterwards (uchosma-tune's evaluations, tuner/README.md); off by default.
   bool stop_once_settled = false;
   double output_rate = 0.0;      ///< samples per second of the recorded trajectory; 0 = every step
@@ -85,8 +85,10 @@ SimOptions sim_options_from_problem(const Problem& problem);
 SimResult simulate(const ClosedLoop& loop, const std::vector<double>& e0, const SimOptions& opt);
 
 /// True when simulate/simulate_batch run this closed loop with these options on the vector
-/// engine (opt.vector_lanes, `euler`, `implicit` or `sampled` but CVODE, a plant and laws with lane
-/// models: docs/theory.md §11, lib/src/sim/vector/vector_engine.hpp —, a build with the SIMD kernels and a CPU that runs them). Throws std::invalid_argument for a malformed loop.
+/// engine: opt.vector_lanes; `euler`, `implicit`, or `sampled` other than with CVODE; a plant
+/// and laws with lane models (docs/theory.md §11, lib/src/sim/vector/vector_engine.hpp); a build
+/// with the SIMD kernels and a CPU that runs them. Throws std::invalid_argument for a malformed
+/// loop.
 bool runs_on_vector_engine(const ClosedLoop& loop, const SimOptions& opt);
 
 struct BatchJob {

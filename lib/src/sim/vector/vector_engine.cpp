@@ -473,6 +473,12 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
   const int nl = L.nloops;
   std::vector<double> es(static_cast<std::size_t>(ne)), us(static_cast<std::size_t>(nu)),
       sig(static_cast<std::size_t>(nl)), Fs(static_cast<std::size_t>(nl));
+  // SimOptions::stop_once_settled: a lane that has stayed in the ε-ball long enough
+  // (stop_confirmed, on its metric rows) ends at t.
+  const double dwell = opt.effective_dwell();
+  auto stops_at = [&](int col, double t) {
+    return opt.stop_once_settled && at(M.m + 0, col) != 0.0 && stop_confirmed(at(M.m + 1, col), t, dwell);
+  };
   for (long long k = 0; !col_job.empty(); ++k) {
     const int active = static_cast<int>(col_job.size());
     bool any_ended = false;  // a lane's disturbance threw this step
@@ -516,15 +522,10 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
         if (!ended[static_cast<std::size_t>(col)] && (all_ok || at(M.ok, col) != 0.0))
           jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])].bounds.observe(
               t, &at(M.x, col), static_cast<std::size_t>(cap));
-    // SimOptions::stop_once_settled: a lane inside the ε-ball for the dwell ends here.
-    const double dwell = opt.effective_dwell();
-    auto dwelt = [&](int col) {
-      return opt.stop_once_settled && at(M.m + 0, col) != 0.0 && stop_confirmed(at(M.m + 1, col), t, dwell);
-    };
-    bool any_dwelt = false;
-    for (int col = 0; col < active && opt.stop_once_settled && !any_dwelt; ++col) any_dwelt = dwelt(col);
+    bool any_stops = false;
+    for (int col = 0; col < active && opt.stop_once_settled && !any_stops; ++col) any_stops = stops_at(col, t);
     // The common step: every lane goes on, nothing to record.
-    if (all_ok && !any_ended && !any_dwelt && !recording && k < grid.K && k < opt.settings.max_steps) {
+    if (all_ok && !any_ended && !any_stops && !recording && k < grid.K && k < opt.settings.max_steps) {
       if (sampled) {
         if (!advance_sampled(k, active)) return;
       } else {
@@ -548,7 +549,7 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
         continue;
       }
       Job& job = jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])];
-      const bool last = k == grid.K || dwelt(col);
+      const bool last = k == grid.K || stops_at(col, t);
       if (recording && (job.rec.wants(k) || last)) {
         gather(col, x.data(), z.data(), es.data());
         for (int j = 0; j < nu; ++j) us[j] = at(M.u + j, col);
