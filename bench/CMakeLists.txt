@@ -1,9 +1,10 @@
 # Benchmarks (not tests): Google Benchmark and whole-program timing. Run them by hand:
 #   build/bench/bench_<name>
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-# sleef_lanes.cpp is a standalone probe of SLEEF (bench/README.md, "SLEEF for the lane math"):
-# not part of the build; a target outside `all` where SLEEF and AVX-512 kernels are there.
-list(REMOVE_ITEM bench_srcs ${CMAKE_CURRENT_SOURCE_DIR}/sleef_lanes.cpp)
+# sleef_lanes.cpp and lane_pow.cpp are standalone probes of the lane math (bench/README.md, "SLEEF
+# for the lane math", "The lane power"): not part of the build; targets outside `all` where SLEEF
+# and AVX-512 kernels are there.
+list(REMOVE_ITEM bench_srcs ${CMAKE_CURRENT_SOURCE_DIR}/sleef_lanes.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lane_pow.cpp)
 foreach(src IN LISTS bench_srcs)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -24,6 +25,14 @@ if(UCHOSMA_SLEEF_LIBRARY AND UCHOSMA_SLEEF_INCLUDE_DIR AND UCHOSMA_SIMD STREQUAL
   target_compile_options(sleef_lanes PRIVATE -march=x86-64-v4 -ffp-contract=off
                          $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized -Wno-maybe-uninitialized>)
   target_link_libraries(sleef_lanes PRIVATE ${UCHOSMA_SLEEF_LIBRARY} uchosma_warnings)
+  # build/bench/lane_pow: `cmake --build build --target lane_pow`
+  add_executable(lane_pow EXCLUDE_FROM_ALL lane_pow.cpp)
+  target_include_directories(lane_pow PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/lib/include
+                             ${UCHOSMA_SLEEF_INCLUDE_DIR})
+  target_include_directories(lane_pow SYSTEM PRIVATE $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_compile_options(lane_pow PRIVATE -march=x86-64-v4 -ffp-contract=off
+                         $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized -Wno-maybe-uninitialized>)
+  target_link_libraries(lane_pow PRIVATE ${UCHOSMA_SLEEF_LIBRARY} uchosma_warnings)
 endif()
 # cluster_costs measures the wire format of lib/src/sim/distribution.hpp (a lib-internal header).
 target_include_directories(cluster_costs PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)

@@ -353,8 +353,8 @@ TEST_F(LaneMath, TwoAndFiveThirdsPowersOfTinyArgumentsAreTheScalarLaws) {
 
 // Levant's nested law (controllers/comparison_laws.hpp) on lanes against the same template on
 // doubles: N_{i,4} where the sum overflows (log-sum-exp, libm's log and exp lane by lane: the
-// scalar value to the bit), at 0 (0), NaN (NaN), and of other arguments (pow on lanes: within
-// 4 + |p ln x| ulps per power, lane_math.hpp's pow_positive bound); u = −α Ψ of every case,
+// scalar value to the bit), at 0 (0), NaN (NaN), and of other arguments (pow on lanes within an
+// ulp, PowWithinAnUlp; the bound allows 4 + |p ln x| ulps per power); u = −α Ψ of every case,
 // exactly.
 TEST_F(LaneMath, NestedHosmOnLanesIsTheScalarTemplate) {
   const NestedHosmLaw g = nested_hosm_law(4, 2.0, {0.5, 1.0, 3.0});
@@ -415,22 +415,22 @@ TEST_F(LaneMath, CbrtOfInfAndNaNIsLibm) {
 }
 
 // ---- pow_positive ---------------------------------------------------------------------------
-// exp(p log x): the error grows with |p ln x| (rounding p·log x to a double is an absolute error
-// of |p ln x|·2^-53 in the exponent, a relative one in the result), so beside the max over
-// x in [1e-300, 1e300] the bound is also stated as ulps / (1 + |p ln x|). Measured over 10^6
-// log-uniform x per exponent (max ulps of std::pow / on x in [1e-3, 1e3] / ulps÷(1+|p ln x|)):
-//   0.6: 544 / 6 / 1.63;  1/3: 282 / 3 / 1.46;  2/3: 561 / 6 / 1.47;  0.75: 891 / 7 / 1.72;
-//   1.5: 893 / 14 / 1.71;  5/3: 879 / 13 / 1.69;  4/3: 1013 / 11 / 1.48.
-// Asserted: ≤ 1100, ≤ 16, ≤ 2 (lanes with |p ln x| within 1 of the fallback threshold 700 are
-// left out: there the lane and the libm paths meet).
+// exp(p log x) with the logarithm in two doubles (lane_math.hpp), so the error does not grow with
+// |p ln x|. Measured over 10^6 log-uniform x in [1e-300, 1e300] per exponent (the test draws
+// 250 000), against the long
+// double powl rounded (the rounding itself is ≤ 0.5 ulp, so "1 ulp" here is ≤ 0.5 + the error):
+// at most 1 ulp of powl and of std::pow for every exponent below, also with x in [1e-3, 1e3]
+// (bench/README.md "The lane power": ≤ 0.8 ulp of the exact value). Asserted: ≤ 1 ulp of powl,
+// ≤ 2 of std::pow (glibc's own error is ≤ 0.52). Lanes with |p ln x| within 1 of the fallback
+// threshold 700 are left out: there the lane and the libm paths meet.
 
-TEST_F(LaneMath, PowWithinBoundOfLibm) {
-  const double ps[] = {0.6, 1.0 / 3, 2.0 / 3, 0.75, 1.5, 5.0 / 3, 4.0 / 3};
+TEST_F(LaneMath, PowWithinAnUlp) {
+  const double ps[] = {0.6, 1.0 / 3, 2.0 / 3, 0.75, 1.5, 5.0 / 3, 4.0 / 3, 0.6552777, 1.0 / 0.4873, 3.7, 0.05};
   std::uint64_t seed = 51;
   for (double p : ps) {
-    const std::vector<double> xs = log_uniform(seed++, -300.0, 300.0, kN);
-    double worst = 0, worst_scaled = 0, worst_small = 0;
-    std::size_t fallback_mismatch = 0;
+    const std::vector<double> xs = log_uniform(seed++, -300.0, 300.0, kN / 4);
+    double worst = 0, worst_libm = 0;
+    std::size_t fallback_mismatch = 0, checked = 0;
     for (std::size_t i = 0; i < xs.size(); i += static_cast<std::size_t>(w)) {
       double in[kMaxW], r[kMaxW];
       for (int j = 0; j < w; ++j) in[j] = xs[i + static_cast<std::size_t>(j)];
@@ -442,18 +442,17 @@ TEST_F(LaneMath, PowWithinBoundOfLibm) {
           if (y > 701.0) fallback_mismatch += !same_bits(r[j], ref);
           continue;
         }
-        const double e = ulps(r[j], ref);
-        worst = std::max(worst, e);
-        worst_scaled = std::max(worst_scaled, e / (1.0 + y));
-        if (in[j] >= 1e-3 && in[j] <= 1e3) worst_small = std::max(worst_small, e);
+        ++checked;
+        worst = std::max(worst, ulps(r[j], static_cast<double>(std::pow(static_cast<long double>(in[j]),
+                                                                         static_cast<long double>(p)))));
+        worst_libm = std::max(worst_libm, ulps(r[j], ref));
       }
     }
-    std::printf("pow p=%.17g: max %g ulps (x in [1e-3, 1e3]: %g), ulps/(1+|p ln x|) %g\n", p,
-                worst, worst_small, worst_scaled);
+    std::printf("pow p=%.17g: max %g ulps of powl, %g of std::pow (%zu values)\n", p, worst, worst_libm, checked);
+    EXPECT_GT(checked, kN / 40) << p;  // p = 3.7: |ln x| < 189, 27 % of the range
     EXPECT_EQ(fallback_mismatch, 0u) << p;
-    EXPECT_LE(worst, 1100.0) << p;
-    EXPECT_LE(worst_scaled, 2.0) << p;
-    EXPECT_LE(worst_small, 16.0) << p;
+    EXPECT_LE(worst, 1.0) << p;
+    EXPECT_LE(worst_libm, 2.0) << p;
   }
 }
 
