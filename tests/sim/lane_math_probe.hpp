@@ -7,6 +7,7 @@
 // be the copy the linker keeps for the whole test_sim binary). Each function reads and writes
 // width() doubles (one batch).
 #include "uchosma/controllers/comparison_laws.hpp"
+#include "uchosma/controllers/uchosma_loop.hpp"
 
 namespace uchosma::lane_probe {
 
@@ -24,5 +25,14 @@ void nearbyint(const double* x, double* r);
 /// doubles (row j: the lanes' x_{j+1}).
 void nested_hosm_norm(const NestedHosmLaw& g, int i, const double* x, double* r);
 void nested_hosm_control(const NestedHosmLaw& g, const double* x, double* r);
+
+/// One closed-loop point of the vector engine's kernel on 2·width() lanes, either as one pair
+/// (pair = true: sim/vector/lane_pair.hpp's Vec2) or as two single vectors: the plant's local
+/// terms, chain coordinates, UCHOSMA's evaluate and implicit step (step h), actuator, x' and e'.
+/// plant: 0 robot arm, 1 car, 2 helicopter (their models' default parameters except those given
+/// below); rows of 2·width() doubles: x (nx rows), z (2 rows per loop), F (one per loop), d (one);
+/// out: e, vchain, z_next, u, x', e' (ne + nl + 2 nl + nu + nx + ne rows). Returns the rows written.
+int pair_point(int plant, bool pair, const UchosmaLaw& law, double h, const double* x, const double* z,
+               const double* F, const double* d, double* out);
 
 }  // namespace uchosma::lane_probe

@@ -21,6 +21,7 @@
 #include "sim/simd_cpu.hpp"
 #include "uchosma/controllers/nested_hosm.hpp"
 #include "uchosma/controllers/uchosma_law.hpp"
+#include "uchosma/theory/alpha.hpp"
 
 namespace uchosma {
 namespace {
@@ -539,6 +540,61 @@ TEST_F(LaneMath, NearbyintIsStdNearbyintToTheBit) {
     for (int i = 0; i < w; ++i) mismatches += !same_bits(r[i], std::nearbyint(vals[k + static_cast<std::size_t>(i)]));
   }
   EXPECT_EQ(mismatches, 0u);
+}
+
+// ---- two chunks per pass (sim/vector/lane_pair.hpp) ------------------------------------------
+// The kernel's closed-loop point on a pair of vectors against the same point on each vector
+// alone: every output lane to the bit, for the arm, the car and the helicopter under UCHOSMA with
+// general exponents and the implicit step, over random states that take both branches of the
+// implicit solve (|w| below and above the jump), zeros, and a NaN or huge lane among finite ones
+// (the solve's loops then run for the other half's lanes too, which must change nothing).
+TEST_F(LaneMath, PairsGiveEveryLaneItsSingleVectorValue) {
+  const int W2 = 2 * w;
+  std::mt19937_64 g(97);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::size_t compared = 0, finite = 0, mismatches = 0;
+  for (int plant = 0; plant < 3; ++plant) {
+    const int n = plant == 1 ? 3 : 2, nx = 4 - (plant == 0 ? 2 : 0), nl = plant == 2 ? 2 : 1;
+    NominalGains ng;
+    ng.k = n == 3 ? std::vector<double>{12.0, 9.0, 4.0} : std::vector<double>{9.0, 5.0};
+    ng.eta = n == 3 ? std::vector<double>{0.5, 0.8, 0.3} : std::vector<double>{1.2, 0.7};
+    ng.alpha = alpha_recursion(n, 0.6552777);
+    ng.finalize();
+    SuperTwistingGains sg;
+    sg.lambda1 = 6.5;
+    sg.lambda2 = 17.0;
+    sg.mu1 = 1.3;
+    sg.mu2 = 0.8;
+    const UchosmaLaw law{ng.law(), sg.law()};
+    for (int trial = 0; trial < 3000; ++trial) {
+      const double scale = std::pow(10.0, 4.0 * u(g));  // states from 1e-4 to 1e4
+      std::vector<double> x(static_cast<std::size_t>(nx * W2)), z(static_cast<std::size_t>(2 * nl * W2)),
+          F(static_cast<std::size_t>(nl * W2)), d(static_cast<std::size_t>(W2));
+      for (double& v : x) v = scale * u(g);
+      for (double& v : z) v = (trial % 3 == 0 ? 1e-6 : scale) * u(g);  // σ near 0: the zero branch
+      for (double& v : F) v = 3.0 * u(g);
+      for (double& v : d) v = u(g);
+      const int odd = static_cast<int>(g() % static_cast<std::uint64_t>(W2));
+      switch (trial % 5) {
+        case 1: x[static_cast<std::size_t>(odd)] = kNaN; break;
+        case 2: x[static_cast<std::size_t>(odd)] = 1e200; break;
+        case 3: for (int i = 0; i < nx; ++i) x[static_cast<std::size_t>(i * W2 + odd)] = 0.0; break;
+        default: break;
+      }
+      std::vector<double> a(static_cast<std::size_t>(24 * W2)), b(a.size());
+      const int rows = P::pair_point(plant, true, law, 1e-4, x.data(), z.data(), F.data(), d.data(), a.data());
+      ASSERT_EQ(P::pair_point(plant, false, law, 1e-4, x.data(), z.data(), F.data(), d.data(), b.data()), rows);
+      for (int k = 0; k < rows * W2; ++k) {
+        ++compared;
+        finite += std::isfinite(b[static_cast<std::size_t>(k)]);
+        if (!same_bits(a[static_cast<std::size_t>(k)], b[static_cast<std::size_t>(k)]) &&
+            !(std::isnan(a[static_cast<std::size_t>(k)]) && std::isnan(b[static_cast<std::size_t>(k)])))
+          ++mismatches;
+      }
+    }
+  }
+  EXPECT_EQ(mismatches, 0u) << "of " << compared;
+  EXPECT_GT(finite, compared * 3 / 4);  // the comparison is of numbers, not of NaNs
 }
 
 }  // namespace

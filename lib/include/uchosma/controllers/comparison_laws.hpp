@@ -8,7 +8,7 @@
 //
 // Powers: the scalar laws were written with std::pow, so their PowerForms are of kind general
 // (ScalarOps<double>::signed_power is then std::pow, bit for bit as before; on lanes pow_positive,
-// within a few ulps). Discontinuities are ScalarOps::sign (0 at 0 and for NaN) and selects, so a
+// within an ulp). Discontinuities are ScalarOps::sign (0 at 0 and for NaN) and selects, so a
 // lane takes the branch the scalar code takes on the same value.
 #include <limits>
 

@@ -13,6 +13,7 @@
 #include "sim/saturation.hpp"
 #include "sim/vector/lane_flatten.hpp"
 #include "sim/vector/lane_math.hpp"
+#include "sim/vector/lane_pair.hpp"
 #include "uchosma/controllers/comparison_laws.hpp"
 #include "uchosma/controllers/uchosma_loop.hpp"
 #include "uchosma/plants/car_model.hpp"
@@ -33,28 +34,30 @@ struct Rows {
   double* operator[](int r) const { return soa + static_cast<long>(r) * cap; }
 };
 
-MetricLanes<Vec> load_metrics(const Rows& R, int m, int c) {
-  MetricLanes<Vec> s;
-  s.last_inside = load(R[m + 0] + c);
-  s.candidate_ts = load(R[m + 1] + c);
-  s.sup_sigma = load(R[m + 2] + c);
-  s.sup_dist = load(R[m + 3] + c);
-  s.peak_u = load(R[m + 4] + c);
-  s.tv = load(R[m + 5] + c);
-  s.iu2 = load(R[m + 6] + c);
-  s.itae = load(R[m + 7] + c);
+template <class V>
+MetricLanes<V> load_metrics(const Rows& R, int m, int c) {
+  MetricLanes<V> s;
+  s.last_inside = load_lanes<V>(R[m + 0] + c);
+  s.candidate_ts = load_lanes<V>(R[m + 1] + c);
+  s.sup_sigma = load_lanes<V>(R[m + 2] + c);
+  s.sup_dist = load_lanes<V>(R[m + 3] + c);
+  s.peak_u = load_lanes<V>(R[m + 4] + c);
+  s.tv = load_lanes<V>(R[m + 5] + c);
+  s.iu2 = load_lanes<V>(R[m + 6] + c);
+  s.itae = load_lanes<V>(R[m + 7] + c);
   return s;
 }
 
-void store_metrics(const Rows& R, int m, int c, const MetricLanes<Vec>& s) {
-  store(R[m + 0] + c, s.last_inside);
-  store(R[m + 1] + c, s.candidate_ts);
-  store(R[m + 2] + c, s.sup_sigma);
-  store(R[m + 3] + c, s.sup_dist);
-  store(R[m + 4] + c, s.peak_u);
-  store(R[m + 5] + c, s.tv);
-  store(R[m + 6] + c, s.iu2);
-  store(R[m + 7] + c, s.itae);
+template <class V>
+void store_metrics(const Rows& R, int m, int c, const MetricLanes<V>& s) {
+  store_lanes(R[m + 0] + c, s.last_inside);
+  store_lanes(R[m + 1] + c, s.candidate_ts);
+  store_lanes(R[m + 2] + c, s.sup_sigma);
+  store_lanes(R[m + 3] + c, s.sup_dist);
+  store_lanes(R[m + 4] + c, s.peak_u);
+  store_lanes(R[m + 5] + c, s.tv);
+  store_lanes(R[m + 6] + c, s.iu2);
+  store_lanes(R[m + 7] + c, s.itae);
 }
 
 // UCHOSMA_LANE_FLATTEN (sim/vector/lane_flatten.hpp): every call into the models is inlined
@@ -73,104 +76,107 @@ constexpr int law_aug() {
 
 // The point's end, the same for every method: sliding_errors, settling_coordinates and the
 // metrics (observe_metrics), then the rows e, u, x', F, σ and ok.
-template <class P, class Law>
-Mask observe_point(const StepInput& in, const RowMap& M, const Rows& R, int c, Mask ok,
-                   const Vec* e, const Vec* z, const Vec* F, const Vec* sigma, const Vec* u,
-                   const Vec* dx) {
+template <class P, class Law, class V = Vec>
+typename ScalarOps<V>::Mask observe_point(const StepInput& in, const RowMap& M, const Rows& R, int c,
+                                          typename ScalarOps<V>::Mask ok, const V* e, const V* z,
+                                          const V* F, const V* sigma, const V* u, const V* dx) {
+  using O = ScalarOps<V>;
   constexpr int nx = P::nx, ne = P::ne, nu = P::nu, nl = P::nloops, lz = Law::nz;
   // sliding_errors and settling_coordinates (engine.cpp): over the measured loops; a law's extra
   // coordinates (law_aug) follow the chain's, one loop after the other.
   constexpr int la = law_aug<Law>(), n_err = ne + nl * la;
-  Vec sigma_abs(0.0), dist_err(0.0), err[n_err];
+  V sigma_abs(0.0), dist_err(0.0), err[n_err];
   for (int i = 0; i < ne; ++i) err[i] = e[i];
   if constexpr (la > 0)
     for (int l = 0; l < nl; ++l) err[ne + l] = z[l * lz + Law::v_index] + F[l];
   for (int l = 0; l < nl; ++l) {
     if (!in.measure_all && !in.loop_measured[l]) {
-      for (int i = 0; i < P::loop_order[l]; ++i) err[P::loop_offset[l] + i] = Vec(0.0);
-      if constexpr (la > 0) err[ne + l] = Vec(0.0);
+      for (int i = 0; i < P::loop_order[l]; ++i) err[P::loop_offset[l] + i] = V(0.0);
+      if constexpr (la > 0) err[ne + l] = V(0.0);
       continue;
     }
     if (!Law::has_sta) continue;  // sliding_errors: loops with a super-twisting part only
-    sigma_abs = Ops::max(sigma_abs, xsimd::abs(sigma[l]));
+    sigma_abs = O::max(sigma_abs, O::abs(sigma[l]));
     if (in.need_F)
-      dist_err = Ops::max(dist_err, xsimd::abs(Law::disturbance_estimate(z + l * lz) - F[l]));
+      dist_err = O::max(dist_err, O::abs(Law::disturbance_estimate(z + l * lz) - F[l]));
   }
-  MetricLanes<Vec> m = load_metrics(R, M.m, c);
-  Vec u_prev[nu];
-  for (int j = 0; j < nu; ++j) u_prev[j] = load(R[M.uprev + j] + c);
+  MetricLanes<V> m = load_metrics<V>(R, M.m, c);
+  V u_prev[nu];
+  for (int j = 0; j < nu; ++j) u_prev[j] = load_lanes<V>(R[M.uprev + j] + c);
   observe_metrics(m, ok, in.t, in.h, in.eps, err, n_err, u, u_prev, nu,
                   in.measure_all ? nullptr : in.loop_measured, in.have_prev, sigma_abs, dist_err);
   store_metrics(R, M.m, c, m);
-  for (int j = 0; j < nu; ++j) store(R[M.uprev + j] + c, u_prev[j]);
-  for (int i = 0; i < ne; ++i) store(R[M.e + i] + c, e[i]);
-  for (int j = 0; j < nu; ++j) store(R[M.u + j] + c, u[j]);
-  for (int i = 0; i < nx; ++i) store(R[M.dx + i] + c, dx[i]);
+  for (int j = 0; j < nu; ++j) store_lanes(R[M.uprev + j] + c, u_prev[j]);
+  for (int i = 0; i < ne; ++i) store_lanes(R[M.e + i] + c, e[i]);
+  for (int j = 0; j < nu; ++j) store_lanes(R[M.u + j] + c, u[j]);
+  for (int i = 0; i < nx; ++i) store_lanes(R[M.dx + i] + c, dx[i]);
   for (int l = 0; l < nl; ++l) {
-    store(R[M.F + l] + c, F[l]);
-    store(R[M.sigma + l] + c, sigma[l]);
+    store_lanes(R[M.F + l] + c, F[l]);
+    store_lanes(R[M.sigma + l] + c, sigma[l]);
   }
-  store(R[M.ok] + c, xsimd::select(ok, Vec(1.0), Vec(0.0)));
+  store_lanes(R[M.ok] + c, O::select(ok, V(1.0), V(0.0)));
   return ok;
 }
 
-// One chunk of W lanes at column c: FixedStepLane::step's point, on the models' templates.
-template <class P, class Law>
-UCHOSMA_LANE_FLATTEN Mask chunk(const typename P::Params& pp, const typename Law::Params* lp, const StepInput& in,
+// One chunk of W lanes (V = Vec) or two (V = Vec2, lane_pair.hpp) at column c:
+// FixedStepLane::step's point, on the models' templates.
+template <class P, class Law, class V = Vec>
+UCHOSMA_LANE_FLATTEN typename ScalarOps<V>::Mask chunk(const typename P::Params& pp, const typename Law::Params* lp, const StepInput& in,
            const RowMap& M, const Rows& R, int c) {
   constexpr int nx = P::nx, ne = P::ne, nu = P::nu, nl = P::nloops, lz = Law::nz, nz = nl * lz;
   constexpr int nza = nz > 0 ? nz : 1;  // array sizes (a law may have no internal state)
   // Without a super-twisting part `implicit` is explicit Euler (as FixedStepLane).
   const bool implicit = in.implicit && Law::has_sta;
-  Vec x[nx], z[nza];
-  for (int i = 0; i < nx; ++i) x[i] = load(R[M.x + i] + c);
-  for (int j = 0; j < nz; ++j) z[j] = load(R[M.z + j] + c);
+  using O = ScalarOps<V>;
+  V x[nx], z[nza];
+  for (int i = 0; i < nx; ++i) x[i] = load_lanes<V>(R[M.x + i] + c);
+  for (int j = 0; j < nz; ++j) z[j] = load_lanes<V>(R[M.z + j] + c);
   const auto local = [&] {  // the chain's f, g, d depend on t as well
     if constexpr (requires { P::local(pp, in.t, x); }) return P::local(pp, in.t, x);
     else return P::local(pp, x);
   }();
   // One spare row for a first-order chain: nested_hosm_psi's loop over e[1..r−1] runs no time for
   // r = 1, which GCC's -Warray-bounds cannot see through the runtime r.
-  Vec e[ne > 1 ? ne : 2];
+  V e[ne > 1 ? ne : 2];
   P::chain(pp, in.tt, local, x, e);
-  Vec vchain[nl], dz[nza], sigma[nl], u0[nl];
+  V vchain[nl], dz[nza], sigma[nl], u0[nl];
   for (int l = 0; l < nl; ++l)
     Law::evaluate(lp[l], e + P::loop_offset[l], z + l * lz, &vchain[l], dz + l * lz, &sigma[l], &u0[l]);
-  const Vec d[1] = {in.d_per_lane ? load(R[M.d] + c) : Vec(in.d)};
-  Vec F[nl], zn[nza];
-  for (int l = 0; l < nl; ++l) F[l] = Vec(0.0);
+  const V d[1] = {in.d_per_lane ? load_lanes<V>(R[M.d] + c) : V(in.d)};
+  V F[nl], zn[nza];
+  for (int l = 0; l < nl; ++l) F[l] = V(0.0);
   // The lumped disturbances along the flow dx: F_l = (last chain coordinate of loop l)' − v_l.
-  auto lumped = [&](const Vec* dxs) {
-    Vec de[ne];
+  auto lumped = [&](const V* dxs) {
+    V de[ne];
     P::chain_rate(pp, in.tt, local, x, dxs, de);
     for (int l = 0; l < nl; ++l) F[l] = de[P::loop_offset[l] + P::loop_order[l] - 1] - vchain[l];
   };
   if (implicit) {  // F along the flow with the explicit input, then the law's implicit step
-    Vec u_ex[nu], dx_ex[nx];
+    V u_ex[nu], dx_ex[nx];
     P::actuator(pp, in.tt, local, x, vchain, u_ex);
     for (int j = 0; j < nu; ++j) u_ex[j] = saturate_input(u_ex[j], in.u_limit[j]);
     P::rhs(pp, in.tt, local, x, u_ex, d, dx_ex);
     lumped(dx_ex);
-    for (int j = 0; j < nz; ++j) zn[j] = z[j] + Vec(in.h_implicit) * dz[j];
+    for (int j = 0; j < nz; ++j) zn[j] = z[j] + V(in.h_implicit) * dz[j];
     if (in.h_implicit > 0.0)
       for (int l = 0; l < nl; ++l)
         Law::implicit_step(lp[l], in.h_implicit, z + l * lz, u0[l], sigma[l], F[l], &vchain[l], zn + l * lz);
   } else {
     for (int j = 0; j < nz; ++j) zn[j] = dz[j];
   }
-  Vec u[nu];
+  V u[nu];
   P::actuator(pp, in.tt, local, x, vchain, u);
   for (int j = 0; j < nu; ++j) u[j] = saturate_input(u[j], in.u_limit[j]);
-  const Vec limit(in.divergence_limit);
-  Mask ok = Vec(0.0) == Vec(0.0);
-  for (int i = 0; i < nx; ++i) ok = ok && (xsimd::abs(x[i]) <= limit);
-  for (int j = 0; j < nz; ++j) ok = ok && xsimd::isfinite(z[j]);
-  for (int j = 0; j < nu; ++j) ok = ok && xsimd::isfinite(u[j]);
-  Vec dx[nx];
+  const V limit(in.divergence_limit);
+  auto ok = V(0.0) == V(0.0);
+  for (int i = 0; i < nx; ++i) ok = ok && (O::abs(x[i]) <= limit);
+  for (int j = 0; j < nz; ++j) ok = ok && O::isfinite(z[j]);
+  for (int j = 0; j < nu; ++j) ok = ok && O::isfinite(u[j]);
+  V dx[nx];
   P::rhs(pp, in.tt, local, x, u, d, dx);
   if (in.need_F && !implicit) lumped(dx);
-  for (int j = 0; j < nz; ++j) store(R[M.zn + j] + c, zn[j]);
-  return observe_point<P, Law>(in, M, R, c, ok, e, z, F, sigma, u, dx);
+  for (int j = 0; j < nz; ++j) store_lanes(R[M.zn + j] + c, zn[j]);
+  return observe_point<P, Law, V>(in, M, R, c, ok, e, z, F, sigma, u, dx);
 }
 
 // The plant's local terms at time t (the chain's f, g, d depend on t as well).
@@ -296,6 +302,12 @@ void exact(const void* plant, const ExactInput& in, const RowMap& M, double* soa
   for (int c = 0; c < n; c += W) exact_chunk<P>(pp, in, M, R, c);
 }
 
+// The plants whose euler/implicit point runs two chunks per pass (lane_pair.hpp): the built-in
+// ones. Chains and state_space plants call their compiled expressions W lanes at a time.
+template <class P>
+constexpr bool kRunsInPairs =
+    std::is_same_v<P, RobotArmModel> || std::is_same_v<P, CarModel> || std::is_same_v<P, HelicopterModel>;
+
 template <class P, class Law, bool Sampled>
 bool step(const void* plant, const void* law, const StepInput& in, const RowMap& M, double* soa,
           int cap, int n) {
@@ -303,16 +315,33 @@ bool step(const void* plant, const void* law, const StepInput& in, const RowMap&
   const auto* lp = static_cast<const typename Law::Params*>(law);
   const Rows R{soa, cap};
   Mask all_ok = Vec(0.0) == Vec(0.0);
-  for (int c = 0; c < n; c += W) {
+  // Only the first n − c lanes of a partial last chunk count (the rest are scratch columns).
+  for (int c = 0; c < n;) {
+    if constexpr (!Sampled && kRunsInPairs<P>) {
+      if (n - c > W && c + 2 * W <= cap) {  // more than one vector's worth left: both in one pass
+        const Mask2 ok = chunk<P, Law, Vec2>(pp, lp, in, M, R, c);
+        if (c + 2 * W <= n) {
+          all_ok = all_ok && ok.a && ok.b;
+        } else {
+          alignas(64) double okv[2 * W];
+          store_lanes(okv, ScalarOps<Vec2>::select(ok, Vec2(1.0), Vec2(0.0)));
+          for (int i = 0; i < n - c; ++i)
+            if (okv[i] == 0.0) return false;
+        }
+        c += 2 * W;
+        continue;
+      }
+    }
     const Mask ok = Sampled ? sampled_chunk<P, Law>(pp, lp, in, M, R, c) : chunk<P, Law>(pp, lp, in, M, R, c);
     if (c + W <= n) {
       all_ok = all_ok && ok;
-    } else {  // a partial last chunk: only its first n − c lanes count
+    } else {
       alignas(64) double okv[W];
       store(okv, xsimd::select(ok, Vec(1.0), Vec(0.0)));
       for (int i = 0; i < n - c; ++i)
         if (okv[i] == 0.0) return false;
     }
+    c += W;
   }
   return xsimd::all(all_ok);
 }

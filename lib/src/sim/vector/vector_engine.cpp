@@ -298,7 +298,8 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
   const TimeGrid& grid = sgrid.grid;
   const int nx = L.nx, ne = L.ne, nz = L.nz, nu = L.nu, W = lanes::lane_width();
   const std::size_t n = ics.size();
-  const int cap = std::max(W, static_cast<int>((n + W - 1) / W) * W);
+  // A multiple of 2W: the kernels may run two chunks per pass (sim/vector/lane_pair.hpp).
+  const int cap = std::max(2 * W, static_cast<int>((n + 2 * W - 1) / (2 * W)) * 2 * W);
   std::vector<double> soa(static_cast<std::size_t>(M.rows) * cap, 0.0);
   auto at = [&](int row, int col) -> double& { return soa[static_cast<std::size_t>(row) * cap + col]; };
 
