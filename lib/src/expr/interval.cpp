@@ -1,19 +1,19 @@
 // Interval evaluation of the syntax tree (uchosma/expr/interval.hpp) with Boost.Interval.
 #include "uchosma/expr/interval.hpp"
 
-#include <boost/numeric/interval.hpp>
-
 #include <cmath>
 #include <limits>
 #include <numbers>
+
+#include "expr/boost_interval.hpp"
 
 namespace uchosma::expr {
 
 namespace {
 
 namespace bi = boost::numeric;
-namespace il = boost::numeric::interval_lib;
-using I = bi::interval<double, il::policies<il::save_state<il::rounded_transc_std<double>>, il::checking_base<double>>>;
+using boost_interval::I;
+using boost_interval::widen;
 
 struct NoEnclosure {
   std::string why;
@@ -31,16 +31,6 @@ I finite(const I& x, const char* what) {
   if (!std::isfinite(x.lower()) || !std::isfinite(x.upper()) || bi::empty(x))
     fail(std::string(what) + " has no finite enclosure on this box");
   return x;
-}
-
-// The margin of kTranscendentalUlps ulps outward for the functions glibc evaluates.
-I widen(const I& x) {
-  double lo = x.lower(), hi = x.upper();
-  for (int i = 0; i < kTranscendentalUlps; ++i) {
-    lo = std::nextafter(lo, -std::numeric_limits<double>::infinity());
-    hi = std::nextafter(hi, std::numeric_limits<double>::infinity());
-  }
-  return I(lo, hi);
 }
 
 I within(const I& x, double lo, double hi, const char* fn) {
