@@ -39,14 +39,48 @@ std::string number(double v) {
   return buf;
 }
 
+// vars = (t, x1..xn, u): the box without u.
 std::string box_text(const std::vector<Interval>& vars) {
-  std::string s = "t in [" + number(vars[0].lo) + ", " + number(vars[0].hi) + "]";
-  for (std::size_t j = 1; j + 1 < vars.size(); ++j)
-    s += ", " + tree_build::state_name(static_cast<int>(j)) + " in [" + number(vars[j].lo) + ", " + number(vars[j].hi) + "]";
-  return s;
+  return box_description(std::vector<Interval>(vars.begin() + 1, vars.end() - 1), vars[0].hi);
 }
 
 }  // namespace
+
+std::string box_description(const std::vector<Interval>& x, double t_hi) {
+  std::string s = "t in [0, " + number(t_hi) + "]";
+  for (std::size_t j = 0; j < x.size(); ++j)
+    s += ", " + tree_build::state_name(static_cast<int>(j + 1)) + " in [" + number(x[j].lo) + ", " + number(x[j].hi) + "]";
+  return s;
+}
+
+std::optional<expr::IntervalScalar> model_box_disturbance(std::string_view plant, const Expression& d, int n,
+                                                          const std::vector<Interval>& x, double t_hi, double u_max,
+                                                          std::string* why) {
+  auto fail = [&](const std::string& w) -> std::optional<expr::IntervalScalar> {
+    if (why) *why = std::string(plant) + ": " + w;
+    return std::nullopt;
+  };
+  if (static_cast<int>(x.size()) != n)
+    return fail("the box has " + std::to_string(x.size()) + " rows for " + std::to_string(n) + " states");
+  for (std::size_t j = 0; j < x.size(); ++j)
+    if (!(x[j].lo <= x[j].hi) || !std::isfinite(x[j].lo) || !std::isfinite(x[j].hi))
+      return fail("the box's " + tree_build::state_name(static_cast<int>(j + 1)) + " row is not a finite interval lo <= hi");
+  if (!(u_max >= 0.0) || !std::isfinite(u_max)) return fail("u_max must be a finite number >= 0");
+  if (!(t_hi >= 0.0) || !std::isfinite(t_hi)) return fail("the time range [0, t_hi] needs a finite t_hi >= 0");
+  std::vector<Interval> vars;
+  vars.reserve(x.size() + 1);
+  vars.push_back({0.0, t_hi});
+  vars.insert(vars.end(), x.begin(), x.end());
+  std::string w;
+  std::optional<Interval> e;
+  try {
+    e = expr::evaluate_interval(tree_of(d, "the disturbance d", n), vars, &w);
+  } catch (const std::invalid_argument& ex) {
+    return fail(ex.what());
+  }
+  if (!e) return fail("the disturbance d = '" + d.text() + "' has no finite enclosure on " + box_description(x, t_hi) + ": " + w);
+  return expr::IntervalScalar(*e);
+}
 
 std::optional<BoxRates> affine_box_rates(const std::vector<FlowRow>& rows, const Expression& d, const Expression& a,
                                          const Expression& b, const Expression* ref_n,

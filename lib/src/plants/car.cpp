@@ -6,6 +6,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
+#include "plants/box_rates.hpp"
+#include "uchosma/expr/interval_scalar.hpp"
+
 namespace uchosma {
 
 CarPlant::CarPlant(const CarParams& params, Expression d) : p_(params), d_(std::move(d)) {
@@ -132,6 +137,42 @@ std::string CarPlant::describe() const {
             ? " matched in chain coordinates (e3' = v + d), lumped disturbance F = d"
             : " on the steering rate (theta' = u + d), lumped disturbance F = g1 d");
   return s.str();
+}
+
+std::optional<BoxRates> CarPlant::box_rates(int loop, const std::vector<expr::Interval>& x, double t_hi, double u_max,
+                                            std::string* why) const {
+  using IS = expr::IntervalScalar;
+  auto fail = [&](const std::string& w) -> std::optional<BoxRates> {
+    if (why) *why = "car: " + w;
+    return std::nullopt;
+  };
+  if (loop != 0) return fail(fmt::format("no loop {} (the car has one loop)", loop));
+  const std::optional<IS> d = model_box_disturbance("car", d_, 4, x, t_hi, u_max, why);
+  if (!d) return std::nullopt;
+  const std::string where = fmt::format(" on {} with |u| <= {:.6g}", box_description(x, t_hi), u_max);
+  IS xi[4];
+  for (int j = 0; j < 4; ++j) xi[j] = IS(x[static_cast<std::size_t>(j)]);
+  const CarModel::Local<IS> l = CarModel::local(model_, xi);
+  if (!l.omega.enclosed())
+    return fail("omega = (V/L) tan theta has no finite enclosure" + where + " (theta = x4 reaches +-pi/2, a pole of tan)");
+  const IS u(-u_max, u_max);
+  IS dx[4], de[3];
+  CarModel::rhs(model_, nullptr, l, xi, &u, &*d, dx);
+  CarModel::chain_rate(model_, nullptr, l, xi, dx, de);
+  static const char* const names[4] = {"X' = V cos psi", "Y' = V sin psi", "psi' = omega", "theta'"};
+  for (int j = 0; j < 4; ++j) {
+    if (dx[j].enclosed()) continue;
+    std::string w = std::string(names[j]) + " has no finite enclosure" + where;
+    if (j == 3 && model_.chain_channel)
+      w += " (theta' = u + d / g1 and g1 = V A (V/L) / cos^2 theta reaches 0: A = cos psi + G'(X) sin psi, the heading "
+           "at a right angle to the path's tangent)";
+    return fail(w);
+  }
+  if (!de[2].enclosed()) return fail("the chain's last rate e3' has no finite enclosure" + where);
+  BoxRates out;
+  for (const IS& v : dx) out.dx.push_back(v.interval());
+  out.last_rate = de[2].interval();
+  return out;
 }
 
 }  // namespace uchosma

@@ -5,6 +5,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
+#include "plants/box_rates.hpp"
+#include "uchosma/expr/interval_scalar.hpp"
+
 namespace uchosma {
 
 HelicopterPlant::HelicopterPlant(const HelicopterParams& params, Expression d)
@@ -70,6 +75,35 @@ std::string HelicopterPlant::describe() const {
        "lumped disturbances F_pitch = zeta1 + d, F_yaw = zeta2 + d (eqs. 30-31); d = "
     << d_.text();
   return s.str();
+}
+
+std::optional<BoxRates> HelicopterPlant::box_rates(int loop, const std::vector<expr::Interval>& x, double t_hi,
+                                                   double u_max, std::string* why) const {
+  using IS = expr::IntervalScalar;
+  auto fail = [&](const std::string& w) -> std::optional<BoxRates> {
+    if (why) *why = "helicopter: " + w;
+    return std::nullopt;
+  };
+  if (loop != 0 && loop != 1) return fail(fmt::format("no loop {} (loops: 0 pitch, 1 yaw)", loop));
+  const std::optional<IS> d = model_box_disturbance("helicopter", d_, 4, x, t_hi, u_max, why);
+  if (!d) return std::nullopt;
+  IS xi[4];
+  for (int j = 0; j < 4; ++j) xi[j] = IS(x[static_cast<std::size_t>(j)]);
+  const HelicopterModel::Local<IS> l = HelicopterModel::local(model_, xi);
+  const IS u[2] = {IS(-u_max, u_max), IS(-u_max, u_max)};
+  IS dx[4], de[4];
+  HelicopterModel::rhs(model_, nullptr, l, xi, u, &*d, dx);
+  HelicopterModel::chain_rate(model_, nullptr, l, xi, dx, de);
+  for (int j = 0; j < 4; ++j)
+    if (!dx[j].enclosed())  // an overflow: the box or u_max is far beyond the rig's range
+      return fail(fmt::format("x{}' has no finite enclosure on {} with |V_p|, |V_y| <= {:.6g}", j + 1,
+                              box_description(x, t_hi), u_max));
+  const int last = HelicopterModel::loop_offset[loop] + HelicopterModel::loop_order[loop] - 1;
+  BoxRates out;
+  for (const IS& v : dx) out.dx.push_back(v.interval());
+  out.last_rate = de[last].interval();
+  if (!de[last].enclosed()) return fail("the chain's last rate has no finite enclosure on " + box_description(x, t_hi));
+  return out;
 }
 
 }  // namespace uchosma

@@ -61,7 +61,7 @@ std::optional<BoxRates> Plant::box_rates(int /*loop*/, const std::vector<expr::I
                                          double /*u_max*/, std::string* why) const {
   if (why)
     *why = "plant '" + std::string(kind()) +
-           "' has no interval form of its equations (built-in equations, not expressions)";
+           "' has no interval form of its equations (Plant::box_rates)";
   return std::nullopt;
 }
 

@@ -27,6 +27,7 @@
 // and solves e2 for ψ on the forward branch (A > 0):  ψ = atan G'(0) + asin(e2 / (V √(1 + G'(0)²))),
 // then e3 for θ = atan(L ω / V), ω = (e3/V + V G''(0) cos²ψ) / A. |e2| ≥ V √(1 + G'(0)²) is not
 // reachable (PlantDomainError). Paper IC x = y = ψ = θ = 0 is e = (−5, −5, 0).
+// Minimum-time bound (docs/theory.md §12): box_rates encloses the same model over a box of states.
 #include <string>
 
 #include "uchosma/expr/expression.hpp"
@@ -70,6 +71,12 @@ class CarPlant final : public Plant {
   std::string describe() const override;
   LanePlant lane_plant() const override;
   std::vector<const Expression*> time_expressions() const override;
+  /// CarModel's local, rhs and chain_rate instantiated with expr::IntervalScalar over the box, θ' =
+  /// u + d (or u + d / g1) with |u| ≤ u_max and d enclosed over [0, t_hi] and the box; nullopt
+  /// with `why` where the model has none there (θ reaching ±π/2: the pole of tan θ; A = 0: g1's
+  /// division). docs/theory.md §12, "Reachable boxes".
+  std::optional<BoxRates> box_rates(int loop, const std::vector<expr::Interval>& x, double t_hi, double u_max,
+                                    std::string* why) const override;
 
   /// Chain coordinates and e3' = f + g1 θ' at physical state x.
   CarChainTerms chain_terms(const double* x) const;

@@ -23,6 +23,7 @@
 //   F_pitch = ζ1 + d,  ζ1 = [(M_y g d2 − M_p g d1) cos x1 − (M_y d2² + M_p d1²) x4² cos x1 sin x1 + K_py V_y] / J_p
 //   F_yaw   = ζ2 + d,  ζ2 = [2 (M_p d1² + M_y d2²) x2 x4 cos x1 sin x1 + K_yp V_p] / J_y
 // computed exactly through rhs by lumped_disturbance.
+// Minimum-time bound (docs/theory.md §12): box_rates encloses the same model over a box of states.
 #include <string>
 
 #include "uchosma/expr/expression.hpp"
@@ -68,6 +69,11 @@ class HelicopterPlant final : public Plant {
   std::string describe() const override;
   LanePlant lane_plant() const override;
   std::vector<const Expression*> time_expressions() const override;
+  /// HelicopterModel's local, rhs and chain_rate instantiated with expr::IntervalScalar over the
+  /// box, with both voltages |V_p|, |V_y| ≤ u_max and d enclosed over [0, t_hi] and the box; the
+  /// last rate is loop `loop`'s (pitch: x2', yaw: x4'). docs/theory.md §12, "Reachable boxes".
+  std::optional<BoxRates> box_rates(int loop, const std::vector<expr::Interval>& x, double t_hi, double u_max,
+                                    std::string* why) const override;
 
   const HelicopterParams& params() const { return p_; }
 

@@ -150,9 +150,10 @@ class Plant {
 
   /// Interval enclosures of x' and of loop `loop`'s e_n' over the box x (one interval per state),
   /// t in [0, t_hi] and |u_j| ≤ u_max, for the minimum-time bound of plants whose rate depends on
-  /// the state (plants/reachable_bound.hpp). nullopt with `why` where the plant has no interval
-  /// form of its equations (the default: the built-in car and helicopter) or an expression has no
-  /// finite enclosure on the box.
+  /// the state (plants/reachable_bound.hpp). chain and state_space enclose their syntax trees; car
+  /// and helicopter instantiate their model templates with expr::IntervalScalar. nullopt with
+  /// `why` where the plant has no interval form of its equations (the default: robot_arm, whose
+  /// chain_rate_bound is state-independent) or its equations have no finite enclosure on the box.
   virtual std::optional<BoxRates> box_rates(int loop, const std::vector<expr::Interval>& x, double t_hi,
                                             double u_max, std::string* why) const;
 
