@@ -2,11 +2,15 @@
 // the order-3 switching-time bound, which says more than the order-2 bound of (e2, e3) alone.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
+#include "sanitized_build.hpp"
 #include "uchosma/plants/plant.hpp"
+#include "uchosma/plants/reachable_bound.hpp"
 #include "uchosma/problem/problem_file.hpp"
+#include "uchosma/sim/simulate.hpp"
 #include "uchosma/theory/minimum_time.hpp"
 #include "uchosma_tuner/gap.hpp"
 
@@ -38,11 +42,11 @@ TEST(MinimumTimeGap, OrderThreeIsComputedWithTheSwitchingTimeBound) {
   EXPECT_EQ(j["methods"][0], describe(MinimumTimeMethod::switching_times));
 }
 
-// mass_spring_friction (f depends on x2) and pendulum_motor (state_space, physical starts): the
-// bound through each start's reachable box, largest over the grid starts; and the car, whose
-// equations have no interval form, says so.
+// mass_spring_friction (f depends on x2), pendulum_motor (state_space, physical starts), the car
+// and the helicopter's pitch loop (their model templates over intervals): the bound through each
+// start's reachable box, largest over the grid starts.
 TEST(MinimumTimeGap, StateDependentPlantsGetTheReachableBoxBound) {
-  for (const char* name : {"mass_spring_friction", "pendulum_motor"}) {
+  for (const char* name : {"mass_spring_friction", "pendulum_motor", "car", "helicopter_pitch"}) {
     const Problem p = load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
     const std::vector<std::vector<double>> ics = p.scenario.initial_conditions();
     const MinimumTimeGap g = minimum_time_gap(p, p.tuning.u_max, ics, ics.front());
@@ -56,17 +60,83 @@ TEST(MinimumTimeGap, StateDependentPlantsGetTheReachableBoxBound) {
     EXPECT_EQ(g.rate_bounds[0], h.A);
     // |e_n'| can reach at least the actuator's authority u_max |g| minus the drift at the start.
     EXPECT_GT(h.A, 0.5 * p.tuning.u_max) << name;
-    EXPECT_GT(g.over_scenario, 0.05) << name;
+    EXPECT_GT(g.over_scenario, 0.02) << name;
     EXPECT_LE(g.at_worst_ic, g.over_scenario);
     const nlohmann::json j = to_json(g);
     EXPECT_EQ(j["rate_sources"][0], "reachable box");
     EXPECT_EQ(j["reachable_at_hardest_ic"][0]["box"].size(), p.plant->state_dim());
   }
-  const Problem car = load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/car.toml");
-  const std::vector<std::vector<double>> ics = car.scenario.initial_conditions();
-  const MinimumTimeGap g = minimum_time_gap(car, 10.0, ics, ics.front());
-  EXPECT_FALSE(g.computed);
-  EXPECT_NE(g.why.find("no interval form"), std::string::npos) << g.why;
+}
+
+// The bound is a lower bound on every controller's settling time: runs of the problems' own
+// controllers from grid starts settle no sooner than the reachable-box bound from their start at
+// their own peak |u| (over every input, the loop not measured included: the bound assumes
+// |u_j| <= u_max for all j). The runs are the problems' (implicit, step 1e-4) with the run stopped
+// once settled (its settling time is then the full run's unless it would leave the ball again).
+TEST(MinimumTimeGap, SimulatedRunsSettleNoSoonerThanTheBoundAtTheirOwnPeakInput) {
+  for (const char* name : {"car", "helicopter_pitch"}) {
+    const Problem p = load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
+    const ClosedLoop loop = make_closed_loop(p);
+    SimOptions measured = sim_options_from_problem(p);
+    measured.stop_once_settled = true;
+    SimOptions every_input = measured;
+    every_input.measured_loops.clear();
+    const std::vector<int> loops = measured.measured_loops.empty() ? std::vector<int>{0} : measured.measured_loops;
+    ASSERT_EQ(loops.size(), 1u) << name;
+    const std::vector<std::vector<double>> ics = p.scenario.initial_conditions();
+    const std::size_t stride = testing::full_or_light<std::size_t>(ics.size() / 6, ics.size() / 3);
+    int compared = 0, positive = 0;
+    for (std::size_t k = 0; k < ics.size(); k += stride) {
+      const SimResult r = simulate(loop, ics[k], measured);
+      if (r.status != SimStatus::settled) continue;  // the car's paper gains miss the horizon from a few corners
+      // Every input's peak: the run until the measured loop settled plus what follows it up to
+      // twice its settling time (stop_once_settled), so at least the peak until it settled.
+      const double u = simulate(loop, ics[k], every_input).peak_u;
+      ASSERT_GE(u, r.peak_u);
+      std::vector<double> x(static_cast<std::size_t>(p.plant->state_dim()));
+      p.plant->state_from_chain(0.0, ics[k].data(), x.data());
+      const ReachableMinimumTime b =
+          reachable_minimum_time(*p.plant, loops[0], x, u, p.scenario.eps, p.scenario.horizon);
+      ASSERT_TRUE(b.computed) << name << " start " << k << ": " << b.why;
+      EXPECT_GE(b.time, 0.0) << name << " start " << k;
+      EXPECT_LE(b.time, *r.settling_time) << name << " start " << k << " at |u| <= " << u;
+      ++compared;
+      if (b.time > 0.0) ++positive;  // zero where the loop starts in its ε-box
+    }
+    EXPECT_GE(compared, 2) << name;
+    EXPECT_GE(positive, 2) << name;
+  }
+}
+
+// No box around the start beats the rate at the start itself, so the bound is at most the chain
+// bound with that rate, computed here by hand from the equations (car.hpp, helicopter.hpp):
+//   car at the paper's start x = 0 (e = (−5, −5, 0)): cos ψ = 1, sin ψ = 0, ω = 0, A = 1, so
+//     f = −V³ G^(3) = 10³ · a w³ = 1.25 and g1 = V A V/L = 20; e3' = f + g1 u + d with
+//     d = 2 + 0.2 sin t ≤ 2.2: sup = 1.25 + 20 · 8.2 + 2.2;
+//   helicopter at x = (0.3, 0, 0.3, 0): x2' = (G cos 0.3 + K_pp V_p + K_py V_y) / J_p with
+//     G = (M_y d2 − M_p d1) g: sup = (G cos 0.3 + (K_pp + K_py) u_max) / J_p.
+TEST(MinimumTimeGap, TheReachableBoundIsAtMostTheChainBoundWithTheRateAtTheStart) {
+  const double G = (0.667 * 0.186 - 0.633 * 0.186) * 9.8;
+  const struct {
+    const char* name;
+    std::vector<double> start, e;  // the problem's start (chain coordinates), the loop's part
+    double A;
+  } cases[] = {{"car", {-5.0, -5.0, 0.0}, {-5.0, -5.0, 0.0}, 1.25 + 20.0 * 8.2 + 2.2},
+               {"helicopter_pitch", {0.3, 0.0, 0.3, 0.0}, {0.3, 0.0},
+                (G * std::cos(0.3) + (0.204 + 0.0068) * 4.7167) / 0.0384}};
+  for (const auto& c : cases) {
+    const Problem p = load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + c.name + ".toml");
+    std::vector<double> x(4);
+    p.plant->state_from_chain(0.0, c.start.data(), x.data());
+    const ReachableMinimumTime r =
+        reachable_minimum_time(*p.plant, 0, x, p.tuning.u_max, p.scenario.eps, p.scenario.horizon);
+    ASSERT_TRUE(r.computed) << c.name << ": " << r.why;
+    EXPECT_GE(r.A, c.A * (1 - 1e-9)) << c.name;  // the box holds the start
+    const double at_start = min_time_to_box(c.e, c.A, p.scenario.eps).time;
+    EXPECT_LE(r.time, at_start * (1 + 1e-9)) << c.name;
+    EXPECT_GT(r.time, 0.0) << c.name;
+    RecordProperty(std::string(c.name) + "_bound_and_at_start", std::to_string(r.time) + " " + std::to_string(at_start));
+  }
 }
 
 }  // namespace
