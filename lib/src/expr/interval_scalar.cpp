@@ -33,16 +33,20 @@ IntervalScalar binary(const IntervalScalar& a, const IntervalScalar& b, F f) {
   return a.enclosed() && b.enclosed() ? from(f(boost_of(a), boost_of(b))) : IntervalScalar::none();
 }
 
-// ⌈v⌋^p at one point, enclosed: Boost's exact-rounded power for integer exponents (repeated
-// products would round n − 1 times), else detail::positive_power (√, ∛ within 0.667 ulps,
-// std::pow) widened by kTranscendentalUlps. Odd in v.
+// ⌈v⌋^p at one point, enclosed: for integer exponents the repeated products of
+// detail::positive_power with directed rounding (so the double instance's n − 1 roundings are
+// inside too), else detail::positive_power (√, ∛ within 0.667 ulps, std::pow) widened by
+// kTranscendentalUlps. Odd in v.
 I signed_power_at(const PowerForm& f, double v) {
   if (v == 0.0) return I(0.0, 0.0);
   const double m = std::abs(v);
   I r;
-  if (static_cast<PowerKind>(f.kind) == PowerKind::integer) r = bi::pow(I(m, m), f.n);
-  else if (static_cast<PowerKind>(f.kind) == PowerKind::one) r = I(m, m);
-  else {
+  if (static_cast<PowerKind>(f.kind) == PowerKind::integer) {
+    r = I(m, m);
+    for (int i = 1; i < f.n; ++i) r = r * I(m, m);
+  } else if (static_cast<PowerKind>(f.kind) == PowerKind::one) {
+    r = I(m, m);
+  } else {
     const double p = detail::positive_power(f, m);
     r = widen(I(p, p));
     if (r.lower() < 0.0) r = I(0.0, r.upper());  // |v|^p ≥ 0: the widening need not cross 0
