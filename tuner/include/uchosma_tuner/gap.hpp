@@ -5,11 +5,11 @@
 // Plant::chain_rate_bound A_l (actuator authority plus sup |d|: the disturbance can at most add its
 // own size) and theory/minimum_time.hpp's bound for its chain; the loop that needs longest decides.
 // Loops whose plant states a state-independent rate bound (chain plants with f, g, d in t alone,
-// the robot arm) use it for every start; the others (chain plants with f(x), state_space plants)
-// get a rate bound per start from a certified reachable box (plants/reachable_bound.hpp,
-// docs/theory.md §12, "Reachable boxes"). Exact time-optimal bounds for orders 1 to 3, the last
-// three coordinates' bound for higher orders (`methods`); otherwise `why` says what is missing
-// (the car and the helicopter: no interval form of their equations).
+// the robot arm) use it for every start; the others (chain plants with f(x), state_space plants,
+// the car and the helicopter) get a rate bound per start from a certified reachable box
+// (plants/reachable_bound.hpp, docs/theory.md §12, "Reachable boxes"). Exact time-optimal bounds
+// for orders 1 to 3, the last three coordinates' bound for higher orders (`methods`); otherwise
+// `why` says what is missing (e.g. a start whose box has no enclosure of the flow).
 #include <optional>
 #include <string>
 #include <vector>
