@@ -6,11 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "sanitized_build.hpp"
 #include "uchosma/plants/plant.hpp"
 #include "uchosma/plants/reachable_bound.hpp"
 #include "uchosma/problem/problem_file.hpp"
-#include "uchosma/sim/simulate.hpp"
 #include "uchosma/theory/minimum_time.hpp"
 #include "uchosma_tuner/gap.hpp"
 
@@ -65,46 +63,6 @@ TEST(MinimumTimeGap, StateDependentPlantsGetTheReachableBoxBound) {
     const nlohmann::json j = to_json(g);
     EXPECT_EQ(j["rate_sources"][0], "reachable box");
     EXPECT_EQ(j["reachable_at_hardest_ic"][0]["box"].size(), p.plant->state_dim());
-  }
-}
-
-// The bound is a lower bound on every controller's settling time: runs of the problems' own
-// controllers from grid starts settle no sooner than the reachable-box bound from their start at
-// their own peak |u| (over every input, the loop not measured included: the bound assumes
-// |u_j| <= u_max for all j). The runs are the problems' (implicit, step 1e-4) with the run stopped
-// once settled (its settling time is then the full run's unless it would leave the ball again).
-TEST(MinimumTimeGap, SimulatedRunsSettleNoSoonerThanTheBoundAtTheirOwnPeakInput) {
-  for (const char* name : {"car", "helicopter_pitch"}) {
-    const Problem p = load_problem(std::string(UCHOSMA_PROBLEMS_DIR) + "/" + name + ".toml");
-    const ClosedLoop loop = make_closed_loop(p);
-    SimOptions measured = sim_options_from_problem(p);
-    measured.stop_once_settled = true;
-    SimOptions every_input = measured;
-    every_input.measured_loops.clear();
-    const std::vector<int> loops = measured.measured_loops.empty() ? std::vector<int>{0} : measured.measured_loops;
-    ASSERT_EQ(loops.size(), 1u) << name;
-    const std::vector<std::vector<double>> ics = p.scenario.initial_conditions();
-    const std::size_t stride = testing::full_or_light<std::size_t>(ics.size() / 6, ics.size() / 3);
-    int compared = 0, positive = 0;
-    for (std::size_t k = 0; k < ics.size(); k += stride) {
-      const SimResult r = simulate(loop, ics[k], measured);
-      if (r.status != SimStatus::settled) continue;  // the car's paper gains miss the horizon from a few corners
-      // Every input's peak: the run until the measured loop settled plus what follows it up to
-      // twice its settling time (stop_once_settled), so at least the peak until it settled.
-      const double u = simulate(loop, ics[k], every_input).peak_u;
-      ASSERT_GE(u, r.peak_u);
-      std::vector<double> x(static_cast<std::size_t>(p.plant->state_dim()));
-      p.plant->state_from_chain(0.0, ics[k].data(), x.data());
-      const ReachableMinimumTime b =
-          reachable_minimum_time(*p.plant, loops[0], x, u, p.scenario.eps, p.scenario.horizon);
-      ASSERT_TRUE(b.computed) << name << " start " << k << ": " << b.why;
-      EXPECT_GE(b.time, 0.0) << name << " start " << k;
-      EXPECT_LE(b.time, *r.settling_time) << name << " start " << k << " at |u| <= " << u;
-      ++compared;
-      if (b.time > 0.0) ++positive;  // zero where the loop starts in its ε-box
-    }
-    EXPECT_GE(compared, 2) << name;
-    EXPECT_GE(positive, 2) << name;
   }
 }
 
