@@ -49,7 +49,8 @@ std::string box_text(const std::vector<Interval>& vars) {
 std::string box_description(const std::vector<Interval>& x, double t_hi) {
   std::string s = "t in [0, " + number(t_hi) + "]";
   for (std::size_t j = 0; j < x.size(); ++j)
-    s += ", " + tree_build::state_name(static_cast<int>(j + 1)) + " in [" + number(x[j].lo) + ", " + number(x[j].hi) + "]";
+    s += std::string(", ") + tree_build::state_name(static_cast<int>(j + 1)) + " in [" + number(x[j].lo) + ", " +
+         number(x[j].hi) + "]";
   return s;
 }
 
@@ -61,10 +62,11 @@ std::optional<expr::IntervalScalar> model_box_disturbance(std::string_view plant
     return std::nullopt;
   };
   if (static_cast<int>(x.size()) != n)
-    return fail("the box has " + std::to_string(x.size()) + " rows for " + std::to_string(n) + " states");
+    return fail(std::string("the box has ") + std::to_string(x.size()) + " rows for " + std::to_string(n) + " states");
   for (std::size_t j = 0; j < x.size(); ++j)
     if (!(x[j].lo <= x[j].hi) || !std::isfinite(x[j].lo) || !std::isfinite(x[j].hi))
-      return fail("the box's " + tree_build::state_name(static_cast<int>(j + 1)) + " row is not a finite interval lo <= hi");
+      return fail(std::string("the box's ") + tree_build::state_name(static_cast<int>(j + 1)) +
+                  " row is not a finite interval lo <= hi");
   if (!(u_max >= 0.0) || !std::isfinite(u_max)) return fail("u_max must be a finite number >= 0");
   if (!(t_hi >= 0.0) || !std::isfinite(t_hi)) return fail("the time range [0, t_hi] needs a finite t_hi >= 0");
   std::vector<Interval> vars;
