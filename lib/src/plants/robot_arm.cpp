@@ -48,6 +48,7 @@ RobotArmPlant::RobotArmPlant(const RobotArmParams& params, Expression d,
   model_.gl_J = p_.gravity * p_.l / model_.J;
   model_.Jt = p_.true_J();
   model_.gtl_Jt = p_.gravity * p_.true_l / model_.Jt;
+  model_.inv_Jt = 1.0 / model_.Jt;
   // Without mismatch F = d exactly (robot_arm.hpp); with it F depends on the chain input v.
   rate_ = p_.has_mismatch()
               ? LumpedRateSlot::none("with a parameter mismatch the robot arm's lumped disturbance depends on the chain input v")

@@ -130,7 +130,11 @@ void sta_implicit_step(const StaLaw& g, double h, const T& sigma, const T& v, co
                        const T& u0, T* vchain, T* v_next) {
   const T w = sigma + T(h) * (v + F);
   const ImplicitStaStep<T> sol = solve_implicit_sta(g, h * g.lambda1, h * h * g.lambda2, w);
-  *v_next = ScalarOps<T>::select(sol.z == T(0.0), -sigma / T(h) - F, v - T(h * g.lambda2) * sol.phi2);
+  const auto on_set = sol.z == T(0.0);
+  const T v_set = -sigma / T(h) - F;
+  // On the sliding set (every lane, once settled) v_{k+1} does not wait for φ2's division.
+  *v_next = ScalarOps<T>::all(on_set) ? v_set
+                                      : ScalarOps<T>::select(on_set, v_set, v - T(h * g.lambda2) * sol.phi2);
   *vchain = u0 - T(g.lambda1) * sol.phi1 + *v_next;
 }
 

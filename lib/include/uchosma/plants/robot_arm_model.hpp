@@ -4,7 +4,7 @@
 // at t: 0 without a reference), the disturbance d(t, x) in `d` (evaluated by the engine).
 //   e  = (x1 − r, x2 − r')
 //   u  = J (v + (g l / J) cos x1 + r'')               (nominal J, l)
-//   x' = (x2, −(g l_t / J_t) cos x1 + u / J_t + d)    (true J_t, l_t)
+//   x' = (x2, −(g l_t / J_t) cos x1 + u / J_t + d)    (true J_t, l_t; u times 1/J_t)
 //   e' = (x1' − r', x2' − r'')
 #include "uchosma/math/scalar_ops.hpp"
 
@@ -19,6 +19,7 @@ struct RobotArmModel {
   struct Params {
     double J = 1, gl_J = 0;    ///< nominal J and g l / J
     double Jt = 1, gtl_Jt = 0; ///< true J_t and g l_t / J_t
+    double inv_Jt = 1;         ///< 1 / J_t (a product, not a division, on every step's chain)
   };
   /// What the state gives every equation at one point: cos x1.
   template <class T>
@@ -44,7 +45,7 @@ struct RobotArmModel {
   static void rhs(const Params& p, const double*, const Local<T>& l, const T* x, const T* u,
                   const T* d, T* dx) {
     dx[0] = x[1];
-    dx[1] = T(-p.gtl_Jt) * l.c + u[0] / T(p.Jt) + d[0];
+    dx[1] = T(-p.gtl_Jt) * l.c + u[0] * T(p.inv_Jt) + d[0];
   }
   template <class T>
   static void chain_rate(const Params&, const double* tt, const Local<T>&, const T*, const T* dx,
