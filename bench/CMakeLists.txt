@@ -14,25 +14,20 @@ endforeach()
 # pitch_law_limit searches with NLopt's Nelder-Mead (bench/README.md).
 target_link_libraries(pitch_law_limit PRIVATE NLopt::nlopt)
 
-# build/bench/sleef_lanes: `cmake --build build --target sleef_lanes` (never built by default).
+# build/bench/sleef_lanes and build/bench/lane_pow: `cmake --build build --target sleef_lanes lane_pow`
+# (never built by default).
 find_library(UCHOSMA_SLEEF_LIBRARY sleef)
 find_path(UCHOSMA_SLEEF_INCLUDE_DIR sleef.h)
 if(UCHOSMA_SLEEF_LIBRARY AND UCHOSMA_SLEEF_INCLUDE_DIR AND UCHOSMA_SIMD STREQUAL "x86-64-v4")
-  add_executable(sleef_lanes EXCLUDE_FROM_ALL sleef_lanes.cpp)
-  target_include_directories(sleef_lanes PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/lib/include
-                             ${UCHOSMA_SLEEF_INCLUDE_DIR})
-  target_include_directories(sleef_lanes SYSTEM PRIVATE $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
-  target_compile_options(sleef_lanes PRIVATE -march=x86-64-v4 -ffp-contract=off
-                         $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized -Wno-maybe-uninitialized>)
-  target_link_libraries(sleef_lanes PRIVATE ${UCHOSMA_SLEEF_LIBRARY} uchosma_warnings)
-  # build/bench/lane_pow: `cmake --build build --target lane_pow`
-  add_executable(lane_pow EXCLUDE_FROM_ALL lane_pow.cpp)
-  target_include_directories(lane_pow PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/lib/include
-                             ${UCHOSMA_SLEEF_INCLUDE_DIR})
-  target_include_directories(lane_pow SYSTEM PRIVATE $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
-  target_compile_options(lane_pow PRIVATE -march=x86-64-v4 -ffp-contract=off
-                         $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized -Wno-maybe-uninitialized>)
-  target_link_libraries(lane_pow PRIVATE ${UCHOSMA_SLEEF_LIBRARY} uchosma_warnings)
+  foreach(probe IN ITEMS sleef_lanes lane_pow)
+    add_executable(${probe} EXCLUDE_FROM_ALL ${probe}.cpp)
+    target_include_directories(${probe} PRIVATE ${PROJECT_SOURCE_DIR}/lib/src ${PROJECT_SOURCE_DIR}/lib/include
+                               ${UCHOSMA_SLEEF_INCLUDE_DIR})
+    target_include_directories(${probe} SYSTEM PRIVATE $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
+    target_compile_options(${probe} PRIVATE -march=x86-64-v4 -ffp-contract=off
+                           $<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized -Wno-maybe-uninitialized>)
+    target_link_libraries(${probe} PRIVATE ${UCHOSMA_SLEEF_LIBRARY} uchosma_warnings)
+  endforeach()
 endif()
 # cluster_costs measures the wire format of lib/src/sim/distribution.hpp (a lib-internal header).
 target_include_directories(cluster_costs PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)

@@ -308,6 +308,17 @@ template <class P>
 constexpr bool kRunsInPairs =
     std::is_same_v<P, RobotArmModel> || std::is_same_v<P, CarModel> || std::is_same_v<P, HelicopterModel>;
 
+// Whether the first `lanes` lanes of a point are ok: a partial last chunk, whose other lanes are
+// scratch columns.
+template <class V>
+bool first_lanes_ok(const typename ScalarOps<V>::Mask& ok, int lanes) {
+  alignas(64) double okv[2 * W];
+  store_lanes(okv, ScalarOps<V>::select(ok, V(1.0), V(0.0)));
+  for (int i = 0; i < lanes; ++i)
+    if (okv[i] == 0.0) return false;
+  return true;
+}
+
 template <class P, class Law, bool Sampled>
 bool step(const void* plant, const void* law, const StepInput& in, const RowMap& M, double* soa,
           int cap, int n) {
@@ -315,32 +326,19 @@ bool step(const void* plant, const void* law, const StepInput& in, const RowMap&
   const auto* lp = static_cast<const typename Law::Params*>(law);
   const Rows R{soa, cap};
   Mask all_ok = Vec(0.0) == Vec(0.0);
-  // Only the first n − c lanes of a partial last chunk count (the rest are scratch columns).
   for (int c = 0; c < n;) {
     if constexpr (!Sampled && kRunsInPairs<P>) {
       if (n - c > W && c + 2 * W <= cap) {  // more than one vector's worth left: both in one pass
         const Mask2 ok = chunk<P, Law, Vec2>(pp, lp, in, M, R, c);
-        if (c + 2 * W <= n) {
-          all_ok = all_ok && ok.a && ok.b;
-        } else {
-          alignas(64) double okv[2 * W];
-          store_lanes(okv, ScalarOps<Vec2>::select(ok, Vec2(1.0), Vec2(0.0)));
-          for (int i = 0; i < n - c; ++i)
-            if (okv[i] == 0.0) return false;
-        }
+        if (c + 2 * W <= n) all_ok = all_ok && ok.a && ok.b;
+        else if (!first_lanes_ok<Vec2>(ok, n - c)) return false;
         c += 2 * W;
         continue;
       }
     }
     const Mask ok = Sampled ? sampled_chunk<P, Law>(pp, lp, in, M, R, c) : chunk<P, Law>(pp, lp, in, M, R, c);
-    if (c + W <= n) {
-      all_ok = all_ok && ok;
-    } else {
-      alignas(64) double okv[W];
-      store(okv, xsimd::select(ok, Vec(1.0), Vec(0.0)));
-      for (int i = 0; i < n - c; ++i)
-        if (okv[i] == 0.0) return false;
-    }
+    if (c + W <= n) all_ok = all_ok && ok;
+    else if (!first_lanes_ok<Vec>(ok, n - c)) return false;
     c += W;
   }
   return xsimd::all(all_ok);
