@@ -28,7 +28,7 @@
 // It does not advance the state (advance does, after the driver has looked at the point). Every
 // operation is lane-wise (selects, no branch on a neighbour's value), so a lane's result does not
 // depend on which other lanes share its block or its column. Against the scalar engine a lane
-// differs only by the vector sin/cos/tan, ∛ and pow (lane_math.hpp: a few ulps per call).
+// differs only by the vector sin/cos/tan, ∛ and pow (lane_math.hpp: within an ulp per call).
 
 namespace uchosma::sim_detail::lanes {
 

@@ -19,7 +19,7 @@
 // It is the engine for those loops whether the block has one lane (simulate) or many
 // (simulate_batch), so a job's result does not depend on the blocking or the thread count, and
 // a batch job equals its lone run to the bit. Against the scalar engine a lane differs only by
-// the vector sin/cos/tan, ∛ and pow (a few ulps per call); tests/sim/vector_engine_test.cpp
+// the vector sin/cos/tan, ∛ and pow (within an ulp per call, tan a few); tests/sim/vector_engine_test.cpp
 // bounds the effect on trajectories and metrics.
 //
 // The driver (vector_engine.cpp) keeps the lanes' state in rows of a structure of arrays, one
