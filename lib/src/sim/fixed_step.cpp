@@ -197,14 +197,7 @@ class FixedStepLane {
 
 SimResult run_fixed_step(const Layout& L, const std::vector<double>& ic, const SimOptions& opt,
                          bool implicit) {
-  if (vector_engine_applies(L)) {
-    SimResult r;
-    SimResult* slot = &r;
-    std::exception_ptr error;
-    run_vector_block(L, {ic.data()}, opt, implicit, &slot, &error);
-    if (error) std::rethrow_exception(error);
-    return r;
-  }
+  if (vector_engine_applies(L)) return run_vector_lone(L, ic, opt, implicit);
   const TimeGrid grid(opt.horizon, opt.settings.step);
   prepare_time_tables(*L.plant, grid);
   FixedStepLane lane(L, opt, grid, implicit);

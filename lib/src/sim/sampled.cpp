@@ -201,14 +201,7 @@ bool sampled_exactly_integrable(const Layout& L, const SimOptions& opt) {
 }
 
 SimResult run_sampled(const Layout& L, const std::vector<double>& ic, const SimOptions& opt) {
-  if (vector_engine_applies(L)) {  // RK4 on lanes (vector_engine.hpp): the same steps
-    SimResult r;
-    SimResult* slot = &r;
-    std::exception_ptr error;
-    run_vector_block(L, {ic.data()}, opt, false, &slot, &error);
-    if (error) std::rethrow_exception(error);
-    return r;
-  }
+  if (vector_engine_applies(L)) return run_vector_lone(L, ic, opt, false);  // RK4 on lanes: the same steps
   const Plant& plant = *L.plant;
   const SampledGrid sg = sampled_grid(opt);
   const long long sub = sg.sub;

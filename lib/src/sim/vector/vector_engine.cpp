@@ -283,6 +283,15 @@ BlockShape preferred_block_shape(const Layout& L) {
   return {8, 1};
 }
 
+SimResult run_vector_lone(const Layout& L, const std::vector<double>& ic, const SimOptions& opt, bool implicit) {
+  SimResult r;
+  SimResult* slot = &r;
+  std::exception_ptr error;
+  run_vector_block(L, {ic.data()}, opt, implicit, &slot, &error);
+  if (error) std::rethrow_exception(error);
+  return r;
+}
+
 void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
                       const SimOptions& opt, bool implicit, SimResult* const* results,
                       std::exception_ptr* errors) {
@@ -422,6 +431,15 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
     }
   };
 
+  // A time-only term threw (inside the caller's catch): the first n lanes end with its error.
+  auto fail_every_lane = [&](int n_lanes) {
+    const std::exception_ptr error = std::current_exception();
+    for (int col = 0; col < n_lanes; ++col) {
+      errors[col_job[static_cast<std::size_t>(col)]] = error;
+      jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])].running = false;
+    }
+  };
+
   // `sampled`: x from t_k to t_{k+1} by RK4 with the held input (run_sampled's Rk4Propagator), the
   // time-only terms at every stage's time; then z = z_next where the sample period ends. False
   // (every lane's error set) when a time-only term throws.
@@ -436,10 +454,7 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
         for (int q = 0; q < 5; ++q)
           for (std::size_t j = 0; j < plant.time_terms.size(); ++j) ex.tt[q][j] = plant.time_terms[j]->at_time(t0 + ex.s[q]);
       } catch (...) {
-        for (int col = 0; col < lanes_n; ++col) {
-          errors[col_job[static_cast<std::size_t>(col)]] = std::current_exception();
-          jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])].running = false;
-        }
+        fail_every_lane(lanes_n);
         return false;
       }
       models.exact(dims.params, ex, M, soa.data(), cap, lanes_n);
@@ -457,10 +472,7 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
           if (d_expr) rk.d[q] = d_expr->at_time(ts[q]);
         }
       } catch (...) {
-        for (int col = 0; col < lanes_n; ++col) {
-          errors[col_job[static_cast<std::size_t>(col)]] = std::current_exception();
-          jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])].running = false;
-        }
+        fail_every_lane(lanes_n);
         return false;
       }
       models.rk4(dims.params, rk, M, soa.data(), cap, lanes_n);
@@ -497,10 +509,7 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
         in.tt[j] = time_term(tt_table[j], *plant.time_terms[j], k, t);
       if (d_expr && !in.d_per_lane) in.d = time_term(d_table, *d_expr, k, t);
     } catch (...) {
-      for (int col = 0; col < active; ++col) {
-        errors[col_job[static_cast<std::size_t>(col)]] = std::current_exception();
-        jobs[static_cast<std::size_t>(col_job[static_cast<std::size_t>(col)])].running = false;
-      }
+      fail_every_lane(active);
       return;
     }
     if (in.d_per_lane) {

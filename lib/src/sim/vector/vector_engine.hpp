@@ -65,4 +65,8 @@ void run_vector_block(const Layout& L, const std::vector<const double*>& ics,
                       const SimOptions& opt, bool implicit, SimResult* const* results,
                       std::exception_ptr* errors);
 
+/// One run as a block of one lane (run_fixed_step, run_sampled where vector_engine_applies): its
+/// result, or its error rethrown.
+SimResult run_vector_lone(const Layout& L, const std::vector<double>& ic, const SimOptions& opt, bool implicit);
+
 }  // namespace uchosma::sim_detail
