@@ -16,6 +16,7 @@
 #include "sanitized_build.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/tune.hpp"
+#include "uchosma/tune_folder.hpp"
 #include "uchosma/verify.hpp"
 
 namespace {
@@ -224,6 +225,37 @@ TEST(Api, TuneSummaryEqualsTheProgramsJson) {
   EXPECT_EQ(gains.at("k").get<std::vector<double>>(), s.gains[0].params.at("k"));
   EXPECT_EQ(gains.at("lambda").get<std::vector<double>>(), s.gains[0].params.at("lambda"));
   fs::remove_all(out);
+}
+
+// uchosma-tune's final verification takes the grid's runs from the acceptance scan of the tuned
+// gains (report.json worst_case.grid_runs = "given") and reports what a verification that runs the
+// grid itself reports.
+TEST(Api, TunedVerificationReusesTheAcceptanceScanAndEqualsOneThatRunsTheGrid) {
+  const Problem p = load_problem(kTiny);
+  TuneOptions o;
+  o.budget = uchosma::testing::full_or_light(30, 12);
+  o.seed = 3;
+  o.threads = 2;
+  TuneSummary s;
+  tune(o, p, &s);
+  ASSERT_FALSE(s.gains.empty());
+  ASSERT_NE(s.details.scenario_runs, nullptr);
+  EXPECT_EQ(s.details.scenario_runs->controllers, s.gains);
+  TuneSummary runs_grid = s;
+  runs_grid.details.scenario_runs = nullptr;
+  nlohmann::json summary_reused = to_json(p, o, s), summary_fresh = to_json(p, o, runs_grid);
+  const TunedCheck reused = verify_tuned(p, o, s, TunedVerification::full, {}, {}, &summary_reused);
+  const TunedCheck fresh = verify_tuned(p, o, runs_grid, TunedVerification::full, {}, {}, &summary_fresh);
+  nlohmann::json a = verifier::to_json(reused.summary.details), b = verifier::to_json(fresh.summary.details);
+  EXPECT_EQ(a["worst_case"]["grid_runs"], "given");
+  EXPECT_EQ(b["worst_case"]["grid_runs"], "simulated");
+  for (nlohmann::json* j : {&a, &b}) {
+    j->erase("timing");
+    (*j)["worst_case"].erase("grid_runs");
+  }
+  EXPECT_EQ(a.dump(), b.dump());
+  EXPECT_EQ(summary_reused.dump(), summary_fresh.dump());
+  EXPECT_EQ(reused.verified, fresh.verified);
 }
 
 // uchosma-verify writes report.json (--json) from the summary's details: the same fields.

@@ -10,6 +10,7 @@
 
 #include "sanitized_build.hpp"
 #include "uchosma/problem/problem_file.hpp"
+#include "uchosma/sim/simulate.hpp"
 #include "uchosma_verify/verifier.hpp"
 
 namespace uchosma::verifier {
@@ -297,6 +298,66 @@ TEST(Verifier, SameJsonForAnyThreadCount) {
   j1.erase("timing");
   j2.erase("timing");
   EXPECT_EQ(j1.dump(), j2.dump());
+}
+
+
+// The runs a caller hands over (uchosma-tune's acceptance scan) stand for the grid's: computed
+// here independently, one lone simulate() per IC, they give the report the verifier's own batched
+// runs give; a poisoned value shows they are the ones used; runs of other gains, options or ICs
+// are ignored.
+TEST(Verifier, GivenScenarioRunsStandForTheGridWhenTheyAreOfTheSameControllersOptionsAndIcs) {
+  const Problem p = double_integrator();
+  VerifyOptions o = quick();
+  o.uniformity = false;
+  o.lemma1 = false;
+  nlohmann::json fresh = to_json(verify_problem(p, o));
+  EXPECT_EQ(fresh["worst_case"]["grid_runs"], "simulated");
+
+  auto runs_of = [](const Problem& q, const SimOptions& opt) {
+    auto g = std::make_shared<GivenScenarioRuns>();
+    g->controllers = q.controllers;
+    g->options = opt;
+    g->ics = q.scenario.initial_conditions();
+    const ClosedLoop loop = make_closed_loop(q);
+    for (const auto& ic : g->ics) g->results.push_back(simulate(loop, ic, opt));
+    return g;
+  };
+  auto without = [](nlohmann::json j) {
+    j.erase("timing");
+    j["worst_case"].erase("grid_runs");
+    return j;
+  };
+  const auto given = runs_of(p, scenario_sim_options(p));
+  ASSERT_EQ(given->results.size(), 3u * 4u);
+  o.scenario_runs = given;
+  const nlohmann::json reused = to_json(verify_problem(p, o));
+  EXPECT_EQ(reused["worst_case"]["grid_runs"], "given");
+  EXPECT_EQ(without(reused).dump(), without(fresh).dump());
+
+  // Poisoned: the first grid point's settling time is made the worst; the report shows it.
+  auto poisoned = std::make_shared<GivenScenarioRuns>(*given);
+  const double horizon = p.scenario.horizon;
+  poisoned->results[0].settling_time = 0.9 * horizon;
+  o.scenario_runs = poisoned;
+  const nlohmann::json shows = to_json(verify_problem(p, o));
+  EXPECT_EQ(shows["worst_case"]["grid_runs"], "given");
+  EXPECT_EQ(shows["worst_case"]["settling_map"][0].get<double>(), 0.9 * horizon);
+  EXPECT_NE(fresh["worst_case"]["settling_map"][0].get<double>(), 0.9 * horizon);
+
+  // Of other gains, other options, other ICs: not used.
+  Problem other = p;
+  other.controllers[0].params["k"] = {7.0, 6.0};
+  SimOptions coarser = scenario_sim_options(p);
+  coarser.settings.step *= 2.0;
+  auto fewer = std::make_shared<GivenScenarioRuns>(*poisoned);
+  fewer->ics.pop_back();
+  fewer->results.pop_back();
+  for (const auto& g : {runs_of(other, scenario_sim_options(p)), runs_of(p, coarser), fewer}) {
+    o.scenario_runs = g;
+    const nlohmann::json ignored = to_json(verify_problem(p, o));
+    EXPECT_EQ(ignored["worst_case"]["grid_runs"], "simulated");
+    EXPECT_EQ(without(ignored).dump(), without(fresh).dump());
+  }
 }
 
 }  // namespace

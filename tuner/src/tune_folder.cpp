@@ -86,6 +86,7 @@ TunedCheck verify_tuned(const Problem& problem, const TuneOptions& options, cons
   vo.adversarial_evaluations = 30;
   vo.uniformity_max_exponent = 3;
   vo.callbacks = callbacks;
+  vo.scenario_runs = ts.details.scenario_runs;  // the acceptance scan of these gains: not run again
   VerifySummary& vs = check.summary;
   uchosma::verify(vo, check.tuned, &vs);
   const verifier::ConditionsCheck& cc = vs.details.conditions;

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -14,6 +16,7 @@
 #include "uchosma/problem/gains_json.hpp"
 #include "uchosma/sim/summary.hpp"
 #include "uchosma_tuner/backends.hpp"
+#include "uchosma_verify/verifier.hpp"
 
 namespace uchosma::tuner {
 namespace {
@@ -199,8 +202,8 @@ double automatic_tune_step(const Problem& problem) {
 }
 
 ScanResult scan(const SettlingObjective& objective, const std::vector<double>& theta,
-                const std::vector<std::vector<double>>& ics) {
-  const BatchSummary b = objective.simulate_at(theta, ics);
+                const std::vector<std::vector<double>>& ics, std::vector<SimResult>* runs) {
+  BatchSummary b = objective.simulate_at(theta, ics);
   const double T = objective.sim_options().horizon;
   const ScenarioOutcome o = summarize_runs(b.results, T);
   ScanResult s;
@@ -218,6 +221,7 @@ ScanResult scan(const SettlingObjective& objective, const std::vector<double>& t
   s.settled_fraction = o.settled_fraction;
   s.peak_u = o.peak_u;
   s.max_total_variation_rate = o.max_total_variation_rate;
+  if (runs) *runs = std::move(b.results);
   return s;
 }
 
@@ -376,13 +380,10 @@ SimOptions tuning_sim(const Problem& problem, double tune_step, const TuneOption
   return sim;
 }
 
-/// The full-grid scans' options: the same at the problem's step, as uchosma-verify runs (tuner.hpp).
-SimOptions check_sim_of(const SimOptions& sim, const Problem& problem) {
-  SimOptions check = sim;
-  check.settings.step = problem.simulation.step;
-  check.stop_once_settled = false;  // the acceptance scans see the whole horizon
-  return check;
-}
+/// The full-grid scans' options: the verifier's (tuner.hpp), so that the accepted gains' scan is
+/// the final verification's grid (GivenScenarioRuns). The problem's step and the whole horizon;
+/// the objective's other settings only save time and change no settling time.
+SimOptions check_sim_of(const Problem& problem) { return verifier::scenario_sim_options(problem); }
 
 /// An incumbent the exchange scan agreed with.
 struct Candidate {
@@ -415,7 +416,7 @@ class Pipeline {
         space_(SearchSpace::from_problem(problem, options.loops)),
         stages_(options.stages()),
         sim_(tuning_sim(problem, options.tune_step > 0 ? options.tune_step : automatic_tune_step(problem), options)),
-        check_sim_(check_sim_of(sim_, problem)),
+        check_sim_(check_sim_of(problem)),
         two_steps_(check_sim_.settings.step != sim_.settings.step),
         full_(full_initial_conditions(problem)),
         active_(reduced_initial_conditions(problem)),
@@ -601,7 +602,8 @@ class Pipeline {
   /// first, then by the full-grid value).
   Acceptance accept(const std::vector<double>& theta) {
     Acceptance a;
-    a.scan = scan(*check_all_, theta, full_);
+    std::vector<SimResult> runs;
+    a.scan = scan(*check_all_, theta, full_, &runs);
     scan_sims_ += a.scan.simulations;
     checked_.push_back(theta);
     const double u_max = problem_.tuning.u_max;
@@ -615,6 +617,7 @@ class Pipeline {
     if (!have_best_ || (a.ok && !best_feasible_) || (a.ok == best_feasible_ && a.scan.value < result_.best_full.value)) {
       result_.theta = theta;
       result_.best_full = a.scan;
+      best_runs_ = std::move(runs);
       result_.best_active = active_value;
       best_feasible_ = a.ok;
       have_best_ = true;
@@ -626,6 +629,21 @@ class Pipeline {
                                          a.scan.peak_u,
                                          a.ok ? ": accepted" : (a.peak_ok ? ": fails a constraint" : ": above u_max")));
     return a;
+  }
+
+  /// The best gains' acceptance scan as the verifier's scenario runs: the scenario's own ICs,
+  /// which come first in full_ (full_initial_conditions).
+  std::shared_ptr<const GivenScenarioRuns> scenario_runs() {
+    const std::vector<std::vector<double>> ics = problem_.scenario.initial_conditions();
+    if (best_runs_.size() != full_.size() || ics.size() > full_.size()) return nullptr;
+    auto g = std::make_shared<GivenScenarioRuns>();
+    g->controllers = result_.specs;
+    g->options = check_sim_;
+    g->ics = ics;
+    g->results.assign(std::make_move_iterator(best_runs_.begin()),
+                      std::make_move_iterator(best_runs_.begin() + static_cast<long>(ics.size())));
+    best_runs_.clear();
+    return g;
   }
 
   bool was_checked(const std::vector<double>& theta) const {
@@ -692,6 +710,7 @@ class Pipeline {
   std::string stage_name_;
   TuneResult result_;
   std::optional<SettlingObjective> check_all_;  ///< the acceptance scans' objective (full grid, problem step)
+  std::vector<SimResult> best_runs_;           ///< result_.best_full's runs (full_, in order)
   std::vector<double> u_cur_;                    ///< where the next round starts (unit cube)
   long long scan_sims_ = 0;
   bool have_best_ = false, best_feasible_ = false;
@@ -769,6 +788,7 @@ TuneResult Pipeline::run() {
       // Keep the round's incumbent if it beats what the scans found (judged on the active set).
       if (!have_best_ || (ev_.best_feasible() && !best_feasible_)) {
         result_.theta = theta;
+        best_runs_.clear();  // not scanned
         result_.best_active = active_best.value;
         best_feasible_ = ev_.best_feasible();
         have_best_ = true;
@@ -844,6 +864,7 @@ TuneResult Pipeline::run() {
     result_.binding = what_binds(problem_, space_, start_obj, result_.theta, result_.best_full);
     const int w = result_.best_full.worst_index;
     if (w >= 0 && static_cast<std::size_t>(w) < full_.size()) result_.worst_ic = full_[static_cast<std::size_t>(w)];
+    result_.scenario_runs = scenario_runs();
   }
   result_.termination = interrupted ? Termination::interrupted
                         : !result_.feasible ? Termination::infeasible

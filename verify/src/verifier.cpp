@@ -85,8 +85,15 @@ WorstCase closed_loop_worst_case(const Problem& problem, const ClosedLoop& loop,
                                  [](std::size_t a, int g) { return a * static_cast<std::size_t>(g); });
   }
   std::vector<CaseResult> cases(ics.size());
+  const GivenScenarioRuns* given = o.scenario_runs.get();
+  wc.runs_given = given && given->controllers == problem.controllers && given->options == sim &&
+                  given->ics == ics && given->results.size() == ics.size();
+  if (wc.runs_given) {
+    for (std::size_t i = 0; i < ics.size(); ++i) cases[i] = {ics[i], given->results[i]};
+    report_progress(o, "worst case: grid", 1.0);
+  }
   constexpr std::size_t kBatch = 256;
-  for (std::size_t a = 0; a < ics.size(); a += kBatch) {
+  for (std::size_t a = 0; a < ics.size() && !wc.runs_given; a += kBatch) {
     const std::size_t b = std::min(ics.size(), a + kBatch);
     const std::vector<std::vector<double>> part(ics.begin() + static_cast<long>(a),
                                                 ics.begin() + static_cast<long>(b));
@@ -448,6 +455,14 @@ nlohmann::json case_json(const CaseResult& c) {
 
 }  // namespace
 
+SimOptions scenario_sim_options(const Problem& problem) {
+  SimOptions sim = sim_options_from_problem(problem);
+  sim.record_trajectory = false;
+  sim.lumped_rate = true;
+  sim.state_bounds = problem.plant->internal_dynamics_dim() > 0 || !problem.disturbance.Delta_box.empty();
+  return sim;
+}
+
 VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   VerificationResult res;
@@ -464,10 +479,7 @@ VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) 
   auto worst_case_stage = [&](const Problem& p) {
     if (!stop_requested(o)) {
       report_progress(o, "worst case: grid", 0.0);
-      SimOptions tracked = sim;
-      tracked.lumped_rate = true;
-      tracked.state_bounds = p.plant->internal_dynamics_dim() > 0 || !p.disturbance.Delta_box.empty();
-      res.worst_case = closed_loop_worst_case(p, loop, tracked, o);
+      res.worst_case = closed_loop_worst_case(p, loop, scenario_sim_options(p), o);
     }
     const ScenarioRuns runs(res.worst_case);
     res.delta_scenario = scenario_rate(p, loop, runs.runs, runs.ics, runs.sources);
@@ -648,6 +660,7 @@ nlohmann::json to_json(const VerificationResult& r) {
                      {"adversarial", adversarial},
                      {"explicit_ics", explicit_ics},
                      {"grid_shape", wc.grid_shape},
+                     {"grid_runs", wc.runs_given ? "given" : "simulated"},
                      {"settling_map", map}};
   j["Delta"]["scenario"] = to_json(r.delta_scenario);
   j["internal_dynamics"] = r.internal_dynamics ? to_json(*r.internal_dynamics) : nlohmann::json(nullptr);

@@ -35,6 +35,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,6 +44,7 @@
 
 #include "uchosma/problem/problem.hpp"
 #include "uchosma/tune_options.hpp"
+#include "uchosma/verify_options.hpp"
 #include "uchosma_tuner/backends.hpp"
 #include "uchosma_tuner/binding.hpp"
 #include "uchosma_tuner/objective.hpp"
@@ -147,6 +149,10 @@ struct TuneResult {
   std::vector<std::string> constraint_names;
   std::vector<Binding> binding;              ///< what binds at the best gains (binding.hpp)
   std::vector<double> worst_ic;              ///< the best gains' worst initial condition (full grid)
+  /// best_full's runs of the scenario's ICs (the verifier's options, GivenScenarioRuns), which the
+  /// final verification reuses instead of running the grid again; null when the best gains were
+  /// not scanned (an interrupted search).
+  std::shared_ptr<const GivenScenarioRuns> scenario_runs;
   std::vector<LogEntry> log;
   nlohmann::json checkpoint;                 ///< the last checkpoint (also written on interrupt)
   std::string BriefReport() const;
@@ -157,9 +163,10 @@ std::vector<std::vector<double>> full_initial_conditions(const Problem& problem)
 std::vector<std::vector<double>> reduced_initial_conditions(const Problem& problem);
 double automatic_tune_step(const Problem& problem);
 
-/// Scans `ics` with the gains θ (objective.hpp's aggregation).
+/// Scans `ics` with the gains θ (objective.hpp's aggregation); `runs`, when not null, receives
+/// every IC's result.
 ScanResult scan(const SettlingObjective& objective, const std::vector<double>& theta,
-                const std::vector<std::vector<double>>& ics);
+                const std::vector<std::vector<double>>& ics, std::vector<SimResult>* runs = nullptr);
 
 /// Runs the pipeline. Throws ProblemError (bad [tuning]), InfeasibleError (Theorem 1's box
 /// conditions impossible), std::invalid_argument (invalid options or a checkpoint of another

@@ -1,12 +1,15 @@
 #pragma once
 // The options of uchosma::verify (uchosma/verify.hpp) and the progress callback it calls.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "uchosma/callback.hpp"
 #include "uchosma/problem/problem.hpp"
+#include "uchosma/sim/result.hpp"
+#include "uchosma/sim/simulate.hpp"
 #include "uchosma_verify/lemma1_test.hpp"
 
 namespace uchosma {
@@ -25,6 +28,18 @@ class VerifyCallback {
  public:
   virtual ~VerifyCallback() = default;
   virtual CallbackReturn operator()(const VerifyProgress& progress) = 0;
+};
+
+/// Runs of a problem's scenario that a caller already has: its initial conditions (grid, then the
+/// explicit ICs, in ScenarioSettings::initial_conditions order), each one's result, and what they
+/// were run with: the controllers and the simulation options (the verifier's:
+/// verifier::scenario_sim_options). uchosma-tune hands the acceptance scan of the gains it
+/// verifies to its final verification this way, which then does not run the grid again.
+struct GivenScenarioRuns {
+  std::vector<ControllerSpec> controllers;
+  SimOptions options;
+  std::vector<std::vector<double>> ics;
+  std::vector<SimResult> results;  ///< one per IC
 };
 
 /// README.md "Verifying by simulation" says what each stage tests; the defaults are
@@ -47,6 +62,11 @@ struct VerifyOptions {
   /// from --compare) to run these; unset to run the problem's [compare] entries when it has a
   /// [compare] section.
   std::optional<std::vector<ComparisonEntry>> comparison;
+  /// The worst case's grid and explicit-IC runs, when the caller has them (GivenScenarioRuns): used
+  /// instead of simulating them when their controllers, options and initial conditions are the
+  /// problem's (report.json worst_case.grid_runs = "given"), else ignored ("simulated"). That they
+  /// are of the same plant, disturbance and reference is the caller's promise.
+  std::shared_ptr<const GivenScenarioRuns> scenario_runs;
   /// Called in order; not owned. A stop from any of them stops the run.
   std::vector<VerifyCallback*> callbacks;
 };

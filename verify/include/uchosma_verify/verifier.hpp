@@ -50,6 +50,8 @@ struct WorstCase {
   std::vector<CaseResult> explicit_ics; ///< the problem's `ics`
   std::vector<CaseResult> adversarial;  ///< best case of each adversarial start
   int adversarial_evaluations = 0;      ///< simulations spent by the adversarial refinement
+  /// The grid and explicit-IC runs came from VerifyOptions::scenario_runs (not simulated here).
+  bool runs_given = false;
   std::string disturbance;              ///< the disturbance of the scenario (expression)
   // The account of the cases (summarize_runs, uchosma/sim/summary.hpp). The worst case, peak |u|,
   // the total variation rate and ∫u² are over everything above; statuses and the settled fraction
@@ -84,6 +86,10 @@ struct VerificationResult {
   double elapsed_seconds = 0.0;
   std::map<std::string, double> stage_seconds;  ///< wall time per stage (reported under "timing")
 };
+
+/// The options of the worst case's runs (grid, explicit ICs, adversarial): the problem's, with
+/// sup |dF/dt| tracked, and sup |x| for plants with internal dynamics or a Delta_box.
+SimOptions scenario_sim_options(const Problem& problem);
 
 /// Runs the whole verification of a loaded problem. Throws for misuse only; numerical outcomes
 /// are in the result.

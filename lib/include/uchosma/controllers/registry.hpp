@@ -22,6 +22,7 @@ struct ControllerSpec {
   std::string variant;                               ///< "" = the kind's default
   std::string phi2;                                  ///< "" = corrected (uchosma, sta kinds)
   std::map<std::string, std::vector<double>> params;  ///< e.g. {"k", {5, 6}}, {"alpha", {0.5}}
+  bool operator==(const ControllerSpec&) const = default;
 };
 
 /// Thrown by a factory for a spec it cannot build; `key` names the parameter ("" if none) and

@@ -85,6 +85,7 @@ struct SimulationSettings {
   std::vector<double> encoder_counts; ///< counts per revolution per loop (0 = no quantisation)
   std::vector<double> u_limit;        ///< actuator saturation per input (0 = none)
   long long max_steps = 200000000;    ///< work limit per trajectory
+  bool operator==(const SimulationSettings&) const = default;
 };
 
 struct TuningSettings {

@@ -71,6 +71,7 @@ struct SimOptions {
   double ode_rtol = 1e-9;        ///< CVODE tolerances (`sampled`, plant_integrator = cvode)
   double ode_atol = 1e-12;
 
+  bool operator==(const SimOptions&) const = default;
   bool IsValid(std::string* why) const;
   /// `dwell`, or when it is < 0 the default: 5 % of the horizon and at least 100 steps (of
   /// `settings.step`), at most half the horizon.
