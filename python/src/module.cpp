@@ -366,6 +366,7 @@ std::string tune_json(const Problem& problem, const py::dict& options, py::objec
   kw.take("global_stages", &to.global_stages);
   kw.take("local_starts", &to.local_starts);
   kw.take("checkpoint_every", &to.checkpoint_every);
+  kw.take("checkpoint_seconds", &to.checkpoint_seconds);
   std::optional<std::string> resume;
   kw.take("resume", &resume);
   kw.done();

@@ -151,8 +151,9 @@ def tune(problem, out_dir=None, verify=None, callback=None, resume=None, **optio
     Options (the program's defaults): ``optimizer`` ("default"), ``budget`` (1000), ``seed``
     (1), ``threads`` (0), ``loops`` (every uchosma loop), ``tune_step`` (0: automatic),
     ``max_rounds`` (4), ``exchange_tolerance`` (0.02), ``add_per_round`` (3),
-    ``global_stages`` (1), ``local_starts`` ("best"), ``checkpoint_every`` (10). ``resume``: a checkpoint (dict, or the path of checkpoint.json) of
-    an earlier run of the same set-up.
+    ``global_stages`` (1), ``local_starts`` ("best"), ``checkpoint_every`` (10),
+    ``checkpoint_seconds`` (1.0). ``resume``: a checkpoint (dict, or the path of checkpoint.json)
+    of an earlier run of the same set-up.
 
     ``verify``: None (no verification), "conditions" or "full": the verification that ends
     ``uchosma-tune --verify`` (then summary.json's ``verification`` and ``verified``).

@@ -82,6 +82,39 @@ TEST(Tune, InterruptedAndResumedRunEndsWhereAnUninterruptedOneDoes) {
   for (std::size_t i = 0; i < full.log.size(); ++i) EXPECT_EQ(resumed.log[i].eval.value, full.log[i].eval.value);
 }
 
+// Periodic checkpoints: every checkpoint_every evaluations with checkpoint_seconds = 0; with a
+// long checkpoint_seconds only the first periodic one and the final one. The final checkpoint and
+// the result are the same either way.
+TEST(Tune, CheckpointSecondsThrottlesThePeriodicCheckpointsOnly) {
+  const Problem p = tiny_problem();
+  auto run = [&](double seconds, int* calls, nlohmann::json* last) {
+    TuneOptions o = small_options();
+    o.checkpoint_every = 5;
+    o.checkpoint_seconds = seconds;
+    o.on_checkpoint = [=](const nlohmann::json& c) {
+      ++*calls;
+      *last = c;
+    };
+    return tune(p, o);
+  };
+  int every = 0, throttled = 0;
+  nlohmann::json last_every, last_throttled;
+  const TuneResult a = run(0.0, &every, &last_every);
+  const TuneResult b = run(1e9, &throttled, &last_throttled);
+  ASSERT_GE(a.evaluations, 10);
+  EXPECT_EQ(every, static_cast<int>(a.evaluations / 5) + 1);
+  EXPECT_EQ(throttled, 2);
+  EXPECT_EQ(last_every.dump(), last_throttled.dump());
+  EXPECT_EQ(a.theta, b.theta);
+  std::string why;
+  TuneOptions bad = small_options();
+  for (double s : {-1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    bad.checkpoint_seconds = s;
+    EXPECT_FALSE(bad.IsValid(&why));
+    EXPECT_THAT(why, ::testing::HasSubstr("checkpoint_seconds"));
+  }
+}
+
 TEST(Tune, CheckpointOfAnotherSetUpIsRejected) {
   const Problem p = tiny_problem();
   TuneOptions o = small_options();

@@ -148,6 +148,8 @@ bool TuneOptions::IsValid(std::string* why) const {
     return fail(fmt::format("exchange_tolerance = {}: must be >= 0", exchange_tolerance));
   if (add_per_round < 1) return fail(fmt::format("add_per_round = {}: must be >= 1", add_per_round));
   if (checkpoint_every < 1) return fail(fmt::format("checkpoint_every = {}: must be >= 1", checkpoint_every));
+  if (!(checkpoint_seconds >= 0.0) || !std::isfinite(checkpoint_seconds))
+    return fail(fmt::format("checkpoint_seconds = {}: must be finite and >= 0", checkpoint_seconds));
   if (global_stages < 1 || global_stages > 16)
     return fail(fmt::format("global_stages = {}: must be between 1 and 16", global_stages));
   if (global_stages > 1 && !(st.size() == 2 && tuner::is_global_backend(st[0])))
@@ -507,8 +509,11 @@ class Pipeline {
       p.stage = stage_name_;
       options_.progress(p);
     }
-    if (options_.on_checkpoint && count % options_.checkpoint_every == 0 && count > ev_.replayed())
+    if (options_.on_checkpoint && count % options_.checkpoint_every == 0 && count > ev_.replayed() &&
+        (last_checkpoint_ < 0.0 || elapsed() - last_checkpoint_ >= options_.checkpoint_seconds)) {
+      last_checkpoint_ = elapsed();
       options_.on_checkpoint(make_checkpoint(false));
+    }
     if (options_.after_evaluation) options_.after_evaluation(count);
   }
 
@@ -711,6 +716,7 @@ class Pipeline {
   TuneResult result_;
   std::optional<SettlingObjective> check_all_;  ///< the acceptance scans' objective (full grid, problem step)
   std::vector<SimResult> best_runs_;           ///< result_.best_full's runs (full_, in order)
+  double last_checkpoint_ = -1.0;              ///< elapsed() at the last periodic checkpoint
   std::vector<double> u_cur_;                    ///< where the next round starts (unit cube)
   long long scan_sims_ = 0;
   bool have_best_ = false, best_feasible_ = false;

@@ -71,10 +71,15 @@ struct TuneOptions {
   /// Where round 0's local stage starts: "best" (the best distinct points of all the global
   /// stages together) or "each_stage" (the best point of each global stage).
   std::string local_starts = "best";
-  /// Called with the checkpoint every `checkpoint_every` evaluations and at the end (uchosma-tune
-  /// writes it to DIR/checkpoint.json).
+  /// Called with the checkpoint every `checkpoint_every` evaluations, at most once per
+  /// `checkpoint_seconds` of wall time (the first one always), and at the end and on an interrupt
+  /// (uchosma-tune writes it to DIR/checkpoint.json). The checkpoint holds the whole evaluation
+  /// log, so writing it every 10 evaluations of a fast problem cost ~2 % of the run (robot_arm);
+  /// a hard kill loses at most the evaluations of the last `checkpoint_seconds`, which --resume
+  /// runs again. 0 = every checkpoint_every evaluations.
   std::function<void(const nlohmann::json&)> on_checkpoint;
   int checkpoint_every = 10;
+  double checkpoint_seconds = 1.0;
   std::optional<nlohmann::json> resume;  ///< a checkpoint of an earlier run of the same set-up
   /// Called in order; not owned. A stop from any of them stops the run.
   std::vector<TuneCallback*> callbacks;
