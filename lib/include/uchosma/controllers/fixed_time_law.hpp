@@ -25,8 +25,8 @@
 // usual reference for the η = 0 form; their statement could not be consulted (docs/theory.md
 // §13), so nothing here relies on it.
 //
-// The formula exists once: nominal_law<T> of uchosma_law.hpp (its terms nominal_low_term and
-// nominal_high_term), on the plain data NominalLaw with the high-degree part filled (variant
+// The formula exists once: nominal_law<T> of uchosma_law.hpp (its terms nominal_inner,
+// nominal_outer and nominal_high_term), on the plain data NominalLaw with the high-degree part filled (variant
 // fixed_time). The functions below are the theory's view of it on FixedTimeGains (vectors, one
 // entry per chain coordinate): each converts the gains to that plain data and calls the same
 // template the simulation engines run, for any scalar type with ScalarOps<T>

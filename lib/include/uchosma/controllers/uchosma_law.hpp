@@ -14,8 +14,8 @@
 // η = 0 gives Bhat–Bernstein's law (paper eq. 23): u = −Σ k_i ⌈x_i⌋^{α_i}.
 // The law is written once, nominal_law<T> over the scalar type (math/scalar_ops.hpp): the scalar
 // engines, the vector engine, the controllers and the theory's fixed_time_law.hpp all evaluate
-// this template (its two terms, nominal_low_term and nominal_high_term, are the only place the
-// formula is written).
+// this template (its terms, nominal_inner/nominal_outer and nominal_high_term, are the only place
+// the formula is written).
 #include <cmath>
 #include <string>
 #include <string_view>
@@ -71,12 +71,31 @@ struct NominalLaw {
   PowerForm beta[kMaxLawOrder];
 };
 
-/// Term i of the low-degree part: k_i ⌈s_i⌋^{p_i}, s_i = x_i + η_i ⌈x_i⌋^{q_i}.
+/// The inner part of term i of the low-degree part: s_i = x_i + η_i ⌈x_i⌋^{q_i}.
 template <class T>
-T nominal_low_term(const NominalLaw& g, int i, const T& xi) {
-  using Ops = ScalarOps<T>;
-  const T s = xi + T(g.eta[i]) * Ops::signed_power(g.q[i], xi);
-  return T(g.k[i]) * Ops::signed_power(g.p[i], s);
+T nominal_inner(const NominalLaw& g, int i, const T& xi) {
+  return xi + T(g.eta[i]) * ScalarOps<T>::signed_power(g.q[i], xi);
+}
+
+/// Term i of the low-degree part from its inner part: k_i ⌈s_i⌋^{p_i}.
+template <class T>
+T nominal_outer(const NominalLaw& g, int i, const T& si) {
+  return T(g.k[i]) * ScalarOps<T>::signed_power(g.p[i], si);
+}
+
+/// −Σ k_i ⌈s_i⌋^{p_i}, the inner parts s_i of every term first, then the outer powers. Each term
+/// is a chain of two dependent powers, the terms are independent: issued term after term, a
+/// term's second power waits for its first before the next term's first is reached, while side
+/// by side the core overlaps the terms' powers (the vector engine's single-vector step, which the
+/// tuner's evaluations run, is bound by this chain). The same operations in the same order of
+/// summation, so the same value.
+template <class T>
+T nominal_low_sum(const NominalLaw& g, const T* x) {
+  T s[kMaxLawOrder];
+  for (int i = 0; i < g.n; ++i) s[i] = nominal_inner(g, i, x[i]);
+  T u(0.0);
+  for (int i = 0; i < g.n; ++i) u = u - nominal_outer(g, i, s[i]);
+  return u;
 }
 
 /// Term i of the high-degree part: k∞_i ⌈x_i⌋^{β_i} (docs/theory.md §13).
@@ -89,8 +108,7 @@ T nominal_high_term(const NominalLaw& g, int i, const T& xi) {
 /// (the second sum is empty except for variant fixed_time).
 template <class T>
 T nominal_law(const NominalLaw& g, const T* x) {
-  T u(0.0);
-  for (int i = 0; i < g.n; ++i) u = u - nominal_low_term(g, i, x[i]);
+  T u = nominal_low_sum(g, x);
   for (int i = 0; i < g.n_high; ++i) u = u - nominal_high_term(g, i, x[i]);
   return u;
 }
@@ -98,9 +116,7 @@ T nominal_law(const NominalLaw& g, const T* x) {
 /// The low-degree part alone: −Σ k_i ⌈s_i⌋^{p_i}.
 template <class T>
 T nominal_low_part(const NominalLaw& g, const T* x) {
-  T u(0.0);
-  for (int i = 0; i < g.n; ++i) u = u - nominal_low_term(g, i, x[i]);
-  return u;
+  return nominal_low_sum(g, x);
 }
 
 /// The high-degree part alone: −Σ_{i ≤ n_high} k∞_i ⌈x_i⌋^{β_i} (0 unless fixed_time).
