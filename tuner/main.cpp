@@ -26,7 +26,6 @@
 #include "uchosma/sim/simulate.hpp"
 #include "uchosma/theory/minimum_time.hpp"
 #include "uchosma_tuner/backends.hpp"
-#include "uchosma_tuner/gap.hpp"
 #include "uchosma_tuner/tuner.hpp"
 #include "uchosma_verify/conditions_check.hpp"
 #include "uchosma_verify/report_writer.hpp"

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "uchosma/theory/minimum_time.hpp"
 #include "uchosma/tune_folder.hpp"
 #include "uchosma_verify/conditions_check.hpp"
 
@@ -42,10 +41,13 @@ void tune_once(const TuneOptions& options, const Problem& problem, TuneSummary* 
   s.tuned_peak_u = r.best_full.peak_u;
   s.worst_ic = r.worst_ic;
   s.binding = r.binding;
-  // The gap to any controller with the same actuator bound (gap.hpp), beside the tuned worst case.
-  if (!r.worst_ic.empty())
-    s.minimum_time = tuner::minimum_time_gap(problem, problem.tuning.u_max, tuner::full_initial_conditions(problem),
-                                             r.worst_ic);
+  // The gap to any controller with the same actuator bound (uchosma_verify/minimum_time_gap.hpp),
+  // beside the tuned worst case.
+  if (!r.worst_ic.empty()) {
+    s.minimum_time = verifier::minimum_time_gap(problem, problem.tuning.u_max, tuner::full_initial_conditions(problem),
+                                                r.worst_ic);
+    s.minimum_time->u_max_source = "tuning.u_max";
+  }
   s.stages = r.stages;
   s.evaluations = r.evaluations;
   s.budget = r.budget;
@@ -111,39 +113,7 @@ std::string TuneSummary::BriefReport() const { return details.BriefReport(); }
 
 std::string TuneSummary::MinimumTimeReport() const {
   if (!minimum_time) return "";
-  const tuner::MinimumTimeGap& gap = *minimum_time;
-  if (!gap.computed) return "minimum-time bound not computed: " + gap.why;
-  bool reachable = false;
-  for (const std::string& r : gap.rate_sources) reachable = reachable || r == "reachable box";
-  std::string rates;
-  if (!reachable) {
-    rates = fmt::format("rate bound{} {}: actuator authority plus sup |d|", gap.rate_bounds.size() > 1 ? "s" : "",
-                        nlohmann::json(gap.rate_bounds).dump());
-  } else {  // per start: |e_n'| over the box the runs from there cannot leave on [0, T]
-    auto at = [](const std::vector<uchosma::ReachableMinimumTime>& v) {
-      for (const auto& r : v)
-        if (!r.box.empty()) return fmt::format("A = {:.6g} on [0, {:.4g} s]", r.A, r.T);
-      return std::string("-");
-    };
-    rates = fmt::format("rate bounds over each start's reachable box, interval arithmetic: {} from the worst case's "
-                        "start, {} from the hardest",
-                        at(gap.reachable_at_worst_ic), at(gap.reachable_at_hardest_ic));
-  }
-  std::string text = fmt::format(
-      "worst case {} from {}; any controller with |u| <= {:.6g} needs >= {:.4g} s from there, and >= {:.4g} s "
-      "from the scenario's hardest start {} ({})",
-      format_settling_time(details.best_full.worst_settling), nlohmann::json(worst_ic).dump(), gap.u_max,
-      gap.at_worst_ic, gap.over_scenario, nlohmann::json(gap.hardest_ic).dump(), rates);
-  // Say how the bound was obtained where it is not the closed form of orders 1 and 2.
-  std::string how;
-  for (const std::string& m : gap.methods)
-    if (m != describe(MinimumTimeMethod::closed_form) && how.find(m) == std::string::npos)
-      how += (how.empty() ? "" : "; ") + m;
-  if (gap.fallbacks > 0)
-    how += fmt::format("{}{} initial condition(s) fell back to the order-2 bound", how.empty() ? "" : "; ",
-                       gap.fallbacks);
-  if (!how.empty()) text += " [" + how + "]";
-  return text;
+  return verifier::describe(*minimum_time, format_settling_time(details.best_full.worst_settling));
 }
 
 std::string TuneSummary::DeltaEstimateReport() const {

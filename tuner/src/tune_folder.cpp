@@ -31,7 +31,7 @@ nlohmann::json to_json(const Problem& problem, const TuneOptions& options, const
   summary["binding"] = nlohmann::json::array();
   for (const auto& b : ts.binding) summary["binding"].push_back(tuner::to_json(b));
   summary["worst_ic"] = ts.worst_ic;
-  if (ts.minimum_time) summary["minimum_time"] = tuner::to_json(*ts.minimum_time);
+  if (ts.minimum_time) summary["minimum_time"] = verifier::to_json(*ts.minimum_time);
   if (ts.Delta_estimate) {
     const DeltaEstimate& e = *ts.Delta_estimate;
     nlohmann::json rounds = nlohmann::json::array();

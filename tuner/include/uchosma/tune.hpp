@@ -16,7 +16,7 @@
 
 #include "uchosma/problem/problem.hpp"
 #include "uchosma/tune_options.hpp"
-#include "uchosma_tuner/gap.hpp"
+#include "uchosma_verify/minimum_time_gap.hpp"
 #include "uchosma_tuner/tuner.hpp"
 
 namespace uchosma {
@@ -56,7 +56,7 @@ struct TuneSummary {
   std::vector<tuner::Binding> binding; ///< what binds at the result (tuner/README.md "What binds")
   /// The time no controller with |u| ≤ u_max can beat (docs/theory.md §12); computed = false with
   /// `why` when it cannot be, absent when no gains were evaluated.
-  std::optional<tuner::MinimumTimeGap> minimum_time;
+  std::optional<verifier::MinimumTimeGap> minimum_time;
   std::vector<std::string> stages;     ///< what each back end and scan reported, in order
   long long evaluations = 0, simulations = 0;
   long long budget = 0;               ///< the options' budget: what the search could spend

@@ -1,5 +1,5 @@
-// The minimum-time gap (gap.hpp).
-#include "uchosma_tuner/gap.hpp"
+// The minimum-time gap (minimum_time_gap.hpp).
+#include "uchosma_verify/minimum_time_gap.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include "uchosma/sim/simulate.hpp"
 #include "uchosma/theory/minimum_time.hpp"
 
-namespace uchosma::tuner {
+namespace uchosma::verifier {
 
 MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std::vector<std::vector<double>>& ics,
                                 const std::vector<double>& worst_ic) {
@@ -140,8 +140,12 @@ nlohmann::json to_json(const std::vector<ReachableMinimumTime>& boxes, const std
 }  // namespace
 
 nlohmann::json to_json(const MinimumTimeGap& g) {
-  if (!g.computed) return {{"computed", false}, {"why", g.why}};
-  return {{"computed", true},
+  if (!g.computed) {
+    nlohmann::json j = {{"computed", false}, {"why", g.why}};
+    if (!g.u_max_source.empty()) j["u_max_source"] = g.u_max_source;
+    return j;
+  }
+  nlohmann::json j = {{"computed", true},
           {"u_max", g.u_max},
           {"rate_bounds", g.rate_bounds},
           {"methods", g.methods},
@@ -156,6 +160,46 @@ nlohmann::json to_json(const MinimumTimeGap& g) {
           {"at_worst_ic", g.at_worst_ic},
           {"hardest_ic", g.hardest_ic},
           {"over_scenario", g.over_scenario}};
+  if (!g.u_max_source.empty()) j["u_max_source"] = g.u_max_source;
+  return j;
 }
 
-}  // namespace uchosma::tuner
+std::string describe(const MinimumTimeGap& gap, const std::string& worst_settling) {
+  if (!gap.computed) return "minimum-time bound not computed: " + gap.why;
+  bool reachable = false;
+  for (const std::string& r : gap.rate_sources) reachable = reachable || r == "reachable box";
+  std::string rates;
+  if (!reachable) {
+    rates = fmt::format("rate bound{} {}: actuator authority plus sup |d|", gap.rate_bounds.size() > 1 ? "s" : "",
+                        nlohmann::json(gap.rate_bounds).dump());
+  } else {  // per start: |e_n'| over the box the runs from there cannot leave on [0, T]
+    auto at = [](const std::vector<ReachableMinimumTime>& v) {
+      for (const auto& r : v)
+        if (!r.box.empty()) return fmt::format("A = {:.6g} on [0, {:.4g} s]", r.A, r.T);
+      return std::string("-");
+    };
+    rates = fmt::format("rate bounds over each start's reachable box, interval arithmetic: {} from the worst case's "
+                        "start, {} from the hardest",
+                        at(gap.reachable_at_worst_ic), at(gap.reachable_at_hardest_ic));
+  }
+  // The u_max the problem states goes unsaid; one taken from the run is named.
+  const std::string source =
+      gap.u_max_source.empty() || gap.u_max_source == "tuning.u_max" ? "" : " (" + gap.u_max_source + ")";
+  std::string text = fmt::format(
+      "worst case {} from {}; any controller with |u| <= {:.6g}{} needs >= {:.4g} s from there, and >= {:.4g} s "
+      "from the scenario's hardest start {} ({})",
+      worst_settling, nlohmann::json(gap.worst_ic).dump(), gap.u_max, source, gap.at_worst_ic, gap.over_scenario,
+      nlohmann::json(gap.hardest_ic).dump(), rates);
+  // Say how the bound was obtained where it is not the closed form of orders 1 and 2.
+  std::string how;
+  for (const std::string& m : gap.methods)
+    if (m != describe(MinimumTimeMethod::closed_form) && how.find(m) == std::string::npos)
+      how += (how.empty() ? "" : "; ") + m;
+  if (gap.fallbacks > 0)
+    how += fmt::format("{}{} initial condition(s) fell back to the order-2 bound", how.empty() ? "" : "; ",
+                       gap.fallbacks);
+  if (!how.empty()) text += " [" + how + "]";
+  return text;
+}
+
+}  // namespace uchosma::verifier

@@ -1,5 +1,6 @@
-// The gap to any controller (gap.hpp) on problems/chain3.toml, a loop of order 3: computed with
-// the order-3 switching-time bound, which says more than the order-2 bound of (e2, e3) alone.
+// The gap to any controller (uchosma_verify/minimum_time_gap.hpp) on problems/chain3.toml, a loop
+// of order 3: computed with the order-3 switching-time bound, which says more than the order-2
+// bound of (e2, e3) alone.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,9 +11,9 @@
 #include "uchosma/plants/reachable_bound.hpp"
 #include "uchosma/problem/problem_file.hpp"
 #include "uchosma/theory/minimum_time.hpp"
-#include "uchosma_tuner/gap.hpp"
+#include "uchosma_verify/minimum_time_gap.hpp"
 
-namespace uchosma::tuner {
+namespace uchosma::verifier {
 namespace {
 
 TEST(MinimumTimeGap, OrderThreeIsComputedWithTheSwitchingTimeBound) {
@@ -98,4 +99,4 @@ TEST(MinimumTimeGap, TheReachableBoundIsAtMostTheChainBoundWithTheRateAtTheStart
 }
 
 }  // namespace
-}  // namespace uchosma::tuner
+}  // namespace uchosma::verifier
