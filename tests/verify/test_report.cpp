@@ -246,6 +246,44 @@ TEST_F(ReportTest, NoGridAndNoUniformityStillGiveAReport) {
   EXPECT_EQ(count(slurp(files_.html), "<svg"), 1u);
 }
 
+// The gap to any controller: its own section with u_max's source, both bounds and the worst
+// case's own time; a bound not computed says why; no section when the stage did not run.
+TEST_F(ReportTest, TheGapToAnyControllerHasItsSection) {
+  VerificationResult r = fixture::result();
+  write("nogap", r);
+  EXPECT_EQ(slurp(files_.markdown).find("The gap to any controller"), std::string::npos);
+  MinimumTimeGap g;
+  g.computed = true;
+  g.u_max = 12.5;
+  g.u_max_source = "the gains' peak |u|";
+  g.rate_bounds = {13.0};
+  g.rate_sources = {"state-independent"};
+  g.methods = {"closed form"};
+  g.worst_ic = r.worst_case.worst.ic;
+  g.at_worst_ic = 0.4321;
+  g.hardest_ic = {2.0, 3.0};
+  g.over_scenario = 0.5432;
+  r.minimum_time = g;
+  write("gap", r);
+  const std::string md = slurp(files_.markdown), html = slurp(files_.html);
+  EXPECT_NE(md.find("## The gap to any controller"), std::string::npos);
+  EXPECT_NE(md.find("| u_max (the gains' peak \\|u\\|) | 12.5 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("≥ 0.4321 s"), std::string::npos);
+  EXPECT_NE(md.find("≥ 0.5432 s"), std::string::npos);
+  EXPECT_NE(html.find("<h2>The gap to any controller</h2>"), std::string::npos);
+  EXPECT_NE(html.find("no controller whose input stays within what these gains used settles faster"), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(slurp(files_.json));
+  EXPECT_EQ(j.at("minimum_time").at("u_max_source"), "the gains' peak |u|");
+  EXPECT_EQ(j.at("minimum_time").at("at_worst_ic"), 0.4321);
+
+  MinimumTimeGap none;
+  none.why = "plant 'x' states no bound";
+  none.u_max_source = "tuning.u_max";
+  r.minimum_time = none;
+  write("gap_none", r);
+  EXPECT_NE(slurp(files_.markdown).find("Not computed: plant 'x' states no bound."), std::string::npos);
+}
+
 TEST_F(ReportTest, GnuplotFailureNamesTheScriptAndWritesNothing) {
   ASSERT_EQ(::setenv("UCHOSMA_GNUPLOT", "false", 1), 0);
   dir_ = fs::temp_directory_path() / ("uchosma-report-fail-" + std::to_string(::getpid()));

@@ -292,6 +292,45 @@ void worst_case_section(Document& doc, const WorstCase& wc) {
   }
 }
 
+// The gap to any controller (docs/theory.md §12): what no controller within the same input bound
+// can beat, beside the worst case above.
+void minimum_time_section(Document& doc, const VerificationResult& r) {
+  if (!r.minimum_time) return;
+  const MinimumTimeGap& g = *r.minimum_time;
+  doc.heading(2, "The gap to any controller");
+  const bool stated = g.u_max_source == "tuning.u_max";
+  doc.paragraph(fmt::format("A lower bound on the settling time of every controller whose inputs obey |u| ≤ u_max, "
+                            "u_max {} (README.md, \"The gap to any controller\").",
+                            stated ? "the problem's tuning.u_max"
+                                   : "the peak |u| these gains used over the scenario (the problem has no tuning.u_max): "
+                                     "no controller whose input stays within what these gains used settles faster"));
+  if (!g.computed) {
+    doc.paragraph("Not computed: " + g.why + ".", "note");
+    return;
+  }
+  const auto& w = r.worst_case.worst.result;
+  Table t;
+  t.header = {"quantity", "value"};
+  t.rows.push_back(kv("u_max (" + g.u_max_source + ")", num(g.u_max)));
+  t.rows.push_back(kv("from the worst case's start " + vec(g.worst_ic),
+                      std::string("≥ ") + num(g.at_worst_ic, 4) + " s (these gains: " + settling_text(w) + ")"));
+  t.rows.push_back(kv("from the scenario's hardest start " + vec(g.hardest_ic), std::string("≥ ") + num(g.over_scenario, 4) + " s"));
+  std::string rates;
+  for (std::size_t m = 0; m < g.rate_bounds.size(); ++m)
+    rates += fmt::format("{}{} ({}; {})", m ? ", " : "", num(g.rate_bounds[m]),
+                         m >= g.rate_sources.size()            ? std::string()
+                         : g.rate_sources[m] == "reachable box" ? "the reachable box of the hardest start"
+                                                                : g.rate_sources[m],
+                         m < g.methods.size() ? g.methods[m] : "");
+  t.rows.push_back(kv("rate bound per measured loop (source; method)", rates));
+  if (g.fallbacks > 0)
+    t.rows.push_back(kv("starts that fell back to the order-2 bound", std::to_string(g.fallbacks), "warn"));
+  if (r.worst_case.peak_u > g.u_max)
+    t.rows.push_back(kv("these gains' peak |u|", num(r.worst_case.peak_u) + " exceeds u_max: the bound is not one on them",
+                        "warn"));
+  doc.table(std::move(t));
+}
+
 void uniformity_section(Document& doc, const VerificationResult& r, report::Plot* plot) {
   doc.heading(2, "Uniformity study: T(R)");
   if (!r.uniformity) {
@@ -436,6 +475,7 @@ ReportFiles write_report(const Problem& problem, const VerificationResult& resul
   conditions_section(doc, result.conditions);
   lemma1_section(doc, result);
   worst_case_section(doc, wc);
+  minimum_time_section(doc, result);
   scenario_rate_section(doc, result.delta_scenario);
   if (result.conditions.delta_box)
     doc.paragraph("Interval bound over Delta_box: " + describe(*result.conditions.delta_box) +

@@ -463,6 +463,31 @@ SimOptions scenario_sim_options(const Problem& problem) {
   return sim;
 }
 
+MinimumTimeGap scenario_minimum_time(const Problem& problem, const WorstCase& wc) {
+  const bool stated = problem.tuning.u_max > 0.0;
+  // Without an actuator bound, the input these gains used: no controller whose input stays within
+  // it settles faster (docs/theory.md §12).
+  const double u_max = stated ? problem.tuning.u_max : wc.peak_u;
+  MinimumTimeGap gap;
+  if (!stated && !(std::isfinite(u_max) && u_max > 0.0)) {
+    gap.u_max = u_max;
+    gap.worst_ic = wc.worst.ic;
+    gap.why = fmt::format("no tuning.u_max and the gains' peak |u| over the scenario is {:.6g}: no actuator bound to "
+                          "state a minimum time with", u_max);
+  } else {
+    try {
+      gap = minimum_time_gap(problem, u_max, problem.scenario.initial_conditions(), wc.worst.ic);
+    } catch (const std::exception& ex) {
+      gap = MinimumTimeGap{};
+      gap.u_max = u_max;
+      gap.worst_ic = wc.worst.ic;
+      gap.why = ex.what();
+    }
+  }
+  gap.u_max_source = stated ? "tuning.u_max" : "the gains' peak |u|";
+  return gap;
+}
+
 VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   VerificationResult res;
@@ -522,6 +547,12 @@ VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) 
   end_stage("lemma1");
 
   if (!estimate) worst_case_stage(problem);
+  // The gap to any controller beside the worst case (README.md, "The gap to any controller").
+  if (!stop_requested(o) && !res.worst_case.worst.ic.empty()) {
+    report_progress(o, "minimum time", 0.0);
+    res.minimum_time = scenario_minimum_time(problem, res.worst_case);
+  }
+  end_stage("minimum_time");
   UniformityOptions uo;
   uo.max_exponent = o.uniformity_max_exponent;
   uo.threads = o.threads;
@@ -662,6 +693,7 @@ nlohmann::json to_json(const VerificationResult& r) {
                      {"grid_shape", wc.grid_shape},
                      {"grid_runs", wc.runs_given ? "given" : "simulated"},
                      {"settling_map", map}};
+  j["minimum_time"] = r.minimum_time ? to_json(*r.minimum_time) : nlohmann::json(nullptr);
   j["Delta"]["scenario"] = to_json(r.delta_scenario);
   j["internal_dynamics"] = r.internal_dynamics ? to_json(*r.internal_dynamics) : nlohmann::json(nullptr);
   j["uniformity"] = r.uniformity ? to_json(*r.uniformity) : nlohmann::json(nullptr);
@@ -704,6 +736,13 @@ std::string format_summary(const VerificationResult& r) {
                      wc.adversarial_evaluations);
   out += fmt::format("  peak |u| = {:.4g} at {}; chattering: total variation up to {:.4g} per s\n",
                      wc.peak_u, nlohmann::json(wc.peak_u_ic).dump(), wc.max_total_variation_rate);
+  if (r.minimum_time)
+    out += fmt::format("  {}\n", describe(*r.minimum_time, wc.worst.result.settling_time
+                                                             ? fmt::format("{:.4g} s", *wc.worst.result.settling_time)
+                                                             : describe_settling(wc.worst.result)));
+  if (r.minimum_time && r.minimum_time->computed && wc.peak_u > r.minimum_time->u_max)
+    out += fmt::format("    these gains' peak |u| = {:.4g} exceeds u_max = {:.6g}: the bound is not one on them\n", wc.peak_u,
+                       r.minimum_time->u_max);
   const ScenarioRate& ds = r.delta_scenario;
   if (ds.observed)
     out += fmt::format("  Delta: {} {:.6g}, |dF/dt| observed over the scenario {:.6g} (at t = {:.6g} s, x = {}, "

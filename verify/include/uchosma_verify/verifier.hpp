@@ -21,6 +21,7 @@
 #include "uchosma_verify/conditions_check.hpp"
 #include "uchosma_verify/internal_dynamics.hpp"
 #include "uchosma_verify/lemma1_test.hpp"
+#include "uchosma_verify/minimum_time_gap.hpp"
 #include "uchosma_verify/uniformity.hpp"
 
 namespace uchosma::verifier {
@@ -78,6 +79,11 @@ struct VerificationResult {
   /// Whether the physical state stayed bounded over the worst case's runs, for plants with
   /// internal dynamics (Plant::internal_dynamics_dim > 0); empty otherwise.
   std::optional<InternalDynamics> internal_dynamics;
+  /// The gap to any controller beside the worst case (docs/theory.md §12): with tuning.u_max, or
+  /// the peak |u| of the worst case's runs when the problem has none (u_max_source says which).
+  /// computed = false with `why` when there is no bound; absent when the worst case did not run
+  /// or the run was interrupted before it.
+  std::optional<MinimumTimeGap> minimum_time;
   std::optional<UniformityStudy> uniformity;
   std::optional<Comparison> comparison;  ///< when a comparison was asked for (not in the verdict)
   Verdict verdict = Verdict::inconclusive;
@@ -95,8 +101,13 @@ SimOptions scenario_sim_options(const Problem& problem);
 /// are in the result.
 VerificationResult verify_problem(const Problem& problem, const VerifyOptions& options);
 
+/// The gap to any controller for a verified worst case (VerificationResult::minimum_time): u_max
+/// is the problem's tuning.u_max when > 0, else `wc.peak_u`; the starts are the scenario's grid
+/// and explicit ics, and wc.worst.ic. Never throws: a failure is `why`.
+MinimumTimeGap scenario_minimum_time(const Problem& problem, const WorstCase& wc);
+
 /// The report.json object (extends to_json(ConditionsCheck) with lemma1_test, worst_case,
-/// uniformity, verdict, reasons; README.md documents every field). Timings are under "timing"
+/// minimum_time, uniformity, verdict, reasons; README.md documents every field). Timings are under "timing"
 /// so that everything else is byte-identical for the same problem, seed and any thread count.
 nlohmann::json to_json(const VerificationResult& result);
 
