@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <unistd.h>
@@ -182,6 +183,12 @@ TEST(Api, ConditionsVerdictOfKnownGains) {
   EXPECT_NE(s.FullReport().find("sta_gain_1"), std::string::npos);
 }
 
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
+  return n;
+}
+
 // A path of this process's own under the temporary directory: ctest runs of other build trees
 // on the same machine must not share it.
 fs::path unique_temp_path(const std::string& stem) {
@@ -244,7 +251,8 @@ TEST(Api, TunedVerificationReusesTheAcceptanceScanAndEqualsOneThatRunsTheGrid) {
   TuneSummary runs_grid = s;
   runs_grid.details.scenario_runs = nullptr;
   nlohmann::json summary_reused = to_json(p, o, s), summary_fresh = to_json(p, o, runs_grid);
-  const TunedCheck reused = verify_tuned(p, o, s, TunedVerification::full, {}, {}, &summary_reused);
+  const fs::path out = unique_temp_path("uchosma_api_tuned_report");
+  const TunedCheck reused = verify_tuned(p, o, s, TunedVerification::full, out, {}, &summary_reused);
   const TunedCheck fresh = verify_tuned(p, o, runs_grid, TunedVerification::full, {}, {}, &summary_fresh);
   nlohmann::json a = verifier::to_json(reused.summary.details), b = verifier::to_json(fresh.summary.details);
   EXPECT_EQ(a["worst_case"]["grid_runs"], "given");
@@ -256,6 +264,18 @@ TEST(Api, TunedVerificationReusesTheAcceptanceScanAndEqualsOneThatRunsTheGrid) {
   EXPECT_EQ(a.dump(), b.dump());
   EXPECT_EQ(summary_reused.dump(), summary_fresh.dump());
   EXPECT_EQ(reused.verified, fresh.verified);
+  // The gap to any controller is the verifier's, with the problem's tuning.u_max as the tuner's
+  // summary.json has it; the tuner adds "what binds" and no second gap section.
+  ASSERT_TRUE(a["minimum_time"].is_object());
+  EXPECT_EQ(a["minimum_time"]["u_max_source"], "tuning.u_max");
+  EXPECT_EQ(a["minimum_time"]["u_max"], p.tuning.u_max);
+  EXPECT_EQ(summary_reused["minimum_time"]["u_max"], p.tuning.u_max);
+  std::ifstream md_file(out / "report" / "report.md");
+  const std::string md((std::istreambuf_iterator<char>(md_file)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(count_of(md, "## The gap to any controller"), 1u) << md;
+  EXPECT_EQ(md.find("Tuning: the gap"), std::string::npos);
+  EXPECT_NE(md.find("## Tuning: what binds"), std::string::npos);
+  fs::remove_all(out);
 }
 
 // uchosma-verify writes report.json (--json) from the summary's details: the same fields.

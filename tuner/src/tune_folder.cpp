@@ -106,11 +106,8 @@ TunedCheck verify_tuned(const Problem& problem, const TuneOptions& options, cons
     if (ts.binding.empty()) binds.items.push_back("nothing: every free parameter and constraint has room");
     if (!ts.worst_ic.empty())
       binds.items.push_back("worst initial condition of the tuning scan: " + nlohmann::json(ts.worst_ic).dump());
-    verifier::ReportSection any{"Tuning: the gap to any controller",
-                                "A lower bound on the settling time of every controller whose inputs obey the same bound "
-                                "(README.md, \"The gap to any controller\").",
-                                {ts.MinimumTimeReport()}};
-    if (!out.empty()) verifier::write_report(check.tuned, vr, out / "report", {binds, any});
+    // The gap to any controller is the verifier's own section (VerificationResult::minimum_time).
+    if (!out.empty()) verifier::write_report(check.tuned, vr, out / "report", {binds});
     summary["verification"] = {{"verdict", std::string(to_string(vs.verdict))}, {"reasons", vs.reasons}};
     if (vs.verdict != Verdict::verified) {
       ok = false;
