@@ -64,6 +64,8 @@ TEST(MinimumTimeGap, StateDependentPlantsGetTheReachableBoxBound) {
     const nlohmann::json j = to_json(g);
     EXPECT_EQ(j["rate_sources"][0], "reachable box");
     EXPECT_EQ(j["reachable_at_hardest_ic"][0]["box"].size(), p.plant->state_dim());
+    // The starts run in parallel and are reduced in order: the same bound on two threads.
+    EXPECT_EQ(to_json(minimum_time_gap(p, p.tuning.u_max, ics, ics.front(), 2)).dump(), j.dump()) << name;
   }
 }
 

@@ -45,7 +45,7 @@ void tune_once(const TuneOptions& options, const Problem& problem, TuneSummary* 
   // beside the tuned worst case.
   if (!r.worst_ic.empty()) {
     s.minimum_time = verifier::minimum_time_gap(problem, problem.tuning.u_max, tuner::full_initial_conditions(problem),
-                                                r.worst_ic);
+                                                r.worst_ic, options.threads);
     s.minimum_time->u_max_source = "tuning.u_max";
   }
   s.stages = r.stages;

@@ -5,13 +5,14 @@
 
 #include <algorithm>
 
+#include "uchosma/sim/parallel_for.hpp"
 #include "uchosma/sim/simulate.hpp"
 #include "uchosma/theory/minimum_time.hpp"
 
 namespace uchosma::verifier {
 
 MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std::vector<std::vector<double>>& ics,
-                                const std::vector<double>& worst_ic) {
+                                const std::vector<double>& worst_ic, int threads) {
   MinimumTimeGap gap;
   gap.u_max = u_max;
   gap.worst_ic = worst_ic;
@@ -54,62 +55,82 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
       if (any_reachable) plant.state_from_chain(0.0, e->data(), x->data());
     }
   };
-  // methods: the method of the bound for each loop (order 3 can, in principle, fall back per
-  // initial condition to the order-2 bound; fallbacks counts those over `ics`).
-  gap.methods.assign(measured.size(), "");
-  std::string failure;  // the first start and loop without a bound
-  auto bound = [&](const std::vector<double>& ic, bool tally, std::vector<ReachableMinimumTime>* boxes) {
+  // One start's bound: the largest over the measured loops, each loop's box and method, or the
+  // reason there is none. Pure, so the starts run in parallel and are reduced in order below.
+  struct Outcome {
+    double time = 0.0;
+    std::vector<ReachableMinimumTime> boxes;
+    std::vector<MinimumTimeMethod> methods;
+    std::string failure;
+  };
+  auto bound = [&](const std::vector<double>& ic) {
+    Outcome out;
     std::vector<double> x, all;
     try {
       states_of(ic, &x, &all);
     } catch (const std::exception& ex) {
-      if (failure.empty()) failure = fmt::format("no physical state for the start {}: {}", nlohmann::json(ic).dump(), ex.what());
-      return 0.0;
+      out.failure = fmt::format("no physical state for the start {}: {}", nlohmann::json(ic).dump(), ex.what());
+      return out;
     }
-    boxes->assign(measured.size(), ReachableMinimumTime{});
-    double t = 0.0;
+    out.boxes.assign(measured.size(), ReachableMinimumTime{});
     for (std::size_t m = 0; m < measured.size(); ++m) {
       const int l = measured[m];
       MinimumTimeBound b;
       if (reachable[m]) {
         ReachableMinimumTime r = reachable_minimum_time(plant, l, x, u_max, problem.scenario.eps, problem.scenario.horizon);
         if (!r.computed) {
-          if (failure.empty())
-            failure = fmt::format("plant '{}' states no bound on loop {}'s rate from the start {}: {}", plant.kind(),
-                                  loops[static_cast<std::size_t>(l)].name, nlohmann::json(ic).dump(), r.why);
-          return 0.0;
+          out.failure = fmt::format("plant '{}' states no bound on loop {}'s rate from the start {}: {}", plant.kind(),
+                                    loops[static_cast<std::size_t>(l)].name, nlohmann::json(ic).dump(), r.why);
+          return out;
         }
         b.time = r.time;
         b.method = r.method;
-        (*boxes)[m] = std::move(r);
+        out.boxes[m] = std::move(r);
       } else {
         const auto begin = all.begin() + offsets[static_cast<std::size_t>(l)];
         const std::vector<double> e(begin, begin + loops[static_cast<std::size_t>(l)].order);
         b = min_time_to_box(e, gap.rate_bounds[m], problem.scenario.eps);
       }
-      if (b.method != MinimumTimeMethod::fallback_order2) gap.methods[m] = describe(b.method);
-      else if (tally) ++gap.fallbacks;
-      t = std::max(t, b.time);
+      out.methods.push_back(b.method);
+      out.time = std::max(out.time, b.time);
     }
-    return t;
+    return out;
   };
-  if (worst_ic.size() == ics.front().size()) gap.at_worst_ic = bound(worst_ic, false, &gap.reachable_at_worst_ic);
-  for (const auto& ic : ics) {
-    if (!failure.empty()) break;  // the gap is not computed: the other starts' boxes would be discarded
-    std::vector<ReachableMinimumTime> boxes;
-    const double t = bound(ic, true, &boxes);
-    if (gap.hardest_ic.empty() || t > gap.over_scenario) {
-      gap.over_scenario = t;
-      gap.hardest_ic = ic;
-      gap.reachable_at_hardest_ic = std::move(boxes);
-    }
-  }
+  // The worst case's start first, then the scenario's (a reachable box per start costs a few ms).
+  const bool with_worst = worst_ic.size() == ics.front().size();
+  std::vector<const std::vector<double>*> starts;
+  if (with_worst) starts.push_back(&worst_ic);
+  for (const auto& ic : ics) starts.push_back(&ic);
+  std::vector<Outcome> outcomes(starts.size());
+  parallel_for(starts.size(), threads, [&](std::size_t i) { outcomes[i] = bound(*starts[i]); });
+  std::string failure;  // the first start (in that order) and loop without a bound
+  for (const Outcome& o : outcomes)
+    if (failure.empty()) failure = o.failure;
   if (!failure.empty()) {
     MinimumTimeGap none;
     none.u_max = u_max;
     none.worst_ic = worst_ic;
     none.why = failure;
     return none;
+  }
+  // methods: the method of the bound for each loop (order 3 can, in principle, fall back per
+  // initial condition to the order-2 bound; fallbacks counts those over `ics`).
+  gap.methods.assign(measured.size(), "");
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    Outcome& o = outcomes[i];
+    const bool scenario_start = !with_worst || i > 0;
+    for (std::size_t m = 0; m < o.methods.size(); ++m) {
+      if (o.methods[m] != MinimumTimeMethod::fallback_order2) gap.methods[m] = describe(o.methods[m]);
+      else if (scenario_start) ++gap.fallbacks;
+    }
+    if (!scenario_start) {
+      gap.at_worst_ic = o.time;
+      gap.reachable_at_worst_ic = std::move(o.boxes);
+    } else if (gap.hardest_ic.empty() || o.time > gap.over_scenario) {
+      gap.over_scenario = o.time;
+      gap.hardest_ic = *starts[i];
+      gap.reachable_at_hardest_ic = std::move(o.boxes);
+    }
   }
   // A reachable loop's rate bound is its box's at the hardest start.
   for (std::size_t m = 0; m < measured.size(); ++m)

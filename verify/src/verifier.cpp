@@ -463,7 +463,7 @@ SimOptions scenario_sim_options(const Problem& problem) {
   return sim;
 }
 
-MinimumTimeGap scenario_minimum_time(const Problem& problem, const WorstCase& wc) {
+MinimumTimeGap scenario_minimum_time(const Problem& problem, const WorstCase& wc, int threads) {
   const bool stated = problem.tuning.u_max > 0.0;
   // Without an actuator bound, the input these gains used: no controller whose input stays within
   // it settles faster (docs/theory.md §12).
@@ -476,7 +476,7 @@ MinimumTimeGap scenario_minimum_time(const Problem& problem, const WorstCase& wc
                           "state a minimum time with", u_max);
   } else {
     try {
-      gap = minimum_time_gap(problem, u_max, problem.scenario.initial_conditions(), wc.worst.ic);
+      gap = minimum_time_gap(problem, u_max, problem.scenario.initial_conditions(), wc.worst.ic, threads);
     } catch (const std::exception& ex) {
       gap = MinimumTimeGap{};
       gap.u_max = u_max;
@@ -550,7 +550,7 @@ VerificationResult verify_problem(const Problem& given, const VerifyOptions& o) 
   // The gap to any controller beside the worst case (README.md, "The gap to any controller").
   if (!stop_requested(o) && !res.worst_case.worst.ic.empty()) {
     report_progress(o, "minimum time", 0.0);
-    res.minimum_time = scenario_minimum_time(problem, res.worst_case);
+    res.minimum_time = scenario_minimum_time(problem, res.worst_case, o.threads);
   }
   end_stage("minimum_time");
   UniformityOptions uo;

@@ -42,9 +42,10 @@ struct MinimumTimeGap {
   std::vector<ReachableMinimumTime> reachable_at_worst_ic, reachable_at_hardest_ic;
 };
 
-/// The bound for `ics` (the scenario's full set) and the tuned worst initial condition.
+/// The bound for `ics` (the scenario's full set) and the gains' worst initial condition. The
+/// starts' bounds run on `threads` threads (0: every core); the result does not depend on it.
 MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std::vector<std::vector<double>>& ics,
-                                const std::vector<double>& worst_ic);
+                                const std::vector<double>& worst_ic, int threads = 1);
 
 nlohmann::json to_json(const MinimumTimeGap& g);
 

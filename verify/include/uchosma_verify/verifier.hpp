@@ -103,8 +103,8 @@ VerificationResult verify_problem(const Problem& problem, const VerifyOptions& o
 
 /// The gap to any controller for a verified worst case (VerificationResult::minimum_time): u_max
 /// is the problem's tuning.u_max when > 0, else `wc.peak_u`; the starts are the scenario's grid
-/// and explicit ics, and wc.worst.ic. Never throws: a failure is `why`.
-MinimumTimeGap scenario_minimum_time(const Problem& problem, const WorstCase& wc);
+/// and explicit ics, and wc.worst.ic, on `threads` threads. Never throws: a failure is `why`.
+MinimumTimeGap scenario_minimum_time(const Problem& problem, const WorstCase& wc, int threads = 1);
 
 /// The report.json object (extends to_json(ConditionsCheck) with lemma1_test, worst_case,
 /// minimum_time, uniformity, verdict, reasons; README.md documents every field). Timings are under "timing"
