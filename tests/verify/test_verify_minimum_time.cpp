@@ -130,8 +130,12 @@ TEST(VerifyMinimumTime, TheBoundNeverExceedsTheVerifiedWorstCase) {
     const char* name;
     bool computed;
   } cases[] = {{"mass_spring_friction", true}, {"chain3", true}, {"uniform_sta", false}};
+  // Under the sanitizers the box's corners only (chain3's 125 runs of 2.5·10^5 steps are the cost):
+  // the bound over those starts is still at most their slowest run.
+  const int points = testing::full_or_light(1000, 2);
   for (const auto& [name, computed] : cases) {
-    const Problem p = testing::shipped(name);
+    Problem p = testing::shipped(name);
+    for (int& g : p.scenario.grid) g = std::min(g, points);
     const VerificationResult r = verify_problem(p, o);
     ASSERT_TRUE(r.minimum_time) << name;
     const MinimumTimeGap& g = *r.minimum_time;
