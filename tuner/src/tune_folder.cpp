@@ -31,7 +31,7 @@ nlohmann::json to_json(const Problem& problem, const TuneOptions& options, const
   summary["binding"] = nlohmann::json::array();
   for (const auto& b : ts.binding) summary["binding"].push_back(tuner::to_json(b));
   summary["worst_ic"] = ts.worst_ic;
-  if (ts.minimum_time) summary["minimum_time"] = tuner::to_json(*ts.minimum_time);
+  if (ts.minimum_time) summary["minimum_time"] = verifier::to_json(*ts.minimum_time);
   if (ts.Delta_estimate) {
     const DeltaEstimate& e = *ts.Delta_estimate;
     nlohmann::json rounds = nlohmann::json::array();
@@ -106,11 +106,8 @@ TunedCheck verify_tuned(const Problem& problem, const TuneOptions& options, cons
     if (ts.binding.empty()) binds.items.push_back("nothing: every free parameter and constraint has room");
     if (!ts.worst_ic.empty())
       binds.items.push_back("worst initial condition of the tuning scan: " + nlohmann::json(ts.worst_ic).dump());
-    verifier::ReportSection any{"Tuning: the gap to any controller",
-                                "A lower bound on the settling time of every controller whose inputs obey the same bound "
-                                "(README.md, \"The gap to any controller\").",
-                                {ts.MinimumTimeReport()}};
-    if (!out.empty()) verifier::write_report(check.tuned, vr, out / "report", {binds, any});
+    // The gap to any controller is the verifier's own section (VerificationResult::minimum_time).
+    if (!out.empty()) verifier::write_report(check.tuned, vr, out / "report", {binds});
     summary["verification"] = {{"verdict", std::string(to_string(vs.verdict))}, {"reasons", vs.reasons}};
     if (vs.verdict != Verdict::verified) {
       ok = false;
