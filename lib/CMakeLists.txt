@@ -34,7 +34,7 @@ function(uchosma_part name)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
-uchosma_part(control DIRS math theory controllers DEPS Eigen3::Eigen)
+uchosma_part(control DIRS math theory controllers DEPS Eigen3::Eigen PRIVATE_DEPS NLopt::nlopt)
 uchosma_part(plants  DIRS expr plants            DEPS uchosma_control PRIVATE_DEPS muparser::muparser PkgConfig::GINAC fmt::fmt)
 uchosma_part(problem DIRS problem                DEPS uchosma_control uchosma_plants
              PRIVATE_DEPS tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

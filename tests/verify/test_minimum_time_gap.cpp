@@ -7,9 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "sanitized_build.hpp"
 #include "uchosma/plants/plant.hpp"
 #include "uchosma/plants/reachable_bound.hpp"
 #include "uchosma/problem/problem_file.hpp"
+#include "uchosma/sim/simulate.hpp"
 #include "uchosma/theory/minimum_time.hpp"
 #include "uchosma_verify/minimum_time_gap.hpp"
 
@@ -97,6 +99,49 @@ TEST(MinimumTimeGap, TheReachableBoundIsAtMostTheChainBoundWithTheRateAtTheStart
     EXPECT_LE(r.time, at_start * (1 + 1e-9)) << c.name;
     EXPECT_GT(r.time, 0.0) << c.name;
     RecordProperty(std::string(c.name) + "_bound_and_at_start", std::to_string(r.time) + " " + std::to_string(at_start));
+  }
+}
+
+
+// Order 4 (docs/theory.md §12, "Any order"): at the reported starts the whole chain's
+// support-function bound, which says more than the last three coordinates' bound, and which no
+// simulated run beats: a linear law with a quadruple pole at −1 from the box's corners, each
+// start's bound computed with that run's own peak |u|.
+TEST(MinimumTimeGap, OrderFourGetsTheWholeChainsBoundAndNoRunBeatsIt) {
+  const Problem p = parse_problem(R"toml(
+name = "chain4"
+[plant]
+kind = "chain"
+order = 4
+[controller]
+kind = "linear"
+k = [1.0, 4.0, 6.0, 4.0]
+[scenario]
+ic_box = [[-1.0, 1.0], [-1.0, 1.0], [-1.0, 1.0], [-1.0, 1.0]]
+grid = [2, 2, 2, 2]
+horizon = 30.0
+eps = 1e-2
+[simulation]
+method = "euler"
+step = 1e-3
+)toml",
+                                  "chain4.toml");
+  const ClosedLoop loop = make_closed_loop(p);
+  const SimOptions opt = sim_options_from_problem(p);
+  const std::vector<std::vector<double>> ics = p.scenario.initial_conditions();
+  ASSERT_EQ(ics.size(), 16u);
+  const std::size_t runs = uchosma::testing::full_or_light<std::size_t>(16, 4);
+  for (std::size_t i = 0; i < runs; ++i) {
+    const SimResult r = simulate(loop, ics[i], opt);
+    ASSERT_EQ(r.status, SimStatus::settled) << i;
+    const MinimumTimeGap g = minimum_time_gap(p, r.peak_u, {ics[i]}, ics[i]);
+    ASSERT_TRUE(g.computed) << g.why;
+    ASSERT_EQ(g.methods.size(), 1u);
+    EXPECT_EQ(g.methods[0], describe(MinimumTimeMethod::support_function)) << i;
+    EXPECT_LE(g.at_worst_ic, *r.settling_time) << i;
+    EXPECT_EQ(g.at_worst_ic, g.over_scenario);
+    const double sub_chain = min_time_to_box(ics[i], g.rate_bounds[0], p.scenario.eps).time;
+    EXPECT_GT(g.at_worst_ic, 1.05 * sub_chain) << i;
   }
 }
 

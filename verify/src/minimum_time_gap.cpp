@@ -63,7 +63,9 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
     std::vector<MinimumTimeMethod> methods;
     std::string failure;
   };
-  auto bound = [&](const std::vector<double>& ic) {
+  // `any_order`: chains of order ≥ 4 with a state-independent A get the support-function bound
+  // of the whole chain (milliseconds per start: for the two reported starts only, below).
+  auto bound = [&](const std::vector<double>& ic, bool any_order) {
     Outcome out;
     std::vector<double> x, all;
     try {
@@ -89,7 +91,8 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
       } else {
         const auto begin = all.begin() + offsets[static_cast<std::size_t>(l)];
         const std::vector<double> e(begin, begin + loops[static_cast<std::size_t>(l)].order);
-        b = min_time_to_box(e, gap.rate_bounds[m], problem.scenario.eps);
+        b = any_order && e.size() >= 4 ? min_time_to_box_any_order(e, gap.rate_bounds[m], problem.scenario.eps)
+                                       : min_time_to_box(e, gap.rate_bounds[m], problem.scenario.eps);
       }
       out.methods.push_back(b.method);
       out.time = std::max(out.time, b.time);
@@ -102,7 +105,7 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
   if (with_worst) starts.push_back(&worst_ic);
   for (const auto& ic : ics) starts.push_back(&ic);
   std::vector<Outcome> outcomes(starts.size());
-  parallel_for(starts.size(), threads, [&](std::size_t i) { outcomes[i] = bound(*starts[i]); });
+  parallel_for(starts.size(), threads, [&](std::size_t i) { outcomes[i] = bound(*starts[i], false); });
   std::string failure;  // the first start (in that order) and loop without a bound
   for (const Outcome& o : outcomes)
     if (failure.empty()) failure = o.failure;
@@ -131,6 +134,22 @@ MinimumTimeGap minimum_time_gap(const Problem& problem, double u_max, const std:
       gap.hardest_ic = *starts[i];
       gap.reachable_at_hardest_ic = std::move(o.boxes);
     }
+  }
+  // Orders ≥ 4 with a state-independent A: the two reported starts again with the whole chain's
+  // bound (the hardest start stays the one the sub-chain bounds chose).
+  bool high_order = false;
+  for (std::size_t m = 0; m < measured.size(); ++m)
+    high_order = high_order || (!reachable[m] && loops[static_cast<std::size_t>(measured[m])].order >= 4);
+  if (high_order) {
+    std::vector<const std::vector<double>*> two;
+    if (with_worst) two.push_back(&worst_ic);
+    two.push_back(&gap.hardest_ic);
+    std::vector<Outcome> again(two.size());
+    parallel_for(two.size(), threads, [&](std::size_t i) { again[i] = bound(*two[i], true); });
+    if (with_worst) gap.at_worst_ic = std::max(gap.at_worst_ic, again.front().time);
+    gap.over_scenario = std::max(gap.over_scenario, again.back().time);
+    for (std::size_t m = 0; m < again.back().methods.size(); ++m)
+      if (again.back().methods[m] == MinimumTimeMethod::support_function) gap.methods[m] = describe(again.back().methods[m]);
   }
   // A reachable loop's rate bound is its box's at the hardest start.
   for (std::size_t m = 0; m < measured.size(); ++m)

@@ -1,6 +1,8 @@
 // Minimum-time lower bounds for chains of integrators (minimum_time.hpp, docs/theory.md §12).
 #include "uchosma/theory/minimum_time.hpp"
 
+#include <nlopt.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -27,7 +29,7 @@ void check(double A, const char* who) {
 //   T(v) = (v − x3) + (v + τ3) + τ3
 // is nondecreasing in v. The −1-first control is the same for −x. Any bang-bang control with at most
 // two switches that reaches the origin is the time-optimal one (§12), so T0 is the T of whichever
-// sign has a root. Why this and not a general optimiser (NLopt is the tuner's, not lib's): the
+// sign has a root. Why this and not a general optimiser (as for orders ≥ 4, below): the
 // reduction leaves one monotone equation, and bisection on it with every sign decision made only
 // when it holds beyond a rounding allowance gives an interval that contains T0, in a few
 // microseconds, which a local optimiser's tolerance cannot promise.
@@ -152,6 +154,7 @@ const char* describe(MinimumTimeMethod method) {
     case MinimumTimeMethod::switching_times: return "order-3 switching times";
     case MinimumTimeMethod::sub_chain: return "order-3 bound of the last three coordinates";
     case MinimumTimeMethod::fallback_order2: return "order-2 bound of the last two coordinates (order 3 not certified)";
+    case MinimumTimeMethod::support_function: return "support-function bound of the whole chain";
   }
   return "?";
 }
@@ -183,4 +186,199 @@ MinimumTimeBound min_time_to_box(const std::vector<double>& e, double A, double 
   return out;
 }
 
+namespace {
+
+// The support-function bound (minimum_time.hpp, docs/theory.md §12, "Any order"). Why NLopt: the
+// costate is found by a local optimiser on a concave function of n variables; any costate it
+// returns certifies its t, so its tolerance costs tightness only, never validity.
+struct SupportBound {
+  const std::vector<double>& x;
+  double A, eps;
+  int n;
+
+  static constexpr int kMaxOrder = 16;
+
+  // q_λ(τ) = Σ_k c_k τ^k with c_k = λ_{n−1−k} (−1)^k / k! (0-based λ).
+  void coefficients(const double* lam, double* c) const {  // c: kMaxOrder entries
+    double f = 1.0;
+    for (int k = 0; k < n; ++k) {
+      if (k > 1) f *= k;
+      c[k] = lam[n - 1 - k] * (k % 2 ? -1.0 : 1.0) / f;
+    }
+  }
+
+  // ∫_a^b |q| from above, for scale = Σ |c_k| t^{k+1} (which bounds ∫₀ᵗ |q|): on a piece where q
+  // keeps its sign (its Taylor expansion at the midpoint m says so beyond the rounding of that
+  // expansion) the integral of q itself; a piece whose crude bound 2w·max|q| is below 10⁻¹³ of the
+  // scale, or once `budget` pieces are spent, that bound; else its two halves. Only the pieces
+  // next to q's ≤ n − 1 roots are split, so a few hundred pieces do.
+  double abs_integral(const double* c, double a, double b, double scale, int* budget) const {
+    const double m = 0.5 * (a + b), w = 0.5 * (b - a);
+    double d[kMaxOrder] = {};
+    for (int k = 0; k < n; ++k) d[k] = c[k];
+    for (int j = 0; j + 1 < n; ++j)  // Taylor shift: d_k = q^(k)(m)/k!
+      for (int k = n - 2; k >= j; --k) d[k] += m * d[k + 1];
+    double R = 0.0, wk = 1.0, S = 0.0, mk = 1.0;
+    for (int k = 0; k < n; ++k) {
+      S += std::abs(c[k]) * mk;  // bounds the terms of the shift (its rounding is ≤ n² ulps of S)
+      mk *= std::abs(m);
+      if (k > 0) {
+        wk *= w;
+        R += std::abs(d[k]) * wk;
+      }
+    }
+    const double err = 1e-14 * S;
+    const double crude = 2.0 * w * (std::abs(d[0]) + R + err) * (1.0 + 1e-12);
+    if (std::abs(d[0]) > R * (1.0 + 1e-12) + err + 1e-300) {
+      double sum = 0.0, mag = 0.0, wp = w;
+      for (int k = 0; k < n; ++k, wp *= w) {
+        const double term = 2.0 * d[k] * wp / (k + 1);
+        if (k % 2 == 0) sum += term;
+        mag += std::abs(term);
+      }
+      return std::min(crude, std::abs(sum) + 1e-13 * mag + 2.0 * w * err);
+    }
+    if (crude <= 1e-13 * scale || --*budget <= 0 || !(w > 0.0)) return crude;
+    return abs_integral(c, a, m, scale, budget) + abs_integral(c, m, b, scale, budget);
+  }
+
+  // H_t(λ) from above.
+  double H(const double* lam, double t) const {
+    double c[kMaxOrder] = {};
+    coefficients(lam, c);
+    double mag = 0.0, tk = t;
+    for (int k = 0; k < n; ++k, tk *= t) mag += std::abs(c[k]) * tk;
+    double box = 0.0;
+    for (int j = 0; j < n; ++j) {
+      double f = 1.0, tp = 1.0;  // t^{j−i}/(j−i)! for i = j, j−1, …
+      for (int i = j; i >= 0; --i) {
+        box += std::abs(lam[i]) * tp / f;
+        tp *= t;
+        f *= (j - i + 1);
+      }
+    }
+    int budget = 4096;
+    return A * abs_integral(c, 0.0, t, mag, &budget) + eps * box + 1e-12 * (A * mag + eps * box) + 1e-300;
+  }
+
+  // λ·e − H_t(λ), less the dot product's rounding: > 0 proves the box out of reach within t.
+  double margin(const double* lam, double t) const {
+    double dot = 0.0, mag = 0.0;
+    for (int i = 0; i < n; ++i) {
+      dot += lam[i] * x[static_cast<std::size_t>(i)];
+      mag += std::abs(lam[i] * x[static_cast<std::size_t>(i)]);
+    }
+    return dot - 1e-14 * n * mag - H(lam, t);
+  }
+
+  // λ of the costate polynomial q_λ = σ Π_k (τ − r_k) (c_k = λ_{n−1−k} (−1)^k / k!): at the
+  // optimum its roots are the optimal control's switching times counted back from the end, in
+  // [0, t] (docs/theory.md §12, "Any order"), so the search runs over them.
+  void costate(const double* r, double sigma, double* lam) const {
+    double c[kMaxOrder] = {};
+    c[0] = sigma;
+    for (int k = 0; k + 1 < n; ++k) {  // multiply by (τ − r_k)
+      for (int j = k + 1; j > 0; --j) c[j] = c[j - 1] - r[k] * c[j];
+      c[0] = -r[k] * c[0];
+    }
+    double f = 1.0;
+    for (int k = 0; k < n; ++k) {
+      if (k > 1) f *= k;
+      lam[n - 1 - k] = c[k] * f * (k % 2 ? -1.0 : 1.0);
+    }
+  }
+  double scaled_margin(const double* r, double sigma, double t, double* lam) const {
+    costate(r, sigma, lam);
+    double norm = 0.0;
+    for (int i = 0; i < n; ++i) norm += std::abs(lam[i]);
+    const double v = margin(lam, t);
+    return norm > 0.0 && std::isfinite(v) ? v / norm : -std::numeric_limits<double>::max();
+  }
+
+  // Roots r ∈ [0, t]^{n−1} and a sign σ whose costate has margin > 0 at t, searched from `roots`
+  // (kept when found), or false.
+  bool certify(double t, double sigma, std::vector<double>* roots, int max_evaluations) const {
+    double lam[kMaxOrder];
+    if (n == 1) return scaled_margin(nullptr, sigma, t, lam) > 0.0;
+    for (double& r : *roots) r = std::clamp(r, 0.0, t);
+    if (scaled_margin(roots->data(), sigma, t, lam) > 0.0) return true;
+    nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(n - 1));
+    opt.set_lower_bounds(std::vector<double>(static_cast<std::size_t>(n - 1), 0.0));
+    opt.set_upper_bounds(std::vector<double>(static_cast<std::size_t>(n - 1), t));
+    struct Data {
+      const SupportBound* self;
+      double t, sigma;
+    } data{this, t, sigma};
+    opt.set_max_objective(
+        [](unsigned, const double* r, double*, void* p) {
+          const auto* d = static_cast<const Data*>(p);
+          double l[kMaxOrder];
+          return d->self->scaled_margin(r, d->sigma, d->t, l);
+        },
+        &data);
+    opt.set_stopval(std::numeric_limits<double>::min());
+    opt.set_maxeval(max_evaluations);
+    opt.set_xtol_abs(1e-13 * t);
+    opt.set_initial_step(0.1 * t);
+    std::vector<double> r = *roots;
+    double value = 0.0;
+    try {
+      opt.optimize(r, value);
+    } catch (const std::exception&) {  // a roundoff-limited stop: the point reached still counts
+    }
+    if (!(scaled_margin(r.data(), sigma, t, lam) > 0.0)) return false;
+    *roots = r;
+    return true;
+  }
+};
+
+}  // namespace
+
+MinimumTimeBound min_time_to_box_any_order(const std::vector<double>& e, double A, double eps) {
+  MinimumTimeBound out = min_time_to_box(e, A, eps);  // checks the arguments
+  const int n = static_cast<int>(e.size());
+  if (n > SupportBound::kMaxOrder)
+    throw std::invalid_argument("min_time_to_box_any_order: order " + std::to_string(n) + " (at most 16)");
+  const SupportBound sb{e, A, eps, n};
+  double peak = 0.0;
+  for (double v : e) peak = std::max(peak, std::abs(v));
+  if (!(peak > eps)) return out;  // in the box
+  // Per sign σ of the costate, roots spread over [0, t] to start with, then the last ones found
+  // (scaled with t).
+  std::vector<double> roots[2];
+  double roots_t[2] = {0.0, 0.0};
+  auto certified = [&](double t) {
+    for (int s = 0; s < 2; ++s) {
+      std::vector<double>& r = roots[s];
+      if (r.empty()) {
+        r.resize(static_cast<std::size_t>(n - 1));
+        for (int k = 0; k + 1 < n; ++k) r[static_cast<std::size_t>(k)] = t * (k + 1) / n;
+      } else {
+        for (double& v : r) v *= t / roots_t[s];
+      }
+      roots_t[s] = t;
+      if (sb.certify(t, s == 0 ? 1.0 : -1.0, &r, 400)) return true;
+    }
+    return false;
+  };
+  // lo certified (or 0), hi not; then bisection to 1e-10 relative.
+  double lo = 0.0, hi = std::max(out.time, peak / A);
+  if (out.time > 0.0 && certified(out.time)) lo = out.time;
+  hi = std::max(hi, 2.0 * lo);
+  for (int i = 0; i < 200 && certified(hi); ++i) {
+    lo = hi;
+    hi *= 2.0;
+  }
+  for (int i = 0; i < 60 && hi - lo > 1e-10 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (certified(mid) ? lo : hi) = mid;
+  }
+  if (lo > out.time) {
+    out.time = lo;
+    out.method = MinimumTimeMethod::support_function;
+  }
+  return out;
+}
+
 }  // namespace uchosma
+

@@ -9,7 +9,8 @@
 // the robot arm) use it for every start; the others (chain plants with f(x), state_space plants,
 // the car and the helicopter) get a rate bound per start from a certified reachable box
 // (plants/reachable_bound.hpp, docs/theory.md §12, "Reachable boxes"). Exact time-optimal bounds
-// for orders 1 to 3, the last three coordinates' bound for higher orders (`methods`); otherwise
+// for orders 1 to 3, the last three coordinates' bound for higher orders, and at the two reported
+// starts (worst and hardest) the support-function bound of the whole chain (`methods`); otherwise
 // `why` says what is missing (e.g. a start whose box has no enclosure of the flow).
 #include <optional>
 #include <string>

@@ -14,7 +14,8 @@
 //              = |e2|/A                        on the switching curve.
 // Order 3: bang-bang with at most two switches, the switching times from one monotone scalar
 // equation (docs/theory.md §12, "Order 3"), solved by bisection into a certified interval.
-// Order n ≥ 4: the order-3 bound of the last three coordinates (a sub-chain with the same A).
+// Order n ≥ 4: the order-3 bound of the last three coordinates (a sub-chain with the same A), or
+// the support-function bound of the whole chain (min_time_to_box_any_order, slower; below).
 #include <cstddef>
 #include <vector>
 
@@ -44,6 +45,7 @@ enum class MinimumTimeMethod {
   switching_times,  ///< order 3: the two-switch bang-bang control's certified interval
   sub_chain,        ///< order ≥ 4: the order-3 bound of (e_{n−2}, e_{n−1}, e_n) (weaker)
   fallback_order2,  ///< order 3 not certified: the order-2 bound of (e2, e3) (weaker)
+  support_function, ///< any order: a costate λ that separates e from the states that reach the box
 };
 /// A short English description ("closed form", "order-3 switching times", …).
 const char* describe(MinimumTimeMethod method);
@@ -56,5 +58,18 @@ struct MinimumTimeBound {
 /// The lower bound on the time to the ε-box for a chain of order e.size() ≥ 1. Throws
 /// std::invalid_argument for A ≤ 0, ε < 0 or non-finite, an empty or non-finite state.
 MinimumTimeBound min_time_to_box(const std::vector<double>& e, double A, double eps);
+
+/// The time to the ε-box from e (order n = e.size() ≥ 1) certified by a costate (docs/theory.md
+/// §12, "Any order"): for λ ∈ ℝⁿ and t ≥ 0,
+///   H_t(λ) = A ∫₀ᵗ |q_λ(τ)| dτ + ε Σ_j Σ_{i≤j} |λ_i| t^{j−i}/(j−i)!,
+///   q_λ(τ) = Σ_i λ_i (−τ)^{n−i}/(n−i)!,
+/// bounds λ·y over every state y that some input with |e_n'| ≤ A brings into the box within t, so
+/// λ·e > H_t(λ) proves that e needs longer than t. H_t is convex in λ and increases with t: the
+/// bound is the largest t (by bisection) for which a λ in [−1, 1]ⁿ with λ·e > H_t(λ) beyond a
+/// rounding allowance is found (NLopt's subplex on the concave λ·e − H_t(λ)). Without ε this is
+/// T0 exactly at the optimal λ (convex duality); the optimiser's tolerance leaves it a little
+/// below. Milliseconds per state (the other bounds take microseconds). Never below
+/// min_time_to_box's bound, which it starts from. Throws as min_time_to_box.
+MinimumTimeBound min_time_to_box_any_order(const std::vector<double>& e, double A, double eps);
 
 }  // namespace uchosma
