@@ -382,11 +382,6 @@ SimOptions tuning_sim(const Problem& problem, double tune_step, const TuneOption
   return sim;
 }
 
-/// The full-grid scans' options: the verifier's (tuner.hpp), so that the accepted gains' scan is
-/// the final verification's grid (GivenScenarioRuns). The problem's step and the whole horizon;
-/// the objective's other settings only save time and change no settling time.
-SimOptions check_sim_of(const Problem& problem) { return verifier::scenario_sim_options(problem); }
-
 /// An incumbent the exchange scan agreed with.
 struct Candidate {
   std::vector<double> theta;
@@ -418,7 +413,7 @@ class Pipeline {
         space_(SearchSpace::from_problem(problem, options.loops)),
         stages_(options.stages()),
         sim_(tuning_sim(problem, options.tune_step > 0 ? options.tune_step : automatic_tune_step(problem), options)),
-        check_sim_(check_sim_of(problem)),
+        check_sim_(verifier::scenario_sim_options(problem)),
         two_steps_(check_sim_.settings.step != sim_.settings.step),
         full_(full_initial_conditions(problem)),
         active_(reduced_initial_conditions(problem)),
@@ -704,7 +699,10 @@ class Pipeline {
   const TuneOptions& options_;
   const SearchSpace space_;
   const std::vector<std::string> stages_;
-  const SimOptions sim_, check_sim_;  ///< the objective's (tuning step), the full-grid scans' (problem step)
+  /// The objective's (tuning step), and the full-grid scans': the verifier's (problem step, whole
+  /// horizon), so that the accepted gains' scan is the final verification's grid
+  /// (GivenScenarioRuns); the objective's other settings only save time and change no settling time.
+  const SimOptions sim_, check_sim_;
   const bool two_steps_;
   const std::vector<std::vector<double>> full_;
   std::vector<std::vector<double>> active_;

@@ -83,14 +83,14 @@ T nominal_outer(const NominalLaw& g, int i, const T& si) {
   return T(g.k[i]) * ScalarOps<T>::signed_power(g.p[i], si);
 }
 
-/// −Σ k_i ⌈s_i⌋^{p_i}, the inner parts s_i of every term first, then the outer powers. Each term
-/// is a chain of two dependent powers, the terms are independent: issued term after term, a
-/// term's second power waits for its first before the next term's first is reached, while side
-/// by side the core overlaps the terms' powers (the vector engine's single-vector step, which the
-/// tuner's evaluations run, is bound by this chain). The same operations in the same order of
-/// summation, so the same value.
+/// The low-degree part alone: −Σ k_i ⌈s_i⌋^{p_i}, the inner parts s_i of every term first, then
+/// the outer powers. Each term is a chain of two dependent powers, the terms are independent:
+/// issued term after term, a term's second power waits for its first before the next term's first
+/// is reached, while side by side the core overlaps the terms' powers (the vector engine's
+/// single-vector step, which the tuner's evaluations run, is bound by this chain). The same
+/// operations in the same order of summation, so the same value.
 template <class T>
-T nominal_low_sum(const NominalLaw& g, const T* x) {
+T nominal_low_part(const NominalLaw& g, const T* x) {
   T s[kMaxLawOrder];
   for (int i = 0; i < g.n; ++i) s[i] = nominal_inner(g, i, x[i]);
   T u(0.0);
@@ -108,15 +108,9 @@ T nominal_high_term(const NominalLaw& g, int i, const T& xi) {
 /// (the second sum is empty except for variant fixed_time).
 template <class T>
 T nominal_law(const NominalLaw& g, const T* x) {
-  T u = nominal_low_sum(g, x);
+  T u = nominal_low_part(g, x);
   for (int i = 0; i < g.n_high; ++i) u = u - nominal_high_term(g, i, x[i]);
   return u;
-}
-
-/// The low-degree part alone: −Σ k_i ⌈s_i⌋^{p_i}.
-template <class T>
-T nominal_low_part(const NominalLaw& g, const T* x) {
-  return nominal_low_sum(g, x);
 }
 
 /// The high-degree part alone: −Σ_{i ≤ n_high} k∞_i ⌈x_i⌋^{β_i} (0 unless fixed_time).
