@@ -189,7 +189,7 @@ MinimumTimeBound min_time_to_box(const std::vector<double>& e, double A, double 
 namespace {
 
 // The support-function bound (minimum_time.hpp, docs/theory.md §12, "Any order"). Why NLopt: the
-// costate is found by a local optimiser on a concave function of n variables; any costate it
+// costate is found by a local optimiser over the n − 1 roots of its polynomial; any costate it
 // returns certifies its t, so its tolerance costs tightness only, never validity.
 struct SupportBound {
   const std::vector<double>& x;

@@ -64,12 +64,13 @@ MinimumTimeBound min_time_to_box(const std::vector<double>& e, double A, double 
 ///   H_t(λ) = A ∫₀ᵗ |q_λ(τ)| dτ + ε Σ_j Σ_{i≤j} |λ_i| t^{j−i}/(j−i)!,
 ///   q_λ(τ) = Σ_i λ_i (−τ)^{n−i}/(n−i)!,
 /// bounds λ·y over every state y that some input with |e_n'| ≤ A brings into the box within t, so
-/// λ·e > H_t(λ) proves that e needs longer than t. H_t is convex in λ and increases with t: the
-/// bound is the largest t (by bisection) for which a λ in [−1, 1]ⁿ with λ·e > H_t(λ) beyond a
-/// rounding allowance is found (NLopt's subplex on the concave λ·e − H_t(λ)). Without ε this is
-/// T0 exactly at the optimal λ (convex duality); the optimiser's tolerance leaves it a little
-/// below. Milliseconds per state (the other bounds take microseconds). Never below
-/// min_time_to_box's bound, which it starts from. Throws as min_time_to_box.
+/// λ·e > H_t(λ) proves that e needs longer than t. H_t increases with t: the bound is the largest
+/// t (by bisection) for which a λ with λ·e > H_t(λ) beyond a rounding allowance is found, searched
+/// (NLopt's subplex) over the costates q_λ = ±Π (τ − r_k) with roots r_k in [0, t], the form the
+/// optimal costate has. Without ε this is T0 exactly at the optimal λ (convex duality); the
+/// optimiser's tolerance leaves it a little below. 10–70 ms per state (the other bounds take
+/// microseconds). Never below min_time_to_box's bound, which it starts from. Throws as
+/// min_time_to_box, and for an order above 16.
 MinimumTimeBound min_time_to_box_any_order(const std::vector<double>& e, double A, double eps);
 
 }  // namespace uchosma
