@@ -112,6 +112,7 @@ int pair_point(int plant, bool pair, const UchosmaLaw& law, double h, const doub
     p.gl_J = 2.8 / 0.2857;
     p.Jt = 0.3;
     p.gtl_Jt = 2.9 / 0.3;
+    p.inv_Jt = 1.0 / p.Jt;
     return point_both<RobotArmModel>(p, pair, law, h, x, z, F, d, out);
   }
   if (plant == 1) {
